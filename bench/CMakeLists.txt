@@ -1,0 +1,9 @@
+# Benchmark programs: built with the project, never run by the tests (see scripts/bench).
+find_package(benchmark REQUIRED)
+file(GLOB HFB_BENCH_SOURCES CONFIGURE_DEPENDS *.cpp)
+foreach(source ${HFB_BENCH_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE hfb::hfb benchmark::benchmark)
+  target_compile_options(${name} PRIVATE -Wall -Wextra)
+endforeach()
