@@ -1,0 +1,188 @@
+// The validator's individual checks, each callable on its own: the project's shared
+// invariant checkers. All geometry is in the milling frame, where directions are the axes.
+// Tolerances passed here are absolute (model units) unless stated otherwise; the reports
+// give absolute figures and, where a solid is involved, figures relative to its bounding-box
+// diagonal. See docs/validate.md for the numerical rules.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "hfb/core/geometry.hpp"
+#include "hfb/mesh/mesh.hpp"
+
+namespace hfb {
+
+// ---------------------------------------------------------------------------------------
+// Topology: closed, manifold, outward, not self-intersecting.
+
+/// The same mesh with exactly coincident vertices merged (STL and other soups store a
+/// vertex once per face) and unreferenced vertices dropped. Nothing else is changed.
+Mesh merge_coincident_vertices(const Mesh& mesh);
+
+/// The blocks stored in `mesh`, ordered by their first face in it. A piece of faces
+/// connected through shared vertex indices that is closed (after merging its coincident
+/// vertices) is a block of its own, so blocks stored with their own vertices may touch. All
+/// other faces (soups such as STL, open pieces) are merged at coincident vertices and split
+/// into components connected through shared vertices: two sheets touching at a vertex or
+/// an edge are then one component, reported as non-manifold there.
+std::vector<Mesh> split_components(const Mesh& mesh);
+
+struct TopologyReport {
+  int vertices = 0;  ///< after merging coincident vertices
+  int faces = 0;
+  int boundary_edges = 0;         ///< edges with one face: the mesh is open
+  int non_manifold_edges = 0;     ///< edges with more than two faces
+  int non_manifold_vertices = 0;  ///< vertices whose faces form more than one fan
+  int misoriented_edges = 0;      ///< edges whose two faces run through it the same way
+  int degenerate_faces = 0;       ///< faces with a repeated vertex or collinear vertices (exact)
+  /// Self-intersection needs a closed, consistently oriented manifold; otherwise unchecked.
+  bool self_intersection_checked = false;
+  int self_intersecting_pairs =
+      0;                ///< pairs of faces that intersect other than at a shared edge/vertex
+  double volume = 0.0;  ///< signed volume (model units^3); > 0 when outward
+
+  [[nodiscard]] bool closed() const { return boundary_edges == 0; }
+  [[nodiscard]] bool manifold() const {
+    return non_manifold_edges == 0 && non_manifold_vertices == 0;
+  }
+  [[nodiscard]] bool consistently_oriented() const { return misoriented_edges == 0; }
+  [[nodiscard]] bool outward() const { return volume > 0.0; }
+  /// Closed manifold, consistently and outward oriented, no degenerate face, checked for
+  /// self-intersection and found free of it.
+  [[nodiscard]] bool ok() const {
+    return closed() && manifold() && consistently_oriented() && outward() &&
+           degenerate_faces == 0 && self_intersection_checked && self_intersecting_pairs == 0;
+  }
+};
+
+/// Checks `mesh` (merged with merge_coincident_vertices first, never repaired otherwise) as
+/// the boundary of a solid. Self-intersection uses exact predicates on the stored doubles.
+TopologyReport check_topology(const Mesh& mesh);
+
+// ---------------------------------------------------------------------------------------
+// Height field.
+
+struct HeightFieldReport {
+  Direction direction = Direction::pos_z;
+  /// Coordinate of the base plane on the direction's axis (for -z: the largest z).
+  double base = 0.0;
+  bool base_declared = false;       ///< the base came from the caller, not the block's minimum
+  double area = 0.0;                ///< total surface area (model units^2)
+  double base_area = 0.0;           ///< area of the faces lying in the base plane
+  int violating_faces = 0;          ///< faces facing against the direction, not in the base plane
+  double violating_area = 0.0;      ///< their area (model units^2)
+  double violating_fraction = 0.0;  ///< violating_area / area
+  /// Largest angle between a violating face's normal and the plane perpendicular to the
+  /// direction (degrees, 0..90; 90 = facing straight against it). 0 without violations.
+  double worst_overhang_deg = 0.0;
+  int below_base_vertices = 0;  ///< vertices below a declared base by more than the tolerance
+  double max_below_base = 0.0;  ///< how far the lowest of them is below it (model units)
+
+  [[nodiscard]] bool ok() const { return violating_faces == 0 && below_base_vertices == 0; }
+};
+
+/// Checks that `block` is a height field along `direction`.
+/// - plane_tolerance (model units, >= 0): how far a vertex may be from the base plane and
+///   still lie in it; a face faces against the direction only if its area projected onto
+///   the base plane exceeds plane_tolerance times its perimeter.
+/// - angle_tolerance_deg (degrees, [0, 90)): faces whose normal points below the plane
+///   perpendicular to the direction by at most this angle are accepted.
+/// - declared_base: the base plane's coordinate on the direction's axis, when the
+///   decomposition states it; the block's minimum along the direction otherwise.
+HeightFieldReport check_height_field(const Mesh& block, Direction direction, double plane_tolerance,
+                                     double angle_tolerance_deg,
+                                     std::optional<double> declared_base = std::nullopt);
+
+/// The direction along which `block` is a height field, preferring the one with the largest
+/// base area; when there is none, the one with the least violating area. Ties go to the
+/// first in all_directions order.
+HeightFieldReport infer_direction(const Mesh& block, double plane_tolerance,
+                                  double angle_tolerance_deg);
+
+// ---------------------------------------------------------------------------------------
+// Overlap.
+
+struct OverlapVolume {
+  double volume = 0.0;    ///< volume of the intersection (model units^3)
+  bool computed = false;  ///< false when no exact boolean could produce it
+};
+
+/// Volume of the intersection of two closed, outward, manifold, self-intersection-free
+/// meshes, by exact corefinement (Epeck). Touching along faces, edges or vertices gives 0.
+/// When the intersection itself is not a manifold (two pieces touching along an edge), it
+/// is obtained from a manifold difference or union instead: vol(A) - vol(A \ B),
+/// vol(B) - vol(B \ A), or vol(A) + vol(B) - vol(A u B).
+OverlapVolume intersection_volume(const Mesh& a, const Mesh& b);
+
+struct OverlapPair {
+  int first = 0;   ///< index into the blocks given to check_overlaps
+  int second = 0;  ///< > first
+  OverlapVolume overlap;
+};
+
+struct OverlapReport {
+  int pairs_tested = 0;  ///< pairs whose bounding boxes overlap in their interiors
+  double total_volume = 0.0;
+  /// Pairs with a non-zero intersection or whose intersection could not be computed, in
+  /// (first, second) order.
+  std::vector<OverlapPair> pairs;
+  int pairs_not_computed = 0;
+};
+
+/// Pairwise intersection volumes of `blocks` (each as required by intersection_volume),
+/// for the pairs whose bounding boxes overlap in their interiors. Runs in parallel; the
+/// result does not depend on the thread count.
+OverlapReport check_overlaps(const std::vector<Mesh>& blocks);
+
+// ---------------------------------------------------------------------------------------
+// Coverage and containment, by deterministic sampling.
+
+struct SurfaceSampling {
+  /// Random area-weighted points, in addition to every vertex and every face centroid
+  /// (count, >= 0).
+  int random_points = 20000;
+  std::uint64_t seed = 1;  ///< seed of the random points
+};
+
+struct CoverageReport {
+  int samples = 0;
+  int uncovered_samples = 0;  ///< samples farther than the tolerance from every block surface
+  /// Area-weighted share of the solid's surface found uncovered: each face counts with its
+  /// area times the share of its samples (its vertices, centroid and random points) that are
+  /// uncovered. 0..1.
+  double uncovered_fraction = 0.0;
+  double max_distance = 0.0;            ///< model units
+  double mean_distance = 0.0;           ///< area-weighted, model units
+  double max_distance_relative = 0.0;   ///< max_distance / solid diagonal
+  double mean_distance_relative = 0.0;  ///< mean_distance / solid diagonal
+};
+
+/// Distance from points sampled on `solid` to the nearest block surface (all faces of all
+/// blocks); a sample is uncovered when farther than `tolerance` (model units).
+CoverageReport check_coverage(const Mesh& solid, const std::vector<Mesh>& blocks, double tolerance,
+                              const SurfaceSampling& sampling = {});
+
+struct BlockContainment {
+  int samples = 0;
+  int outside_samples = 0;      ///< samples outside the solid by more than the tolerance
+  double outside_fraction = 0;  ///< area-weighted share of the block's surface, 0..1
+  double max_distance = 0.0;    ///< farthest sample outside the solid (model units)
+};
+
+struct ContainmentReport {
+  int samples = 0;
+  int outside_samples = 0;
+  double outside_fraction = 0.0;         ///< area-weighted over all blocks, 0..1
+  double max_distance = 0.0;             ///< model units
+  double max_distance_relative = 0.0;    ///< max_distance / solid diagonal
+  std::vector<BlockContainment> blocks;  ///< one per block, in order
+};
+
+/// Points sampled on the block surfaces that lie outside `solid` (closed) and farther than
+/// `tolerance` (model units) from it. The random points are spread over all blocks by area.
+ContainmentReport check_containment(const Mesh& solid, const std::vector<Mesh>& blocks,
+                                    double tolerance, const SurfaceSampling& sampling = {});
+
+}  // namespace hfb

@@ -1,0 +1,214 @@
+// Coverage (the solid's surface lies on block surfaces) and containment (block surfaces lie
+// in the solid), measured on deterministic samples with CGAL AABB trees.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Side_of_triangle_mesh.h>
+#include <tbb/parallel_for.h>
+
+#include "hfb/mesh/cgal_mesh.hpp"
+#include "hfb/validate/surface_sampling.hpp"
+
+namespace hfb {
+namespace validate_detail {
+namespace {
+
+/// Uniform in [0, 1) from the top 53 bits: the same on every standard library, unlike
+/// std::uniform_real_distribution.
+double unit_random(std::mt19937_64& engine) {
+  return static_cast<double>(engine() >> 11) * 0x1.0p-53;
+}
+
+}  // namespace
+
+SurfaceSamples sample_surface(const Mesh& mesh, const SurfaceSampling& sampling) {
+  SurfaceSamples samples;
+  const int face_count = static_cast<int>(mesh.faces.size());
+  samples.samples_of_face.resize(face_count);
+  std::vector<int> vertex_sample(mesh.vertices.size(), -1);
+  std::vector<double> cumulative_area(face_count);
+  double total_area = 0.0;
+  for (int f = 0; f < face_count; ++f) {
+    const Triangle& t = mesh.faces[f];
+    for (int v : t) {
+      if (vertex_sample[v] < 0) {
+        vertex_sample[v] = static_cast<int>(samples.points.size());
+        samples.points.push_back(mesh.vertices[v]);
+      }
+      samples.samples_of_face[f].push_back(vertex_sample[v]);
+    }
+    samples.samples_of_face[f].push_back(static_cast<int>(samples.points.size()));
+    samples.points.push_back((mesh.vertices[t[0]] + mesh.vertices[t[1]] + mesh.vertices[t[2]]) /
+                             3.0);
+    total_area += face_area(mesh, f);
+    cumulative_area[f] = total_area;
+  }
+  if (total_area <= 0.0) return samples;
+  std::mt19937_64 engine(sampling.seed);
+  for (int i = 0; i < sampling.random_points; ++i) {
+    const double target = unit_random(engine) * total_area;
+    const auto it = std::upper_bound(cumulative_area.begin(), cumulative_area.end(), target);
+    const int f =
+        static_cast<int>(std::min<std::ptrdiff_t>(it - cumulative_area.begin(), face_count - 1));
+    double u = unit_random(engine);
+    double v = unit_random(engine);
+    if (u + v > 1.0) {  // fold the square onto the triangle: uniform on it
+      u = 1.0 - u;
+      v = 1.0 - v;
+    }
+    const Triangle& t = mesh.faces[f];
+    const Vec3& a = mesh.vertices[t[0]];
+    samples.samples_of_face[f].push_back(static_cast<int>(samples.points.size()));
+    samples.points.push_back(a + u * (mesh.vertices[t[1]] - a) + v * (mesh.vertices[t[2]] - a));
+  }
+  return samples;
+}
+
+SampleSummary summarise(const Mesh& mesh, const SurfaceSamples& samples,
+                        const std::vector<double>& values, const std::vector<char>& failing) {
+  SampleSummary summary;
+  summary.samples = static_cast<int>(samples.points.size());
+  summary.failing_samples = static_cast<int>(std::count(failing.begin(), failing.end(), 1));
+  for (double value : values) summary.max_value = std::max(summary.max_value, value);
+  double weighted_sum = 0.0;
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+    const std::vector<int>& own = samples.samples_of_face[f];
+    double sum = 0.0;
+    int failing_count = 0;
+    for (int s : own) {
+      sum += values[s];
+      failing_count += failing[s];
+    }
+    const double area = face_area(mesh, f);
+    const double n = static_cast<double>(own.size());
+    summary.total_area += area;
+    summary.failing_area += area * failing_count / n;
+    weighted_sum += area * sum / n;
+  }
+  if (summary.total_area > 0.0) summary.area_weighted_mean = weighted_sum / summary.total_area;
+  return summary;
+}
+
+}  // namespace validate_detail
+
+namespace {
+
+using validate_detail::SampleSummary;
+using validate_detail::SurfaceSamples;
+using K = cgal::Epick;
+
+K::Point_3 to_point(const Vec3& p) {
+  return {p.x(), p.y(), p.z()};
+}
+
+/// Builds the tree's search structures now, so that the parallel queries only read them.
+template <class Tree>
+void prepare(Tree& tree) {
+  if (tree.empty()) return;
+  tree.build();
+  tree.accelerate_distance_queries();
+}
+
+/// Distance from every point to the nearest triangle of a prepared tree, in parallel.
+template <class Tree>
+std::vector<double> distances_to(const Tree& tree, const std::vector<Vec3>& points) {
+  std::vector<double> distance(points.size(), std::numeric_limits<double>::infinity());
+  if (tree.empty()) return distance;
+  tbb::parallel_for(std::size_t{0}, points.size(), [&](std::size_t i) {
+    distance[i] = std::sqrt(CGAL::to_double(tree.squared_distance(to_point(points[i]))));
+  });
+  return distance;
+}
+
+}  // namespace
+
+CoverageReport check_coverage(const Mesh& solid, const std::vector<Mesh>& blocks, double tolerance,
+                              const SurfaceSampling& sampling) {
+  using Triangles = std::vector<K::Triangle_3>;
+  using Primitive = CGAL::AABB_triangle_primitive<K, Triangles::const_iterator>;
+  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+  Triangles triangles;
+  for (const Mesh& block : blocks) {
+    for (const Triangle& t : block.faces) {
+      K::Triangle_3 triangle(to_point(block.vertices[t[0]]), to_point(block.vertices[t[1]]),
+                             to_point(block.vertices[t[2]]));
+      if (!triangle.is_degenerate()) triangles.push_back(triangle);
+    }
+  }
+  Tree tree(triangles.begin(), triangles.end());
+  prepare(tree);
+
+  const SurfaceSamples samples = validate_detail::sample_surface(solid, sampling);
+  const std::vector<double> distance = distances_to(tree, samples.points);
+  std::vector<char> uncovered(distance.size());
+  for (std::size_t i = 0; i < distance.size(); ++i) uncovered[i] = distance[i] > tolerance;
+  const SampleSummary summary = validate_detail::summarise(solid, samples, distance, uncovered);
+
+  const double diagonal = bounding_box_diagonal(solid);
+  CoverageReport report;
+  report.samples = summary.samples;
+  report.uncovered_samples = summary.failing_samples;
+  report.uncovered_fraction =
+      summary.total_area > 0.0 ? summary.failing_area / summary.total_area : 0.0;
+  report.max_distance = summary.max_value;
+  report.mean_distance = summary.area_weighted_mean;
+  report.max_distance_relative = diagonal > 0.0 ? report.max_distance / diagonal : 0.0;
+  report.mean_distance_relative = diagonal > 0.0 ? report.mean_distance / diagonal : 0.0;
+  return report;
+}
+
+ContainmentReport check_containment(const Mesh& solid, const std::vector<Mesh>& blocks,
+                                    double tolerance, const SurfaceSampling& sampling) {
+  using Primitive = CGAL::AABB_face_graph_triangle_primitive<cgal::InexactMesh>;
+  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+  const auto solid_mesh = cgal::to_surface_mesh<cgal::InexactMesh>(solid);
+  Tree tree(faces(solid_mesh).first, faces(solid_mesh).second, solid_mesh);
+  prepare(tree);
+  const CGAL::Side_of_triangle_mesh<cgal::InexactMesh, K, CGAL::Default, Tree> side(tree);
+
+  double total_area = 0.0;
+  for (const Mesh& block : blocks) total_area += surface_area(block);
+
+  ContainmentReport report;
+  double outside_area = 0.0;
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    const double area = surface_area(blocks[b]);
+    SurfaceSampling own = sampling;  // random points spread over the blocks by area
+    own.random_points =
+        total_area > 0.0 ? static_cast<int>(std::lround(sampling.random_points * area / total_area))
+                         : 0;
+    own.seed = sampling.seed + b;
+    const SurfaceSamples samples = validate_detail::sample_surface(blocks[b], own);
+    std::vector<double> distance = distances_to(tree, samples.points);
+    std::vector<char> outside(distance.size(), 0);
+    tbb::parallel_for(std::size_t{0}, distance.size(), [&](std::size_t i) {
+      // Points near the surface count as inside whatever side they are on.
+      outside[i] =
+          distance[i] > tolerance && side(to_point(samples.points[i])) == CGAL::ON_UNBOUNDED_SIDE;
+      if (!outside[i]) distance[i] = 0.0;
+    });
+    const SampleSummary summary = validate_detail::summarise(blocks[b], samples, distance, outside);
+    BlockContainment& block = report.blocks.emplace_back();
+    block.samples = summary.samples;
+    block.outside_samples = summary.failing_samples;
+    block.outside_fraction =
+        summary.total_area > 0.0 ? summary.failing_area / summary.total_area : 0.0;
+    block.max_distance = summary.max_value;
+    report.samples += block.samples;
+    report.outside_samples += block.outside_samples;
+    report.max_distance = std::max(report.max_distance, block.max_distance);
+    outside_area += summary.failing_area;
+  }
+  report.outside_fraction = total_area > 0.0 ? outside_area / total_area : 0.0;
+  const double diagonal = bounding_box_diagonal(solid);
+  report.max_distance_relative = diagonal > 0.0 ? report.max_distance / diagonal : 0.0;
+  return report;
+}
+
+}  // namespace hfb

@@ -1,0 +1,263 @@
+// Topological checks of block meshes: components, closedness, manifoldness, orientation and
+// self-intersection. Counted directly on the indexed faces so that defective meshes, which
+// a halfedge structure cannot hold, are measured rather than rejected.
+#include <algorithm>
+#include <numeric>
+#include <optional>
+#include <unordered_map>
+
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+
+#include "hfb/mesh/cgal_mesh.hpp"
+#include "hfb/validate/checks.hpp"
+
+namespace hfb {
+namespace {
+
+class DisjointSets {
+ public:
+  explicit DisjointSets(std::size_t n) : parent_(n) {
+    std::iota(parent_.begin(), parent_.end(), 0);
+  }
+  int find(int i) {
+    while (parent_[i] != i) i = parent_[i] = parent_[parent_[i]];
+    return i;
+  }
+  void unite(int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
+  }
+
+ private:
+  std::vector<int> parent_;
+};
+
+struct PointHash {
+  std::size_t operator()(const Vec3& p) const {
+    std::size_t h = 0;
+    for (int i = 0; i < 3; ++i) h = h * 1000003u ^ std::hash<double>()(p[i]);
+    return h;
+  }
+};
+struct PointEqual {
+  bool operator()(const Vec3& a, const Vec3& b) const { return a == b; }
+};
+
+bool has_repeated_vertex(const Triangle& t) {
+  return t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
+}
+
+/// A directed edge of a face: from -> to, in face `face`.
+struct FaceEdge {
+  int lo, hi;    ///< the undirected edge
+  bool forward;  ///< true when the face runs lo -> hi
+  int face;
+  int corner_lo, corner_hi;  ///< the face corners (face * 3 + k) at lo and at hi
+};
+
+std::vector<FaceEdge> sorted_face_edges(const Mesh& mesh) {
+  std::vector<FaceEdge> edges;
+  edges.reserve(3 * mesh.faces.size());
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+    const Triangle& t = mesh.faces[f];
+    if (has_repeated_vertex(t)) continue;
+    for (int k = 0; k < 3; ++k) {
+      const int from = t[k];
+      const int to = t[(k + 1) % 3];
+      const int corner_from = 3 * f + k;
+      const int corner_to = 3 * f + (k + 1) % 3;
+      if (from < to) {
+        edges.push_back({from, to, true, f, corner_from, corner_to});
+      } else {
+        edges.push_back({to, from, false, f, corner_to, corner_from});
+      }
+    }
+  }
+  std::sort(edges.begin(), edges.end(), [](const FaceEdge& a, const FaceEdge& b) {
+    return std::tie(a.lo, a.hi, a.face) < std::tie(b.lo, b.hi, b.face);
+  });
+  return edges;
+}
+
+/// Counts boundary, non-manifold and misoriented edges, and non-manifold vertices: a vertex
+/// is manifold when its face corners, joined across its two-face edges, form one fan.
+void count_edges_and_vertices(const Mesh& mesh, TopologyReport& report) {
+  const std::vector<FaceEdge> edges = sorted_face_edges(mesh);
+  DisjointSets fans(3 * mesh.faces.size());
+  for (std::size_t begin = 0; begin < edges.size();) {
+    std::size_t end = begin + 1;
+    while (end < edges.size() && edges[end].lo == edges[begin].lo &&
+           edges[end].hi == edges[begin].hi)
+      ++end;
+    const std::size_t count = end - begin;
+    if (count == 1) ++report.boundary_edges;
+    if (count > 2) ++report.non_manifold_edges;
+    if (count == 2) {
+      const FaceEdge& a = edges[begin];
+      const FaceEdge& b = edges[begin + 1];
+      if (a.forward == b.forward) ++report.misoriented_edges;
+      fans.unite(a.corner_lo, b.corner_lo);
+      fans.unite(a.corner_hi, b.corner_hi);
+    }
+    begin = end;
+  }
+  std::vector<int> first_fan(mesh.vertices.size(), -1);
+  std::vector<bool> non_manifold(mesh.vertices.size(), false);
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+    if (has_repeated_vertex(mesh.faces[f])) continue;
+    for (int k = 0; k < 3; ++k) {
+      const int v = mesh.faces[f][k];
+      const int fan = fans.find(3 * f + k);
+      if (first_fan[v] < 0) {
+        first_fan[v] = fan;
+      } else if (first_fan[v] != fan && !non_manifold[v]) {
+        non_manifold[v] = true;
+        ++report.non_manifold_vertices;
+      }
+    }
+  }
+}
+
+int count_degenerate_faces(const Mesh& mesh) {
+  int count = 0;
+  for (const Triangle& t : mesh.faces) {
+    if (has_repeated_vertex(t)) {
+      ++count;
+      continue;
+    }
+    const auto point = [&](int v) {
+      const Vec3& p = mesh.vertices[v];
+      return cgal::Epick::Point_3(p.x(), p.y(), p.z());
+    };
+    if (CGAL::collinear(point(t[0]), point(t[1]), point(t[2]))) ++count;
+  }
+  return count;
+}
+
+/// nullopt when the halfedge structure cannot take the mesh (then it is not checked).
+std::optional<int> count_self_intersecting_pairs(const Mesh& mesh) {
+  int skipped = 0;
+  const auto sm = cgal::to_surface_mesh<cgal::InexactMesh>(mesh, &skipped);
+  if (skipped > 0) return std::nullopt;
+  using Face = cgal::InexactMesh::Face_index;
+  std::vector<std::pair<Face, Face>> pairs;
+  CGAL::Polygon_mesh_processing::self_intersections(sm, std::back_inserter(pairs));
+  // Degenerate faces come as (f, f); they are counted separately.
+  return static_cast<int>(
+      std::count_if(pairs.begin(), pairs.end(), [](const auto& p) { return p.first != p.second; }));
+}
+
+/// Faces grouped by connectivity through shared vertex indices; groups ordered by their
+/// first face, faces ascending.
+std::vector<std::vector<int>> vertex_connected_faces(const Mesh& mesh) {
+  DisjointSets sets(mesh.vertices.size());
+  for (const Triangle& t : mesh.faces) {
+    sets.unite(t[0], t[1]);
+    sets.unite(t[0], t[2]);
+  }
+  std::vector<int> group_of_root(mesh.vertices.size(), -1);
+  std::vector<std::vector<int>> groups;
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+    const int root = sets.find(mesh.faces[f][0]);
+    if (group_of_root[root] < 0) {
+      group_of_root[root] = static_cast<int>(groups.size());
+      groups.emplace_back();
+    }
+    groups[group_of_root[root]].push_back(f);
+  }
+  return groups;
+}
+
+/// The faces `faces` of `mesh` with only the vertices they use.
+Mesh sub_mesh(const Mesh& mesh, const std::vector<int>& faces) {
+  Mesh out;
+  std::vector<int> local(mesh.vertices.size(), -1);
+  out.faces.reserve(faces.size());
+  for (int f : faces) {
+    Triangle t{};
+    for (int k = 0; k < 3; ++k) {
+      int& index = local[mesh.faces[f][k]];
+      if (index < 0) {
+        index = static_cast<int>(out.vertices.size());
+        out.vertices.push_back(mesh.vertices[mesh.faces[f][k]]);
+      }
+      t[k] = index;
+    }
+    out.faces.push_back(t);
+  }
+  return out;
+}
+
+bool is_closed(const Mesh& mesh) {
+  TopologyReport report;
+  count_edges_and_vertices(mesh, report);
+  return report.closed();
+}
+
+}  // namespace
+
+Mesh merge_coincident_vertices(const Mesh& mesh) {
+  Mesh out;
+  std::unordered_map<Vec3, int, PointHash, PointEqual> index_of;
+  out.faces.reserve(mesh.faces.size());
+  for (const Triangle& t : mesh.faces) {
+    Triangle merged{};
+    for (int k = 0; k < 3; ++k) {
+      Vec3 p = mesh.vertices[t[k]];
+      p = p + Vec3::Zero();  // -0.0 + 0.0 == +0.0: one key for both zeros
+      const auto [it, inserted] = index_of.try_emplace(p, static_cast<int>(out.vertices.size()));
+      if (inserted) out.vertices.push_back(p);
+      merged[k] = it->second;
+    }
+    out.faces.push_back(merged);
+  }
+  return out;
+}
+
+std::vector<Mesh> split_components(const Mesh& mesh) {
+  // Closed pieces with their own vertices stay blocks of their own, even where they touch
+  // others; the rest (soups, open sheets) is merged at coincident vertices and split again.
+  std::vector<std::pair<int, Mesh>> parts;  // (first face in `mesh`, component)
+  std::vector<int> loose_faces;
+  for (const std::vector<int>& group : vertex_connected_faces(mesh)) {
+    Mesh part = merge_coincident_vertices(sub_mesh(mesh, group));
+    if (is_closed(part)) {
+      parts.emplace_back(group.front(), std::move(part));
+    } else {
+      loose_faces.insert(loose_faces.end(), group.begin(), group.end());
+    }
+  }
+  std::sort(loose_faces.begin(), loose_faces.end());
+  const Mesh loose = merge_coincident_vertices(sub_mesh(mesh, loose_faces));
+  for (const std::vector<int>& group : vertex_connected_faces(loose)) {
+    parts.emplace_back(loose_faces[group.front()], sub_mesh(loose, group));
+  }
+  std::sort(parts.begin(), parts.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Mesh> components;
+  components.reserve(parts.size());
+  for (auto& part : parts) components.push_back(std::move(part.second));
+  return components;
+}
+
+TopologyReport check_topology(const Mesh& input) {
+  const Mesh mesh = merge_coincident_vertices(input);
+  TopologyReport report;
+  report.vertices = static_cast<int>(mesh.vertices.size());
+  report.faces = static_cast<int>(mesh.faces.size());
+  count_edges_and_vertices(mesh, report);
+  report.degenerate_faces = count_degenerate_faces(mesh);
+  report.volume = signed_volume(mesh);
+  const bool repeated_vertices =
+      std::any_of(mesh.faces.begin(), mesh.faces.end(), has_repeated_vertex);
+  if (report.closed() && report.manifold() && report.consistently_oriented() &&
+      !repeated_vertices && !mesh.faces.empty()) {
+    const std::optional<int> pairs = count_self_intersecting_pairs(mesh);
+    report.self_intersection_checked = pairs.has_value();
+    report.self_intersecting_pairs = pairs.value_or(0);
+  }
+  return report;
+}
+
+}  // namespace hfb
