@@ -7,3 +7,7 @@ foreach(source ${HFB_BENCH_SOURCES})
   target_link_libraries(${name} PRIVATE hfb::hfb benchmark::benchmark)
   target_compile_options(${name} PRIVATE -Wall -Wextra)
 endforeach()
+
+# The validator's benchmark cuts a shared model into blocks with CGAL.
+target_link_libraries(validate_bench PRIVATE CGAL::CGAL)
+target_compile_definitions(validate_bench PRIVATE HFB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -508,9 +508,10 @@ TEST(Overlap, TouchingBlocksHaveZeroOverlap) {
     EXPECT_TRUE(v.computed);
     EXPECT_EQ(v.volume, 0.0);
   }
-  EXPECT_EQ(intersection_volume(a, a).volume, 1.0);
-  EXPECT_EQ(intersection_volume(a, union_of_boxes({box(0.5, 0, 0, 2, 1, 1)})).volume, 0.5);
-  EXPECT_EQ(intersection_volume(a, union_of_boxes({box(0, 0, 0, 0.5, 1, 1)})).volume, 0.5);
+  // Exact geometry, volume evaluated in doubles.
+  EXPECT_NEAR(intersection_volume(a, a).volume, 1.0, 1e-15);
+  EXPECT_NEAR(intersection_volume(a, union_of_boxes({box(0.5, 0, 0, 2, 1, 1)})).volume, 0.5, 1e-15);
+  EXPECT_NEAR(intersection_volume(a, union_of_boxes({box(0, 0, 0, 0.5, 1, 1)})).volume, 0.5, 1e-15);
 }
 
 TEST(Overlap, NonManifoldIntersectionIsMeasuredAnotherWay) {
@@ -520,6 +521,24 @@ TEST(Overlap, NonManifoldIntersectionIsMeasuredAnotherWay) {
   const OverlapVolume v = intersection_volume(a, b);
   EXPECT_TRUE(v.computed);
   EXPECT_NEAR(v.volume, 2.0, 1e-12);
+}
+
+TEST(Overlap, ContactFacesAFewUlpsApartAreSnappedTogether) {
+  // The upper box's bottom sits 2 ulps below the lower box's top, as after a rotation round
+  // trip: an exact sliver of overlap, measured as none once coordinates are snapped.
+  const double top = 1.0;
+  const double bottom = std::nextafter(std::nextafter(top, 0.0), 0.0);
+  const std::vector<Mesh> blocks = {union_of_boxes({box(0, 0, 0, 1, 1, top)}),
+                                    union_of_boxes({box(0, 0, bottom, 1, 1, 2)})};
+  const OverlapReport exact = check_overlaps(blocks);
+  EXPECT_EQ(exact.pairs_tested, 1);
+  EXPECT_GT(exact.total_volume, 0.0);
+  EXPECT_LT(exact.total_volume, 1e-15);
+  EXPECT_EQ(check_overlaps(blocks, 1e-9).total_volume, 0.0);
+  // Snapping never hides a real overlap.
+  const std::vector<Mesh> overlapping = {union_of_boxes({box(0, 0, 0, 1, 1, 1)}),
+                                         union_of_boxes({box(0, 0, 1 - 1e-6, 1, 1, 2)})};
+  EXPECT_NEAR(check_overlaps(overlapping, 1e-9).total_volume, 1e-6, 1e-15);
 }
 
 TEST(Overlap, OnlyPairsWithOverlappingBoxesAreMeasured) {

@@ -132,9 +132,13 @@ struct OverlapReport {
 };
 
 /// Pairwise intersection volumes of `blocks` (each as required by intersection_volume),
-/// for the pairs whose bounding boxes overlap in their interiors. Runs in parallel; the
-/// result does not depend on the thread count.
-OverlapReport check_overlaps(const std::vector<Mesh>& blocks);
+/// for the pairs whose bounding boxes overlap in their interiors. Coordinates within
+/// `snap_tolerance` (model units, >= 0) of each other on an axis are first made equal across
+/// all blocks, so that contact faces a few ulps apart become exactly coplanar (exact
+/// corefinement is very slow on nearly coplanar faces); the volumes are then exact for the
+/// snapped blocks, which differ from the given ones by at most snap_tolerance per
+/// coordinate. Runs in parallel; the result does not depend on the thread count.
+OverlapReport check_overlaps(const std::vector<Mesh>& blocks, double snap_tolerance = 0.0);
 
 // ---------------------------------------------------------------------------------------
 // Coverage and containment, by deterministic sampling.

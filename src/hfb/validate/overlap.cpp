@@ -8,6 +8,9 @@
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
 #pragma GCC diagnostic pop
 #include <algorithm>
+#include <array>
+#include <optional>
+#include <tuple>
 
 #include <tbb/parallel_for.h>
 
@@ -26,48 +29,158 @@ double volume_of(const cgal::ExactMesh& mesh) {
   return mesh.is_empty() ? 0.0 : signed_volume(cgal::from_surface_mesh(mesh));
 }
 
+using cgal::ExactMesh;
+
 enum class Boolean { intersection, difference, union_ };
 
-/// Runs one corefinement boolean on fresh exact copies; nullopt when CGAL cannot produce a
+/// One corefinement boolean on copies of `a` and `b`; nullopt when CGAL cannot produce a
 /// manifold result.
-std::optional<double> boolean_volume(const Mesh& a, const Mesh& b, Boolean op) {
-  auto exact_a = cgal::to_surface_mesh<cgal::ExactMesh>(a);
-  auto exact_b = cgal::to_surface_mesh<cgal::ExactMesh>(b);
-  cgal::ExactMesh result;
+std::optional<ExactMesh> boolean(ExactMesh a, ExactMesh b, Boolean op) {
+  ExactMesh result;
   bool ok = false;
   switch (op) {
     case Boolean::intersection:
-      ok = PMP::corefine_and_compute_intersection(exact_a, exact_b, result);
+      ok = PMP::corefine_and_compute_intersection(a, b, result);
       break;
     case Boolean::difference:
-      ok = PMP::corefine_and_compute_difference(exact_a, exact_b, result);
+      ok = PMP::corefine_and_compute_difference(a, b, result);
       break;
     case Boolean::union_:
-      ok = PMP::corefine_and_compute_union(exact_a, exact_b, result);
+      ok = PMP::corefine_and_compute_union(a, b, result);
       break;
   }
   if (!ok) return std::nullopt;
-  return volume_of(result);
+  return result;
+}
+
+/// vol(A n B) from whichever boolean CGAL can produce as a manifold. Rounding may leave the
+/// differences a few ulps below zero.
+std::optional<double> overlap_by_booleans(const ExactMesh& a, const ExactMesh& b) {
+  if (const auto r = boolean(a, b, Boolean::intersection)) return volume_of(*r);
+  if (const auto r = boolean(a, b, Boolean::difference))
+    return std::max(0.0, volume_of(a) - volume_of(*r));
+  if (const auto r = boolean(b, a, Boolean::difference))
+    return std::max(0.0, volume_of(b) - volume_of(*r));
+  if (const auto r = boolean(a, b, Boolean::union_)) {
+    return std::max(0.0, volume_of(a) + volume_of(b) - volume_of(*r));
+  }
+  return std::nullopt;
+}
+
+/// The closed, outward surface of a box.
+Mesh box_mesh(const Box& box) {
+  Mesh mesh;
+  for (int corner = 0; corner < 8; ++corner) {
+    mesh.vertices.emplace_back((corner & 1) ? box.hi.x() : box.lo.x(),
+                               (corner & 2) ? box.hi.y() : box.lo.y(),
+                               (corner & 4) ? box.hi.z() : box.lo.z());
+  }
+  for (int axis = 0; axis < 3; ++axis) {
+    const int u = 1 << ((axis + 1) % 3);  // corner bits of the two in-plane axes, in
+    const int v = 1 << ((axis + 2) % 3);  // right-handed order with the normal axis
+    for (int side = 0; side < 2; ++side) {
+      const int base = side ? 1 << axis : 0;
+      std::array<int, 4> quad = {base, base + u, base + u + v,
+                                 base + v};  // counter-clockwise seen from +axis
+      if (side == 0) std::reverse(quad.begin(), quad.end());
+      mesh.faces.push_back({quad[0], quad[1], quad[2]});
+      mesh.faces.push_back({quad[0], quad[2], quad[3]});
+    }
+  }
+  return mesh;
+}
+
+/// `blocks` with the coordinates that agree within `tolerance` on an axis made equal, so
+/// that contact faces moved off their common plane by a few ulps (rotation round trips,
+/// rounding of exact booleans) are exactly coplanar again: exact corefinement of nearly
+/// coplanar faces is orders of magnitude slower. A block that this would make degenerate or
+/// self-intersecting is kept as given.
+std::vector<Mesh> snap_coordinates(const std::vector<Mesh>& blocks, double tolerance) {
+  std::vector<Mesh> snapped = blocks;
+  if (tolerance <= 0.0) return snapped;
+  struct Coordinate {
+    double value;
+    int block;
+    int vertex;
+  };
+  for (int axis = 0; axis < 3; ++axis) {
+    std::vector<Coordinate> all;
+    for (int b = 0; b < static_cast<int>(blocks.size()); ++b) {
+      for (int v = 0; v < static_cast<int>(blocks[b].vertices.size()); ++v) {
+        all.push_back({blocks[b].vertices[v][axis], b, v});
+      }
+    }
+    std::sort(all.begin(), all.end(), [](const Coordinate& a, const Coordinate& b) {
+      return std::tie(a.value, a.block, a.vertex) < std::tie(b.value, b.block, b.vertex);
+    });
+    // Runs of values with gaps of at most `tolerance` take their first value: rounding noise
+    // around a common plane forms such runs, away from all other coordinates. A run wider
+    // than `tolerance` is cut there, so that no vertex moves farther.
+    for (std::size_t first = 0; first < all.size();) {
+      std::size_t end = first + 1;
+      while (end < all.size() && all[end].value - all[end - 1].value <= tolerance &&
+             all[end].value - all[first].value <= tolerance) {
+        ++end;
+      }
+      for (std::size_t i = first; i < end; ++i) {
+        snapped[all[i].block].vertices[all[i].vertex][axis] = all[first].value;
+      }
+      first = end;
+    }
+  }
+  tbb::parallel_for(std::size_t{0}, blocks.size(), [&](std::size_t b) {
+    if (!check_topology(snapped[b]).ok()) snapped[b] = blocks[b];
+  });
+  return snapped;
+}
+
+/// `mesh` (bounding box `own`) clipped to `box`; only the sides of `box` inside `own` cut,
+/// so that the box faces do not lie on the mesh's own extreme faces (overlaying them costs
+/// time for nothing). nullopt when the result is not a manifold.
+std::optional<ExactMesh> clipped(const ExactMesh& mesh, const Box& own, const Box& box) {
+  Box cutter = box;
+  bool cuts = false;
+  for (int axis = 0; axis < 3; ++axis) {
+    const double margin = own.extent()[axis] + 1.0;
+    if (cutter.lo[axis] <= own.lo[axis]) {
+      cutter.lo[axis] = own.lo[axis] - margin;
+    } else {
+      cuts = true;
+    }
+    if (cutter.hi[axis] >= own.hi[axis]) {
+      cutter.hi[axis] = own.hi[axis] + margin;
+    } else {
+      cuts = true;
+    }
+  }
+  if (!cuts) return mesh;
+  return boolean(mesh, cgal::to_surface_mesh<ExactMesh>(box_mesh(cutter)), Boolean::intersection);
 }
 
 }  // namespace
 
 OverlapVolume intersection_volume(const Mesh& a, const Mesh& b) {
-  if (const auto v = boolean_volume(a, b, Boolean::intersection)) return {std::max(0.0, *v), true};
-  // Rounding of the differences below may leave a few ulps of negative volume.
-  if (const auto v = boolean_volume(a, b, Boolean::difference)) {
-    return {std::max(0.0, signed_volume(a) - *v), true};
+  const Box box_a = bounding_box(a);
+  const Box box_b = bounding_box(b);
+  if (!box_a.overlaps_interior(box_b)) return {0.0, true};
+  const Box common = box_a.intersection(box_b);
+  const ExactMesh exact_a = cgal::to_surface_mesh<ExactMesh>(a);
+  const ExactMesh exact_b = cgal::to_surface_mesh<ExactMesh>(b);
+  // A n B lies in the common box. Clipping to it first is exact and avoids overlaying the
+  // contact faces of touching blocks, which usually lie on its boundary, with each other:
+  // CGAL 5.5 takes seconds for two differently triangulated copies of a large flat face.
+  const auto a_in_box = clipped(exact_a, box_a, common);
+  const auto b_in_box = clipped(exact_b, box_b, common);
+  if (a_in_box && b_in_box) {
+    if (a_in_box->is_empty() || b_in_box->is_empty()) return {0.0, true};
+    if (const auto v = overlap_by_booleans(*a_in_box, *b_in_box)) return {*v, true};
   }
-  if (const auto v = boolean_volume(b, a, Boolean::difference)) {
-    return {std::max(0.0, signed_volume(b) - *v), true};
-  }
-  if (const auto v = boolean_volume(a, b, Boolean::union_)) {
-    return {std::max(0.0, signed_volume(a) + signed_volume(b) - *v), true};
-  }
+  if (const auto v = overlap_by_booleans(exact_a, exact_b)) return {*v, true};
   return {0.0, false};
 }
 
-OverlapReport check_overlaps(const std::vector<Mesh>& blocks) {
+OverlapReport check_overlaps(const std::vector<Mesh>& given_blocks, double snap_tolerance) {
+  const std::vector<Mesh> blocks = snap_coordinates(given_blocks, snap_tolerance);
   std::vector<Box> boxes;
   boxes.reserve(blocks.size());
   for (const Mesh& block : blocks) boxes.push_back(bounding_box(block));

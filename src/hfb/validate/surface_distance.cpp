@@ -5,11 +5,11 @@
 #include <limits>
 #include <random>
 
-#include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Side_of_triangle_mesh.h>
+#include <CGAL/Simple_cartesian.h>
 #include <tbb/parallel_for.h>
 
 #include "hfb/mesh/cgal_mesh.hpp"
@@ -101,25 +101,39 @@ namespace {
 
 using validate_detail::SampleSummary;
 using validate_detail::SurfaceSamples;
-using K = cgal::Epick;
+// Distances use plain double arithmetic: they are compared with tolerances far above
+// rounding, and exact predicates would make every query of a point lying exactly on a
+// surface (the normal case here) fall back to exact arithmetic, ten times slower.
+using K = CGAL::Simple_cartesian<double>;
+using Triangles = std::vector<K::Triangle_3>;
+using Tree = CGAL::AABB_tree<
+    CGAL::AABB_traits<K, CGAL::AABB_triangle_primitive<K, Triangles::const_iterator>>>;
 
 K::Point_3 to_point(const Vec3& p) {
   return {p.x(), p.y(), p.z()};
 }
 
-/// Builds the tree's search structures now, so that the parallel queries only read them.
-template <class Tree>
-void prepare(Tree& tree) {
-  if (tree.empty()) return;
-  tree.build();
-  tree.accelerate_distance_queries();
+/// The non-degenerate faces of `meshes` as triangles.
+Triangles triangles_of(const std::vector<Mesh>& meshes) {
+  Triangles triangles;
+  for (const Mesh& mesh : meshes) {
+    for (const Triangle& t : mesh.faces) {
+      K::Triangle_3 triangle(to_point(mesh.vertices[t[0]]), to_point(mesh.vertices[t[1]]),
+                             to_point(mesh.vertices[t[2]]));
+      if (!triangle.is_degenerate()) triangles.push_back(triangle);
+    }
+  }
+  return triangles;
 }
 
-/// Distance from every point to the nearest triangle of a prepared tree, in parallel.
-template <class Tree>
-std::vector<double> distances_to(const Tree& tree, const std::vector<Vec3>& points) {
+/// Distance from every point to the nearest of `triangles`, in parallel.
+std::vector<double> distances_to(const Triangles& triangles, const std::vector<Vec3>& points) {
   std::vector<double> distance(points.size(), std::numeric_limits<double>::infinity());
-  if (tree.empty()) return distance;
+  if (triangles.empty()) return distance;
+  Tree tree(triangles.begin(), triangles.end());
+  // Built now, so that the parallel queries only read the tree.
+  tree.build();
+  tree.accelerate_distance_queries();
   tbb::parallel_for(std::size_t{0}, points.size(), [&](std::size_t i) {
     distance[i] = std::sqrt(CGAL::to_double(tree.squared_distance(to_point(points[i]))));
   });
@@ -130,22 +144,8 @@ std::vector<double> distances_to(const Tree& tree, const std::vector<Vec3>& poin
 
 CoverageReport check_coverage(const Mesh& solid, const std::vector<Mesh>& blocks, double tolerance,
                               const SurfaceSampling& sampling) {
-  using Triangles = std::vector<K::Triangle_3>;
-  using Primitive = CGAL::AABB_triangle_primitive<K, Triangles::const_iterator>;
-  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
-  Triangles triangles;
-  for (const Mesh& block : blocks) {
-    for (const Triangle& t : block.faces) {
-      K::Triangle_3 triangle(to_point(block.vertices[t[0]]), to_point(block.vertices[t[1]]),
-                             to_point(block.vertices[t[2]]));
-      if (!triangle.is_degenerate()) triangles.push_back(triangle);
-    }
-  }
-  Tree tree(triangles.begin(), triangles.end());
-  prepare(tree);
-
   const SurfaceSamples samples = validate_detail::sample_surface(solid, sampling);
-  const std::vector<double> distance = distances_to(tree, samples.points);
+  const std::vector<double> distance = distances_to(triangles_of(blocks), samples.points);
   std::vector<char> uncovered(distance.size());
   for (std::size_t i = 0; i < distance.size(); ++i) uncovered[i] = distance[i] > tolerance;
   const SampleSummary summary = validate_detail::summarise(solid, samples, distance, uncovered);
@@ -165,12 +165,11 @@ CoverageReport check_coverage(const Mesh& solid, const std::vector<Mesh>& blocks
 
 ContainmentReport check_containment(const Mesh& solid, const std::vector<Mesh>& blocks,
                                     double tolerance, const SurfaceSampling& sampling) {
-  using Primitive = CGAL::AABB_face_graph_triangle_primitive<cgal::InexactMesh>;
-  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+  const Triangles solid_triangles = triangles_of({solid});
+  // Exact ray casting, only for the samples not within the tolerance of the surface; it
+  // builds its own tree when first needed.
   const auto solid_mesh = cgal::to_surface_mesh<cgal::InexactMesh>(solid);
-  Tree tree(faces(solid_mesh).first, faces(solid_mesh).second, solid_mesh);
-  prepare(tree);
-  const CGAL::Side_of_triangle_mesh<cgal::InexactMesh, K, CGAL::Default, Tree> side(tree);
+  const CGAL::Side_of_triangle_mesh<cgal::InexactMesh, cgal::Epick> side(solid_mesh);
 
   double total_area = 0.0;
   for (const Mesh& block : blocks) total_area += surface_area(block);
@@ -185,12 +184,13 @@ ContainmentReport check_containment(const Mesh& solid, const std::vector<Mesh>& 
                          : 0;
     own.seed = sampling.seed + b;
     const SurfaceSamples samples = validate_detail::sample_surface(blocks[b], own);
-    std::vector<double> distance = distances_to(tree, samples.points);
+    std::vector<double> distance = distances_to(solid_triangles, samples.points);
     std::vector<char> outside(distance.size(), 0);
     tbb::parallel_for(std::size_t{0}, distance.size(), [&](std::size_t i) {
       // Points near the surface count as inside whatever side they are on.
-      outside[i] =
-          distance[i] > tolerance && side(to_point(samples.points[i])) == CGAL::ON_UNBOUNDED_SIDE;
+      outside[i] = distance[i] > tolerance &&
+                   side(cgal::Epick::Point_3(samples.points[i].x(), samples.points[i].y(),
+                                             samples.points[i].z())) == CGAL::ON_UNBOUNDED_SIDE;
       if (!outside[i]) distance[i] = 0.0;
     });
     const SampleSummary summary = validate_detail::summarise(blocks[b], samples, distance, outside);
