@@ -5,7 +5,8 @@ include(GoogleTest)
 file(GLOB HFB_TEST_SUPPORT CONFIGURE_DEPENDS support/*.cpp)
 add_library(hfb_test_support STATIC ${HFB_TEST_SUPPORT})
 target_include_directories(hfb_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hfb_test_support PUBLIC hfb::hfb GTest::gtest)
+# CGAL is available to tests for independent oracles (exact intersection tests and the like).
+target_link_libraries(hfb_test_support PUBLIC hfb::hfb GTest::gtest CGAL::CGAL)
 target_compile_definitions(hfb_test_support PUBLIC
   HFB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   HFB_CLI_PATH="$<TARGET_FILE:hfblocks>")
