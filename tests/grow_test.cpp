@@ -1,9 +1,8 @@
-#include <gtest/gtest.h>
+#include <random>
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/intersections.h>
-
-#include <random>
+#include <gtest/gtest.h>
 
 #include "hfb/grow/obstacles.hpp"
 
@@ -94,7 +93,11 @@ TEST(Obstacles, AdvanceLimitIsTheExactMaximalExtension) {
     const auto limit = advance_limit(t, box, axis, side, bound);
     Box grown = box;
     (side > 0 ? grown.hi : grown.lo)[axis] = limit ? *limit : bound;
-    ASSERT_FALSE(oracle_meets_open_box(t, grown)) << "case " << i << ": limit lets the box in " << t[0].transpose() << " | " << t[1].transpose() << " | " << t[2].transpose() << " box " << box.lo.transpose() << " / " << box.hi.transpose() << " axis " << axis << " side " << side << " limit " << (limit ? *limit : -99);
+    ASSERT_FALSE(oracle_meets_open_box(t, grown))
+        << "case " << i << ": limit lets the box in " << t[0].transpose() << " | "
+        << t[1].transpose() << " | " << t[2].transpose() << " box " << box.lo.transpose() << " / "
+        << box.hi.transpose() << " axis " << axis << " side " << side << " limit "
+        << (limit ? *limit : -99);
     if (limit) {
       ++limited;
       (side > 0 ? grown.hi : grown.lo)[axis] += side * 1e-5;
@@ -152,6 +155,159 @@ TEST(Obstacles, SetQueriesMatchBruteForce) {
     }
     ASSERT_EQ(set.advance_limit(box, axis, side, bound), expected) << "case " << i;
   }
+}
+
+}  // namespace
+}  // namespace hfb
+
+#include <map>
+
+#include <tbb/global_control.h>
+
+#include "hfb/grow/coverage.hpp"
+#include "hfb/grow/grow.hpp"
+#include "hfb/grow/refine.hpp"
+#include "hfb/mesh/facing.hpp"
+
+namespace hfb {
+namespace {
+
+// An axis-aligned box as 12 outward triangles.
+Mesh box_mesh(const Vec3& lo, const Vec3& hi) {
+  Mesh m;
+  for (int i = 0; i < 8; ++i) {
+    m.vertices.emplace_back(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(),
+                            i & 4 ? hi.z() : lo.z());
+  }
+  m.faces = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+             {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  return m;
+}
+
+// Every edge is used exactly twice, once in each orientation.
+bool is_closed_and_oriented(const Mesh& m) {
+  std::map<std::pair<int, int>, int> count;
+  for (const Triangle& t : m.faces) {
+    for (int i = 0; i < 3; ++i) ++count[{t[i], t[(i + 1) % 3]}];
+  }
+  for (const auto& [edge, n] : count) {
+    if (n != 1 || count.find({edge.second, edge.first}) == count.end()) return false;
+  }
+  return true;
+}
+
+TEST(Refine, SplitsSelectedFacesAndStaysClosed) {
+  const Mesh cube = box_mesh(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  ASSERT_TRUE(is_closed_and_oriented(cube));
+  const RefineResult refined = refine_faces(cube, {0});
+  EXPECT_TRUE(is_closed_and_oriented(refined.mesh));
+  EXPECT_EQ(refined.split_faces, 1);
+  EXPECT_GE(refined.bisected_faces, 2);  // the neighbours across its edges
+  EXPECT_NEAR(surface_area(refined.mesh), 6.0, 1e-12);
+  EXPECT_NEAR(signed_volume(refined.mesh), 1.0, 1e-12);
+  for (int f = 0; f < static_cast<int>(refined.mesh.faces.size()); ++f) {
+    EXPECT_GT(face_area(refined.mesh, f), 0.0);
+  }
+}
+
+TEST(Coverage, FacesInABoxPlaneCountOnlyWhenTheirMaterialIsInside) {
+  const Mesh cube = box_mesh(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  const Box whole{Vec3(0, 0, 0), Vec3(1, 1, 1)};
+  for (int f = 0; f < 12; ++f) EXPECT_TRUE(covers(cube, f, whole)) << f;
+  // The box above the cube touches its top face from outside: the material is not in it.
+  const Box above{Vec3(0, 0, 1), Vec3(1, 1, 2)};
+  for (int f = 0; f < 12; ++f) EXPECT_FALSE(covers(cube, f, above)) << f;
+  EXPECT_EQ(CoverageIndex(cube).covered_faces(whole).size(), 12u);
+}
+
+TEST(ExactGrowth, ACubeIsOneBlockFromItsTop) {
+  const Mesh cube = box_mesh(Vec3(0, 0, 0), Vec3(2, 1, 1));
+  std::vector<Corners> obstacles;
+  for (int f = 0; f < 12; ++f) {
+    if (faces_against(cube, f, Direction::pos_z)) {
+      const Triangle& t = cube.faces[f];
+      obstacles.push_back({cube.vertices[t[0]], cube.vertices[t[1]], cube.vertices[t[2]]});
+    }
+  }
+  const ObstacleSet set(obstacles);
+  const Box seed{Vec3(0.5, 0.25, 0.9), Vec3(0.6, 0.5, 1.0)};
+  for (GrowthOrder order : {GrowthOrder::even, GrowthOrder::lateral_first}) {
+    const Box grown = grow_exact(seed, Direction::pos_z, set, SizeLimits{bounding_box(cube), {}},
+                                 {order, 0.05, 0.25});
+    EXPECT_EQ(grown, bounding_box(cube));
+  }
+  // A chamber 0.5 high along the milling axis and 1 x 2 across keeps the box inside it.
+  const SizeLimits chamber{bounding_box(cube), Vec3(1.0, 2.0, 0.5)};
+  const Box limited =
+      grow_exact(seed, Direction::pos_z, set, chamber, {GrowthOrder::even, 0.05, 0.25});
+  EXPECT_TRUE(chamber.admits(limited, Direction::pos_z));
+  EXPECT_DOUBLE_EQ(limited.extent().z(), 0.5);
+  EXPECT_DOUBLE_EQ(limited.extent().x(), 2.0);
+}
+
+// An upside-down T: a wide slab with a narrower slab on top. Every box must be valid and
+// every face covered; the result must not depend on the number of threads.
+Mesh stepped_solid() {
+  // Profile in x-z, extruded along y, built by hand (and turned outward if need be).
+  Mesh m;
+  const std::vector<std::pair<double, double>> profile = {{0, 0}, {3, 0}, {3, 1}, {2, 1},
+                                                          {2, 2}, {1, 2}, {1, 1}, {0, 1}};
+  const int n = static_cast<int>(profile.size());
+  for (double y : {0.0, 1.0}) {
+    for (const auto& [x, z] : profile) m.vertices.emplace_back(x, y, z);
+  }
+  for (int i = 0; i < n; ++i) {  // side walls
+    const int j = (i + 1) % n;
+    m.faces.push_back({i, j, n + j});
+    m.faces.push_back({i, n + j, n + i});
+  }
+  // Caps: the profile split into three rectangles, fanned by hand to stay conforming.
+  const std::vector<Triangle> front = {{0, 1, 2}, {0, 2, 3}, {0, 3, 6},
+                                       {0, 6, 7}, {6, 3, 4}, {6, 4, 5}};
+  for (const Triangle& t : front) {
+    m.faces.push_back({t[0], t[2], t[1]});
+    m.faces.push_back({n + t[0], n + t[1], n + t[2]});
+  }
+  if (signed_volume(m) < 0.0) {
+    for (Triangle& t : m.faces) std::swap(t[1], t[2]);
+  }
+  return m;
+}
+
+TEST(GrowCandidates, EveryFaceCoveredByValidBoxesWhateverTheThreads) {
+  const Mesh solid = stepped_solid();
+  ASSERT_TRUE(is_closed_and_oriented(solid));
+  ASSERT_GT(signed_volume(solid), 0.0);
+  GrowOptions options;
+  options.exact.min_step = 0.1;
+  const auto run = [&](int threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    return grow_candidates(solid, options);
+  };
+  const Candidates one = run(1);
+  const Candidates two = run(2);
+  ASSERT_EQ(one.boxes.size(), two.boxes.size());
+  for (std::size_t i = 0; i < one.boxes.size(); ++i) {
+    EXPECT_EQ(one.boxes[i].box, two.boxes[i].box);
+    EXPECT_EQ(one.boxes[i].direction, two.boxes[i].direction);
+  }
+  std::vector<char> covered(one.mesh.faces.size(), 0);
+  for (std::size_t i = 0; i < one.boxes.size(); ++i) {
+    const CandidateBox& c = one.boxes[i];
+    for (int f = 0; f < static_cast<int>(one.mesh.faces.size()); ++f) {
+      const Triangle& t = one.mesh.faces[f];
+      if (faces_against(one.mesh, f, c.direction)) {
+        EXPECT_FALSE(triangle_meets_open_box(
+            {one.mesh.vertices[t[0]], one.mesh.vertices[t[1]], one.mesh.vertices[t[2]]}, c.box));
+      }
+    }
+    for (int f : one.covered_faces[i]) covered[f] = 1;
+  }
+  EXPECT_TRUE(std::all_of(covered.begin(), covered.end(), [](char c) { return c != 0; }));
+  // The +z box from the top of the step reaches the bottom only within the step's footprint,
+  // so the solid needs more than one +z box; it needs none milled along y (the caps are
+  // covered by the boxes whose side planes they lie in).
+  EXPECT_GE(one.boxes.size(), 2u);
 }
 
 }  // namespace

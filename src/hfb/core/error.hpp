@@ -10,12 +10,12 @@ namespace hfb {
 /// Exit codes of the hfblocks command (documented in docs/cli.md).
 enum class ExitCode : int {
   ok = 0,
-  internal_error = 1,   ///< a bug or an unexpected failure
-  usage = 2,            ///< bad command line
-  unusable_input = 3,   ///< the input mesh cannot be used (unreadable, open, self-intersecting...)
-  invalid_result = 4,   ///< the validator rejected a decomposition
-  io_error = 5,         ///< an output could not be written
-  solver_error = 6,     ///< an optimisation back end failed
+  internal_error = 1,  ///< a bug or an unexpected failure
+  usage = 2,           ///< bad command line
+  unusable_input = 3,  ///< the input mesh cannot be used (unreadable, open, self-intersecting...)
+  invalid_result = 4,  ///< the validator rejected a decomposition
+  io_error = 5,        ///< an output could not be written
+  solver_error = 6,    ///< an optimisation back end failed
 };
 
 /// Base of all hfblocks errors.

@@ -2,12 +2,13 @@
 // axis-aligned boxes.
 #pragma once
 
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
 #include <optional>
 #include <string_view>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace hfb {
 
@@ -17,18 +18,24 @@ using Vec3 = Eigen::Vector3d;
 /// and its height-field surface above it.
 enum class Direction : std::uint8_t { pos_x, neg_x, pos_y, neg_y, pos_z, neg_z };
 
-inline constexpr std::array<Direction, 6> all_directions = {
-    Direction::pos_x, Direction::neg_x, Direction::pos_y,
-    Direction::neg_y, Direction::pos_z, Direction::neg_z};
+inline constexpr std::array<Direction, 6> all_directions = {Direction::pos_x, Direction::neg_x,
+                                                            Direction::pos_y, Direction::neg_y,
+                                                            Direction::pos_z, Direction::neg_z};
 
 /// Coordinate axis of a direction: 0 = x, 1 = y, 2 = z.
-constexpr int axis_of(Direction d) { return static_cast<int>(d) / 2; }
+constexpr int axis_of(Direction d) {
+  return static_cast<int>(d) / 2;
+}
 /// +1 or -1.
-constexpr int sign_of(Direction d) { return static_cast<int>(d) % 2 == 0 ? 1 : -1; }
+constexpr int sign_of(Direction d) {
+  return static_cast<int>(d) % 2 == 0 ? 1 : -1;
+}
 constexpr Direction make_direction(int axis, int sign) {
   return static_cast<Direction>(axis * 2 + (sign > 0 ? 0 : 1));
 }
-constexpr Direction opposite(Direction d) { return make_direction(axis_of(d), -sign_of(d)); }
+constexpr Direction opposite(Direction d) {
+  return make_direction(axis_of(d), -sign_of(d));
+}
 /// Unit vector of a direction.
 Vec3 unit_vector(Direction d);
 /// "+x", "-x", "+y", "-y", "+z" or "-z".

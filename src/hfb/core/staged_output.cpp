@@ -1,10 +1,9 @@
 #include "hfb/core/staged_output.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <string>
 #include <system_error>
+#include <unistd.h>
 
 #include "hfb/core/error.hpp"
 

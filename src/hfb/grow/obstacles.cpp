@@ -1,9 +1,9 @@
 #include "hfb/grow/obstacles.hpp"
 
+#include <algorithm>
+
 #include <CGAL/Exact_rational.h>
 #include <CGAL/Interval_nt.h>
-
-#include <algorithm>
 #include <boost/container/small_vector.hpp>
 
 namespace hfb {
@@ -76,10 +76,18 @@ bool meets_open_box(const Corners& triangle, const Box& box) {
   return true;
 }
 
-double lower_bound(const CGAL::Interval_nt<false>& x) { return x.inf(); }
-double upper_bound(const CGAL::Interval_nt<false>& x) { return x.sup(); }
-double lower_bound(const CGAL::Exact_rational& x) { return CGAL::to_interval(x).first; }
-double upper_bound(const CGAL::Exact_rational& x) { return CGAL::to_interval(x).second; }
+double lower_bound(const CGAL::Interval_nt<false>& x) {
+  return x.inf();
+}
+double upper_bound(const CGAL::Interval_nt<false>& x) {
+  return x.sup();
+}
+double lower_bound(const CGAL::Exact_rational& x) {
+  return CGAL::to_interval(x).first;
+}
+double upper_bound(const CGAL::Exact_rational& x) {
+  return CGAL::to_interval(x).second;
+}
 
 // The part of the triangle in the slab swept by the moving face; parts lying only in the
 // slab's side planes (or, for a flat box, in the face's start plane) never enter the open
@@ -103,7 +111,8 @@ std::optional<double> advance_limit(const Corners& triangle, const Box& box, int
   if (box.lo[axis] == box.hi[axis] && lies_in_plane(polygon, axis, start)) return std::nullopt;
   double limit = bound;
   for (const Point<FT>& p : polygon) {
-    limit = side > 0 ? std::min(limit, lower_bound(p[axis])) : std::max(limit, upper_bound(p[axis]));
+    limit =
+        side > 0 ? std::min(limit, lower_bound(p[axis])) : std::max(limit, upper_bound(p[axis]));
   }
   // Rounding may not move the face inwards: the exact limit is never behind the start.
   return side > 0 ? std::max(limit, start) : std::min(limit, start);

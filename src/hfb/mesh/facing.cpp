@@ -1,9 +1,9 @@
 #include "hfb/mesh/facing.hpp"
 
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-
 #include <cmath>
 #include <numbers>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 namespace hfb {
 

@@ -1,0 +1,237 @@
+#include "hfb/grow/grow.hpp"
+
+#include <algorithm>
+#include <sstream>
+#include <tuple>
+
+#include <tbb/parallel_for.h>
+
+#include "hfb/core/error.hpp"
+#include "hfb/core/random.hpp"
+#include "hfb/grow/coverage.hpp"
+#include "hfb/grow/refine.hpp"
+#include "hfb/mesh/facing.hpp"
+
+namespace hfb {
+namespace {
+
+using ObstacleSets = std::array<ObstacleSet, 6>;
+
+Corners corners_of(const Mesh& mesh, int f) {
+  const Triangle& t = mesh.faces[f];
+  return {mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]};
+}
+
+// Per direction: the faces a box milled along it must not contain, plus the deep points.
+ObstacleSets build_obstacles(const Mesh& mesh, double overhang_degrees,
+                             const std::vector<Vec3>& deep_points) {
+  ObstacleSets sets;
+  tbb::parallel_for(0, 6, [&](int i) {
+    const Direction d = all_directions[i];
+    std::vector<Corners> obstacles;
+    for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+      if (faces_against(mesh, f, d, overhang_degrees)) obstacles.push_back(corners_of(mesh, f));
+    }
+    for (const Vec3& p : deep_points) obstacles.push_back({p, p, p});
+    sets[i] = ObstacleSet(std::move(obstacles));
+  });
+  return sets;
+}
+
+// Directions a box containing face f may be milled along, nearest axis first: those the
+// face points along, then those it is parallel to.
+std::vector<Direction> facing_directions(const Mesh& mesh, int f) {
+  std::vector<Direction> directions;
+  for (Direction d : all_directions) {
+    if (facing_sign(mesh, f, d) >= 0) directions.push_back(d);
+  }
+  const Vec3 n = face_normal(mesh, f);
+  std::stable_sort(directions.begin(), directions.end(), [&](Direction a, Direction b) {
+    return n[axis_of(a)] * sign_of(a) > n[axis_of(b)] * sign_of(b);
+  });
+  return directions;
+}
+
+struct Seed {
+  int face;
+  Direction direction;
+  Box box;
+};
+
+// The face's bounding box, if valid for d. A face lying in an axis plane has a flat box, which
+// is thickened on the face's material side so that the block carries the face; when even the
+// thinnest such box is invalid, no box milled along d can cover the face.
+std::optional<Box> seed_box(const Mesh& mesh, int f, const ObstacleSet& obstacles,
+                            double min_step) {
+  Box box = face_box(mesh, f);
+  if (obstacles.meets_open_box(box)) return std::nullopt;
+  for (int axis = 0; axis < 3; ++axis) {
+    if (box.lo[axis] != box.hi[axis]) continue;
+    const int outward = facing_sign(mesh, f, make_direction(axis, +1)) > 0 ? +1 : -1;
+    double& face = outward > 0 ? box.lo[axis] : box.hi[axis];
+    const double start = face;
+    face = obstacles.advance_limit(box, axis, -outward, start - outward * min_step);
+    if (face == start) return std::nullopt;
+  }
+  return box;
+}
+
+// The valid seeds of face f, nearest axis first.
+std::vector<Seed> face_seeds(const Mesh& mesh, int f, const ObstacleSets& obstacles,
+                             double min_step) {
+  std::vector<Seed> seeds;
+  for (Direction d : facing_directions(mesh, f)) {
+    if (auto box = seed_box(mesh, f, obstacles[static_cast<int>(d)], min_step)) {
+      seeds.push_back({f, d, *box});
+    }
+  }
+  return seeds;
+}
+
+std::vector<int> faces_without_seed(const Mesh& mesh, const ObstacleSets& obstacles,
+                                    double min_step) {
+  std::vector<char> missing(mesh.faces.size(), 0);
+  tbb::parallel_for(0, static_cast<int>(mesh.faces.size()),
+                    [&](int f) { missing[f] = face_seeds(mesh, f, obstacles, min_step).empty(); });
+  std::vector<int> faces;
+  for (int f = 0; f < static_cast<int>(missing.size()); ++f) {
+    if (missing[f]) faces.push_back(f);
+  }
+  return faces;
+}
+
+std::string describe_unseedable(const Mesh& mesh, const std::vector<int>& faces) {
+  std::ostringstream out;
+  out << faces.size()
+      << " triangle(s) cannot be covered by any valid box, and splitting them does not help"
+      << " (a sharp edge between a face and one that overhangs it, with no milling axis that"
+      << " sees both); first near";
+  for (std::size_t i = 0; i < std::min<std::size_t>(faces.size(), 3); ++i) {
+    const Vec3 c = face_box(mesh, faces[i]).center();
+    out << " (" << c.x() << ", " << c.y() << ", " << c.z() << ")";
+  }
+  out << "; smooth the model, blunt the edge, or allow an overhang angle";
+  return out.str();
+}
+
+// Splits faces without a valid seed 1-to-4 until every face has one. Refinement helps where a
+// triangle is larger than the feature it sits on; it cannot help at a sharp edge or tip whose
+// sides no axis sees both of (every split keeps the problem at a smaller scale), so it stops
+// as soon as a round does not reduce the number of such faces.
+void refine_until_seedable(Mesh& mesh, ObstacleSets& obstacles, const GrowOptions& options,
+                           const std::vector<Vec3>& deep_points, GrowStats& stats) {
+  const double step = options.exact.min_step;
+  std::vector<int> missing = faces_without_seed(mesh, obstacles, step);
+  while (!missing.empty()) {
+    if (stats.refinement_rounds == options.max_refinement_rounds) {
+      throw InputError(describe_unseedable(mesh, missing));
+    }
+    RefineResult refined = refine_faces(mesh, missing);
+    ObstacleSets refined_obstacles =
+        build_obstacles(refined.mesh, options.overhang_degrees, deep_points);
+    std::vector<int> still_missing = faces_without_seed(refined.mesh, refined_obstacles, step);
+    if (still_missing.size() >= missing.size())
+      throw InputError(describe_unseedable(mesh, missing));
+    stats.refined_faces += refined.split_faces;
+    ++stats.refinement_rounds;
+    mesh = std::move(refined.mesh);
+    obstacles = std::move(refined_obstacles);
+    missing = std::move(still_missing);
+  }
+}
+
+// Seeds in a fixed random order: an even spread over the faces that does not depend on the
+// mesh's face numbering.
+std::vector<int> seed_order(int face_count, std::uint64_t random_seed) {
+  std::vector<int> order(face_count);
+  for (int f = 0; f < face_count; ++f) order[f] = f;
+  SplitMix64 rng(random_seed);
+  shuffle(order, rng);
+  return order;
+}
+
+// The next batch: pruned, the next uncovered faces with their best direction; unpruned, the
+// next faces with every valid direction.
+std::vector<Seed> next_batch(const Mesh& mesh, const ObstacleSets& obstacles,
+                             const std::vector<int>& order, std::size_t& cursor,
+                             const std::vector<char>& covered, const GrowOptions& options) {
+  std::vector<Seed> batch;
+  while (cursor < order.size() && static_cast<int>(batch.size()) < options.batch_size) {
+    const int f = order[cursor++];
+    if (options.pruning && covered[f]) continue;
+    std::vector<Seed> seeds = face_seeds(mesh, f, obstacles, options.exact.min_step);
+    assert(!seeds.empty());
+    if (options.pruning) {
+      batch.push_back(seeds.front());
+    } else {
+      batch.insert(batch.end(), seeds.begin(), seeds.end());
+    }
+  }
+  return batch;
+}
+
+void remove_duplicates(Candidates& candidates) {
+  std::vector<int> index(candidates.boxes.size());
+  for (int i = 0; i < static_cast<int>(index.size()); ++i) index[i] = i;
+  const auto key = [&](int i) {
+    const CandidateBox& c = candidates.boxes[i];
+    return std::make_tuple(static_cast<int>(c.direction), c.box.lo.x(), c.box.lo.y(), c.box.lo.z(),
+                           c.box.hi.x(), c.box.hi.y(), c.box.hi.z(), c.seed_face);
+  };
+  std::sort(index.begin(), index.end(), [&](int a, int b) { return key(a) < key(b); });
+  std::vector<CandidateBox> boxes;
+  std::vector<std::vector<int>> covered;
+  for (int i : index) {
+    const CandidateBox& c = candidates.boxes[i];
+    if (!boxes.empty() && boxes.back().direction == c.direction && boxes.back().box == c.box) {
+      continue;
+    }
+    boxes.push_back(c);
+    covered.push_back(std::move(candidates.covered_faces[i]));
+  }
+  candidates.boxes = std::move(boxes);
+  candidates.covered_faces = std::move(covered);
+}
+
+}  // namespace
+
+Candidates grow_candidates(const Mesh& input, const GrowOptions& options,
+                           const std::vector<Vec3>& deep_points) {
+  Candidates result;
+  result.mesh = input;
+  ObstacleSets obstacles = build_obstacles(result.mesh, options.overhang_degrees, deep_points);
+  refine_until_seedable(result.mesh, obstacles, options, deep_points, result.stats);
+
+  const Mesh& mesh = result.mesh;
+  const SizeLimits limits{bounding_box(mesh), options.chamber};
+  const CoverageIndex coverage(mesh);
+  const std::vector<int> order =
+      seed_order(static_cast<int>(mesh.faces.size()), options.random_seed);
+  std::vector<char> covered(mesh.faces.size(), 0);
+  for (std::size_t cursor = 0; cursor < order.size();) {
+    const std::vector<Seed> batch = next_batch(mesh, obstacles, order, cursor, covered, options);
+    const std::size_t variants = options.orders.size();
+    std::vector<CandidateBox> grown(batch.size() * variants);
+    std::vector<std::vector<int>> grown_covered(grown.size());
+    tbb::parallel_for(0, static_cast<int>(grown.size()), [&](int i) {
+      const Seed& s = batch[i / variants];
+      ExactGrowthOptions exact = options.exact;
+      exact.order = options.orders[i % variants];
+      const Box box =
+          grow_exact(s.box, s.direction, obstacles[static_cast<int>(s.direction)], limits, exact);
+      assert(covers(mesh, s.face, box));
+      grown[i] = {box, s.direction, s.face, false};
+      grown_covered[i] = coverage.covered_faces(box);
+    });
+    for (std::size_t i = 0; i < grown.size(); ++i) {
+      for (int f : grown_covered[i]) covered[f] = 1;
+      result.boxes.push_back(grown[i]);
+      result.covered_faces.push_back(std::move(grown_covered[i]));
+    }
+  }
+  result.stats.seeds = static_cast<int>(result.boxes.size());
+  remove_duplicates(result);
+  return result;
+}
+
+}  // namespace hfb

@@ -1,0 +1,68 @@
+// Stage 3 of the pipeline (paper 4.2.1): a dense set of maximal, valid axis-aligned boxes, each
+// with a milling direction, that jointly cover every triangle of the solid.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "hfb/grow/exact_growth.hpp"
+#include "hfb/mesh/mesh.hpp"
+
+namespace hfb {
+
+enum class GrowthMethod {
+  exact,  ///< every face pushed to its exact limit (hfblocks' own method)
+};
+
+struct GrowOptions {
+  GrowthMethod method = GrowthMethod::exact;
+  /// Pruning heuristic (paper 4.2.1): one direction per seed (the axis nearest its normal) and
+  /// seeds only until every triangle is covered. false: every triangle seeds a box for each
+  /// direction it faces (up to three).
+  bool pruning = true;
+  /// Seed of the random seed order; any value.
+  std::uint64_t random_seed = 1;
+  /// Seeds grown together between coverage updates (1..65536). Larger batches give more, and
+  /// more redundant, boxes.
+  int batch_size = 64;
+  /// Overhang allowed for support-free printing, degrees (0 = strict height fields, 0..89).
+  double overhang_degrees = 0.0;
+  /// Work volume (X, Y, Z), model units; see SizeLimits.
+  std::optional<Vec3> chamber;
+  /// Rounds of 1-to-4 subdivision of triangles whose bounding box is no valid seed (0..10).
+  int max_refinement_rounds = 4;
+  /// Growth steps; min_step in model units (> 0).
+  ExactGrowthOptions exact;
+  /// Every seed grows one box per order listed (non-empty): more orders, more diverse boxes.
+  std::vector<GrowthOrder> orders = {GrowthOrder::even, GrowthOrder::lateral_first};
+};
+
+struct CandidateBox {
+  Box box;
+  Direction direction = Direction::pos_z;
+  int seed_face = -1;   ///< the face whose bounding box seeded it (in Candidates::mesh)
+  bool shrunk = false;  ///< the exact check had to shrink what the growth method proposed
+};
+
+struct GrowStats {
+  int seeds = 0;              ///< boxes grown before removing duplicates
+  int refinement_rounds = 0;  ///< subdivision rounds run
+  int refined_faces = 0;      ///< faces split 1-to-4 over all rounds
+  int shrunk_boxes = 0;       ///< boxes the exact check had to shrink
+};
+
+struct Candidates {
+  Mesh mesh;  ///< the input, after any refinement; face indices below refer to it
+  std::vector<CandidateBox> boxes;
+  std::vector<std::vector<int>> covered_faces;  ///< per box, increasing
+  GrowStats stats;
+};
+
+/// Grows the candidate boxes. `deep_points` are points too deep inside the solid under a
+/// height limit: no box may contain one in its interior. Throws InputError when some triangle
+/// cannot be covered by any valid box even after refinement, naming where.
+Candidates grow_candidates(const Mesh& mesh, const GrowOptions& options,
+                           const std::vector<Vec3>& deep_points = {});
+
+}  // namespace hfb
