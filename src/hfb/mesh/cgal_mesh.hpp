@@ -40,6 +40,16 @@ SurfaceMesh to_surface_mesh(const Mesh& mesh, int* skipped_faces = nullptr) {
   return out;
 }
 
+/// A coordinate as a double. Exact numbers are rounded from their exact value, so a point that
+/// lies exactly on a plane x = c with c a double gets exactly c (CGAL::to_double on a lazy
+/// exact number only rounds its interval approximation, which breaks that).
+inline double rounded(double x) { return x; }
+template <class FT>
+double rounded(const FT& x) {
+  const std::pair<double, double> bounds = CGAL::to_interval(CGAL::exact(x));
+  return bounds.first == bounds.second ? bounds.first : 0.5 * (bounds.first + bounds.second);
+}
+
 /// Back to an indexed face set; coordinates are rounded to double. Polygons are fanned
 /// (callers triangulate first when faces may be non-convex). Removed elements are skipped.
 template <class SurfaceMesh>
@@ -50,8 +60,7 @@ Mesh from_surface_mesh(const SurfaceMesh& sm) {
   for (auto v : sm.vertices()) {
     const auto& p = sm.point(v);
     index[v.idx()] = static_cast<int>(out.vertices.size());
-    out.vertices.emplace_back(CGAL::to_double(p.x()), CGAL::to_double(p.y()),
-                              CGAL::to_double(p.z()));
+    out.vertices.emplace_back(rounded(p.x()), rounded(p.y()), rounded(p.z()));
   }
   out.faces.reserve(sm.number_of_faces());
   for (auto f : sm.faces()) {
