@@ -1,0 +1,151 @@
+// Orientation stage (paper 4.1) on every shared model: objective before and after, rotation
+// angle and time. Usage: orient_bench [models folder] (default: $HFB_MODELS_DIR, else
+// ../shared/models next to the repository). Without the models only a generated sphere is
+// measured. Prints a Markdown table.
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "hfb/orient/orient.hpp"
+#include "hfb/orient/rotation.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Minimal OBJ reader (vertices and faces; polygons fanned into triangles), enough for the
+// shared models until the mesh stage has its own reader.
+std::optional<hfb::Mesh> read_obj(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) return std::nullopt;
+  hfb::Mesh mesh;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream fields(line);
+    std::string tag;
+    fields >> tag;
+    if (tag == "v") {
+      hfb::Vec3 p;
+      fields >> p.x() >> p.y() >> p.z();
+      mesh.vertices.push_back(p);
+    } else if (tag == "f") {
+      std::vector<int> corners;
+      for (std::string corner; fields >> corner;) {
+        const int index = std::stoi(corner.substr(0, corner.find('/')));
+        corners.push_back(index > 0 ? index - 1 : static_cast<int>(mesh.vertices.size()) + index);
+      }
+      for (std::size_t k = 2; k < corners.size(); ++k) {
+        mesh.faces.push_back({corners[0], corners[k - 1], corners[k]});
+      }
+    }
+  }
+  return mesh;
+}
+
+// Latitude-longitude sphere with about 2 * rings * segments faces.
+hfb::Mesh uv_sphere(int rings, int segments) {
+  hfb::Mesh mesh;
+  mesh.vertices.emplace_back(0, 0, -1);
+  for (int i = 1; i < rings; ++i) {
+    const double polar = std::numbers::pi * i / rings;
+    for (int j = 0; j < segments; ++j) {
+      const double azimuth = 2.0 * std::numbers::pi * j / segments;
+      mesh.vertices.emplace_back(std::sin(polar) * std::cos(azimuth),
+                                 std::sin(polar) * std::sin(azimuth), -std::cos(polar));
+    }
+  }
+  mesh.vertices.emplace_back(0, 0, 1);
+  const int top = static_cast<int>(mesh.vertices.size()) - 1;
+  const auto ring = [&](int i, int j) { return 1 + (i - 1) * segments + (j % segments); };
+  for (int j = 0; j < segments; ++j) {
+    mesh.faces.push_back({0, ring(1, j + 1), ring(1, j)});
+    mesh.faces.push_back({top, ring(rings - 1, j), ring(rings - 1, j + 1)});
+    for (int i = 1; i + 1 < rings; ++i) {
+      mesh.faces.push_back({ring(i, j), ring(i, j + 1), ring(i + 1, j + 1)});
+      mesh.faces.push_back({ring(i, j), ring(i + 1, j + 1), ring(i + 1, j)});
+    }
+  }
+  return mesh;
+}
+
+std::optional<fs::path> models_dir(int argc, char** argv) {
+  fs::path dir;
+  if (argc > 1) {
+    dir = argv[1];
+  } else if (const char* env = std::getenv("HFB_MODELS_DIR")) {
+    dir = env;
+  } else {
+    dir = fs::path(__FILE__).parent_path().parent_path().parent_path() / "shared" / "models";
+  }
+  if (fs::is_directory(dir)) return dir;
+  return std::nullopt;
+}
+
+// One table row: median wall and CPU time of three runs, the result of the last.
+void measure(const std::string& name, const hfb::Mesh& mesh) {
+  std::vector<double> seconds, cpu_seconds;
+  hfb::OrientationResult result;
+  for (int run = 0; run < 3; ++run) {
+    const auto start = std::chrono::steady_clock::now();
+    const std::clock_t cpu_start = std::clock();
+    result = hfb::orient(mesh);
+    cpu_seconds.push_back(static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC);
+    seconds.push_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  std::sort(seconds.begin(), seconds.end());
+  std::sort(cpu_seconds.begin(), cpu_seconds.end());
+  std::string others;
+  for (std::size_t k = 1; k < result.candidates.size(); ++k) {
+    std::array<char, 16> value{};
+    std::snprintf(value.data(), value.size(), "%s%.4f", k > 1 ? " " : "",
+                  result.candidates[k].objective);
+    others += value.data();
+  }
+  std::printf("| %s | %zu | %.6f | %.6f | %.2g | %.2f | %s | %d / %d | %.3f | %.3f |\n",
+              name.c_str(), mesh.faces.size(), result.objective_before, result.objective_after,
+              (result.objective_before - result.objective_after) / result.objective_before,
+              hfb::rotation_angle(result.rotation) * 180.0 / std::numbers::pi,
+              others.empty() ? "-" : others.c_str(), result.binned_evaluations,
+              result.exact_evaluations, seconds[1], cpu_seconds[1]);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::printf(
+      "| model | faces | objective before | after | relative gain | angle (deg) | other "
+      "candidates | evaluations binned / exact | wall (s) | CPU, all threads (s) |\n"
+      "|---|---|---|---|---|---|---|---|---|---|\n");
+  measure("generated sphere", uv_sphere(150, 180));
+  const std::optional<fs::path> dir = models_dir(argc, argv);
+  if (!dir) {
+    std::printf("\nshared models folder not found: skipped (give it as the first argument)\n");
+    return 0;
+  }
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(*dir)) {
+    if (entry.path().extension() == ".obj") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  for (const fs::path& file : files) {
+    const std::optional<hfb::Mesh> mesh = read_obj(file);
+    if (!mesh) {
+      std::printf("| %s | unreadable | | | | | | | | |\n", file.filename().c_str());
+      continue;
+    }
+    measure(file.filename().string(), *mesh);
+  }
+  return 0;
+}
