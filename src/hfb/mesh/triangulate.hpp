@@ -1,0 +1,19 @@
+// Polygons to triangles: the indexed triangle mesh every other stage works on.
+#pragma once
+
+#include "hfb/mesh/io.hpp"
+#include "hfb/mesh/mesh.hpp"
+
+namespace hfb {
+
+/// Triangulates every polygon with more than three vertices (CGAL's triangulate_faces:
+/// a constrained Delaunay triangulation in the polygon's plane, so non-convex polygons come
+/// out right). Vertices are kept as they are, in order. Repeated consecutive corners are
+/// dropped first; a polygon with fewer than three distinct corners becomes one degenerate
+/// triangle (for the repair to remove or the check to report).
+/// Counts the polygons split into `polygons_triangulated` when given. Throws InputError
+/// (without a file name) when a polygon cannot be triangulated, e.g. because its outline
+/// crosses itself.
+Mesh triangulate_polygons(const PolygonSoup& soup, int* polygons_triangulated = nullptr);
+
+}  // namespace hfb
