@@ -1,0 +1,315 @@
+#include "hfb/mesh/check.hpp"
+
+#include <algorithm>
+#include <memory>
+#include <numeric>
+
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Side_of_triangle_mesh.h>
+
+#include "hfb/mesh/cgal_mesh.hpp"
+#include "hfb/mesh/topology.hpp"
+
+namespace hfb {
+namespace {
+
+using topology::EdgeTable;
+
+int find_root(std::vector<int>& parent, int x) {
+  while (parent[x] != x) {
+    parent[x] = parent[parent[x]];
+    x = parent[x];
+  }
+  return x;
+}
+
+int corner_of(const Triangle& t, int vertex) {
+  return t[0] == vertex ? 0 : (t[1] == vertex ? 1 : 2);
+}
+
+/// Marks vertices whose incident faces, linked through edges with two faces, form more than
+/// one fan.
+std::vector<bool> non_manifold_vertices(const Mesh& mesh, const EdgeTable& edges) {
+  std::vector<int> corner_parent(3 * mesh.faces.size());
+  std::iota(corner_parent.begin(), corner_parent.end(), 0);
+  for (int e = 0; e < edges.edge_count(); ++e) {
+    if (edges.group_size(e) != 2) continue;
+    const topology::EdgeUse& a = edges.uses[edges.group_starts[e]];
+    const topology::EdgeUse& b = edges.uses[edges.group_starts[e] + 1];
+    for (const int v : {static_cast<int>(a.key >> 32), static_cast<int>(a.key & 0xffffffffU)}) {
+      const int ca = find_root(corner_parent, 3 * a.face + corner_of(mesh.faces[a.face], v));
+      const int cb = find_root(corner_parent, 3 * b.face + corner_of(mesh.faces[b.face], v));
+      corner_parent[std::max(ca, cb)] = std::min(ca, cb);
+    }
+  }
+  std::vector<int> fan(mesh.vertices.size(), -1);
+  std::vector<bool> non_manifold(mesh.vertices.size(), false);
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+    if (topology::has_repeated_index(mesh.faces[f])) continue;
+    for (int i = 0; i < 3; ++i) {
+      const int v = mesh.faces[f][i];
+      const int root = find_root(corner_parent, 3 * f + i);
+      if (fan[v] < 0) fan[v] = root;
+      if (fan[v] != root) non_manifold[v] = true;
+    }
+  }
+  return non_manifold;
+}
+
+void count_edges(const EdgeTable& edges, const topology::Components& components, SolidCheck& check,
+                 std::vector<bool>& component_closed) {
+  for (int e = 0; e < edges.edge_count(); ++e) {
+    const int size = edges.group_size(e);
+    const int component = components.of_face[edges.uses[edges.group_starts[e]].face];
+    ++check.components[component].edges;
+    if (edges.is_manifold_edge(e)) continue;
+    component_closed[component] = false;
+    if (size == 1) {
+      ++check.boundary_edges;
+    } else if (size > 2) {
+      ++check.non_manifold_edges;
+    } else {
+      ++check.misoriented_edges;
+    }
+  }
+}
+
+void measure_components(const Mesh& mesh, const topology::Components& components,
+                        SolidCheck& check) {
+  const Vec3 origin = bounding_box(mesh).center();  // near the mesh, for accurate volumes
+  std::vector<int> last_component(mesh.vertices.size(), -1);
+  std::vector<int> order(mesh.faces.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return components.of_face[a] < components.of_face[b]; });
+  for (int f : order) {
+    const int c = components.of_face[f];
+    if (c < 0) continue;
+    ComponentCheck& component = check.components[c];
+    ++component.faces;
+    const Triangle& t = mesh.faces[f];
+    for (int v : t) {
+      component.box.extend(mesh.vertices[v]);
+      if (last_component[v] != c) ++component.vertices;
+      last_component[v] = c;
+    }
+    const Vec3 a = mesh.vertices[t[0]] - origin;
+    component.signed_volume +=
+        a.dot((mesh.vertices[t[1]] - origin).cross(mesh.vertices[t[2]] - origin)) / 6.0;
+  }
+}
+
+/// Pairs of faces (mesh indices) that intersect other than in a shared edge or vertex.
+std::vector<std::pair<int, int>> intersecting_faces(const Mesh& mesh) {
+  cgal::InexactMesh sm;
+  std::vector<cgal::InexactMesh::Vertex_index> vertex;
+  vertex.reserve(mesh.vertices.size());
+  for (const Vec3& p : mesh.vertices) vertex.push_back(sm.add_vertex({p.x(), p.y(), p.z()}));
+  std::vector<int> mesh_face;  // Surface_mesh face index -> mesh face index
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+    const Triangle& t = mesh.faces[f];
+    if (topology::has_repeated_index(t)) continue;
+    if (sm.add_face(vertex[t[0]], vertex[t[1]], vertex[t[2]]) != cgal::InexactMesh::null_face()) {
+      mesh_face.push_back(f);
+    }
+  }
+  std::vector<std::pair<cgal::InexactMesh::Face_index, cgal::InexactMesh::Face_index>> found;
+  CGAL::Polygon_mesh_processing::self_intersections(sm, std::back_inserter(found));
+  std::vector<std::pair<int, int>> pairs;
+  for (const auto& [f, g] : found) {
+    if (f == g) continue;  // a degenerate face, counted separately
+    const int a = mesh_face[f.idx()];
+    const int b = mesh_face[g.idx()];
+    pairs.emplace_back(std::min(a, b), std::max(a, b));
+  }
+  std::sort(pairs.begin(), pairs.end());
+  return pairs;
+}
+
+void find_intersections(const Mesh& mesh, const topology::Components& components,
+                        SolidCheck& check) {
+  const std::vector<std::pair<int, int>> pairs = intersecting_faces(mesh);
+  check.intersecting_face_pairs = static_cast<int>(pairs.size());
+  for (const auto& [f, g] : pairs) {
+    const int a = components.of_face[f];
+    const int b = components.of_face[g];
+    if (a != b) check.intersecting_components.emplace_back(std::min(a, b), std::max(a, b));
+  }
+  auto& list = check.intersecting_components;
+  std::sort(list.begin(), list.end());
+  list.erase(std::unique(list.begin(), list.end()), list.end());
+}
+
+bool box_inside(const Box& inner, const Box& outer) {
+  return outer.contains(inner.lo) && outer.contains(inner.hi);
+}
+
+cgal::InexactMesh component_mesh(const Mesh& mesh, const topology::Components& components, int c) {
+  Mesh part;
+  part.vertices = mesh.vertices;
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+    if (components.of_face[f] == c) part.faces.push_back(mesh.faces[f]);
+  }
+  return cgal::to_surface_mesh<cgal::InexactMesh>(part);
+}
+
+/// Components that lie inside another one; tested with a vertex of each, which is exact
+/// enough because closed components that do not intersect are either nested or apart.
+void find_nesting(const Mesh& mesh, const topology::Components& components, SolidCheck& check) {
+  const int count = static_cast<int>(check.components.size());
+  std::vector<int> first_vertex(count, -1);
+  for (int f = static_cast<int>(mesh.faces.size()) - 1; f >= 0; --f) {
+    if (components.of_face[f] >= 0) first_vertex[components.of_face[f]] = mesh.faces[f][0];
+  }
+  using Inside = CGAL::Side_of_triangle_mesh<cgal::InexactMesh, cgal::Epick>;
+  for (int outer = 0; outer < count; ++outer) {
+    std::unique_ptr<cgal::InexactMesh> outer_mesh;
+    std::unique_ptr<Inside> inside;
+    for (int inner = 0; inner < count; ++inner) {
+      if (inner == outer || !box_inside(check.components[inner].box, check.components[outer].box))
+        continue;
+      if (!inside) {
+        outer_mesh = std::make_unique<cgal::InexactMesh>(component_mesh(mesh, components, outer));
+        inside = std::make_unique<Inside>(*outer_mesh);
+      }
+      const Vec3& p = mesh.vertices[first_vertex[inner]];
+      if ((*inside)(cgal::Epick::Point_3(p.x(), p.y(), p.z())) == CGAL::ON_BOUNDED_SIDE) {
+        check.nested_components.emplace_back(inner, outer);
+      }
+    }
+  }
+  std::sort(check.nested_components.begin(), check.nested_components.end());
+}
+
+std::string plural(int count, const std::string& singular, const std::string& plural_form) {
+  return std::to_string(count) + " " + (count == 1 ? singular : plural_form);
+}
+
+std::string component_list(const std::vector<std::pair<int, int>>& pairs, const char* joiner) {
+  std::string text;
+  for (std::size_t i = 0; i < pairs.size() && i < 3; ++i) {
+    if (i > 0) text += ", ";
+    text += std::to_string(pairs[i].first + 1) + joiner + std::to_string(pairs[i].second + 1);
+  }
+  if (pairs.size() > 3) text += ", ...";
+  return text;
+}
+
+std::string join(const std::vector<std::string>& parts, const std::string& separator) {
+  std::string text;
+  for (std::size_t i = 0; i < parts.size(); ++i) text += (i > 0 ? separator : "") + parts[i];
+  return text;
+}
+
+}  // namespace
+
+std::optional<int> ComponentCheck::genus() const {
+  if (!closed_manifold) return std::nullopt;
+  return (2 - (vertices - edges + faces)) / 2;
+}
+
+bool SolidCheck::closed_manifold() const {
+  return boundary_edges == 0 && non_manifold_edges == 0 && misoriented_edges == 0 &&
+         non_manifold_vertices == 0;
+}
+
+int SolidCheck::inward_components() const {
+  return static_cast<int>(std::count_if(components.begin(), components.end(),
+                                        [](const ComponentCheck& c) { return c.inward(); }));
+}
+
+bool SolidCheck::usable() const {
+  return faces > 0 && degenerate_faces == 0 && closed_manifold() && inward_components() == 0 &&
+         intersections_tested && intersecting_face_pairs == 0 && nested_components.empty();
+}
+
+SolidCheck check_solid(const Mesh& mesh) {
+  SolidCheck check;
+  check.faces = static_cast<int>(mesh.faces.size());
+  std::vector<bool> used(mesh.vertices.size(), false);
+  for (int f = 0; f < check.faces; ++f) {
+    for (int v : mesh.faces[f]) used[v] = true;
+    if (topology::has_repeated_index(mesh.faces[f]) || topology::is_zero_area(mesh, f))
+      ++check.degenerate_faces;
+  }
+  check.vertices = static_cast<int>(std::count(used.begin(), used.end(), true));
+
+  const EdgeTable edges = topology::build_edge_table(mesh);
+  const topology::Components components = topology::face_components(mesh, edges);
+  check.components.resize(components.count);
+  std::vector<bool> component_closed(components.count, true);
+  count_edges(edges, components, check, component_closed);
+  const std::vector<bool> pinched = non_manifold_vertices(mesh, edges);
+  check.non_manifold_vertices = static_cast<int>(std::count(pinched.begin(), pinched.end(), true));
+  for (int f = 0; f < check.faces; ++f) {
+    const int c = components.of_face[f];
+    if (c >= 0 &&
+        (pinched[mesh.faces[f][0]] || pinched[mesh.faces[f][1]] || pinched[mesh.faces[f][2]])) {
+      component_closed[c] = false;
+    }
+  }
+  measure_components(mesh, components, check);
+  for (int c = 0; c < components.count; ++c)
+    check.components[c].closed_manifold = component_closed[c];
+
+  if (check.faces > 0 && check.closed_manifold()) {
+    check.intersections_tested = true;
+    find_intersections(mesh, components, check);
+    if (check.intersecting_face_pairs == 0 && components.count > 1)
+      find_nesting(mesh, components, check);
+  }
+  return check;
+}
+
+std::string describe_problems(const SolidCheck& check) {
+  if (check.faces == 0) return "no faces";
+  std::vector<std::string> problems;
+  if (!check.closed_manifold()) {
+    std::vector<std::string> counts;
+    if (check.boundary_edges > 0)
+      counts.push_back(plural(check.boundary_edges, "boundary edge", "boundary edges"));
+    if (check.non_manifold_edges > 0) {
+      counts.push_back(plural(check.non_manifold_edges, "non-manifold edge", "non-manifold edges"));
+    }
+    if (check.non_manifold_vertices > 0) {
+      counts.push_back(
+          plural(check.non_manifold_vertices, "non-manifold vertex", "non-manifold vertices"));
+    }
+    if (check.misoriented_edges > 0) {
+      counts.push_back(plural(check.misoriented_edges, "edge", "edges") +
+                       " where neighbouring faces disagree in orientation");
+    }
+    problems.push_back("not a closed 2-manifold: " + join(counts, ", ") +
+                       "; close the holes or remesh");
+  }
+  if (check.degenerate_faces > 0) {
+    problems.push_back(plural(check.degenerate_faces, "degenerate (zero-area) face",
+                              "degenerate (zero-area) faces") +
+                       " that cannot be removed without opening the mesh; remesh");
+  }
+  const int inward = check.inward_components();
+  if (inward > 0) {
+    problems.push_back(plural(inward, "component is", "components are") +
+                       " oriented inward (faces point into the solid); flip their faces");
+  }
+  const auto within = check.intersecting_face_pairs;
+  if (within > 0) {
+    std::string text =
+        "self-intersecting: " + plural(within, "pair", "pairs") + " of faces intersect";
+    if (!check.intersecting_components.empty()) {
+      text += " (components " + component_list(check.intersecting_components, " and ") +
+              " intersect each other)";
+    }
+    problems.push_back(text + "; repair the mesh, e.g. with a boolean union of its parts");
+  }
+  if (!check.nested_components.empty()) {
+    problems.push_back(
+        plural(static_cast<int>(check.nested_components.size()), "component lies",
+               "components lie") +
+        " inside another (inner in outer: " + component_list(check.nested_components, " in ") +
+        "); cavities and nested parts cannot be milled, remove them");
+  }
+  return join(problems, "; ");
+}
+
+}  // namespace hfb

@@ -1,0 +1,69 @@
+// The precondition of every later stage, as a predicate that can be called on its own: is a
+// triangle mesh the boundary of a proper solid? Reports every defect with counts; fixes
+// nothing (see repair.hpp).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "hfb/core/geometry.hpp"
+#include "hfb/mesh/mesh.hpp"
+
+namespace hfb {
+
+/// One edge-connected part of a mesh.
+struct ComponentCheck {
+  int faces = 0;
+  int vertices = 0;
+  int edges = 0;
+  /// Every edge has exactly two faces running along it in opposite directions, and the faces
+  /// around every vertex form a single fan.
+  bool closed_manifold = false;
+  double signed_volume = 0.0;  ///< model units^3; positive when the faces point outward
+  Box box;                     ///< bounding box, model units
+
+  /// Genus of a closed 2-manifold component, from V - E + F = 2 - 2 genus; nullopt otherwise.
+  [[nodiscard]] std::optional<int> genus() const;
+  /// A closed component whose faces point inside.
+  [[nodiscard]] bool inward() const { return closed_manifold && signed_volume < 0.0; }
+};
+
+/// Everything that can keep a triangle mesh from bounding a solid.
+struct SolidCheck {
+  int faces = 0;
+  int vertices = 0;               ///< vertices used by faces
+  int degenerate_faces = 0;       ///< faces with a repeated vertex or zero area (exact test)
+  int boundary_edges = 0;         ///< edges with a single face: holes
+  int non_manifold_edges = 0;     ///< edges with more than two faces
+  int misoriented_edges = 0;      ///< edges whose two faces run the same way along them
+  int non_manifold_vertices = 0;  ///< vertices whose faces form several fans
+  /// Ordered by their first face; faces with a repeated vertex belong to none.
+  std::vector<ComponentCheck> components;
+  /// Intersections and nesting are tested on closed 2-manifolds only (they are meaningless
+  /// otherwise); nesting only when nothing intersects.
+  bool intersections_tested = false;
+  /// Pairs of faces that meet other than in a shared edge or vertex (exact predicates).
+  int intersecting_face_pairs = 0;
+  /// Component pairs (i < j, 0-based) that have intersecting faces.
+  std::vector<std::pair<int, int>> intersecting_components;
+  /// (inner, outer) component pairs: inner lies inside outer (a cavity or a nested part).
+  std::vector<std::pair<int, int>> nested_components;
+
+  /// No boundary, non-manifold or misoriented edge and no non-manifold vertex.
+  [[nodiscard]] bool closed_manifold() const;
+  [[nodiscard]] int inward_components() const;
+  /// The mesh bounds a solid every later stage can work on.
+  [[nodiscard]] bool usable() const;
+};
+
+/// Checks topology (edges, vertices, components, genus), orientation, degenerate faces,
+/// self-intersections (CGAL, exact predicates) and nested components.
+SolidCheck check_solid(const Mesh& mesh);
+
+/// What makes the mesh unusable, with counts and what to do about it ("not a closed
+/// 2-manifold: 12 boundary edges; close the holes or remesh"); empty when usable().
+std::string describe_problems(const SolidCheck& check);
+
+}  // namespace hfb
