@@ -1,0 +1,29 @@
+// Mesh input for every command: read a file, repair what is harmless, and accept it only when
+// it bounds a proper solid.
+#pragma once
+
+#include <filesystem>
+
+#include "hfb/mesh/check.hpp"
+#include "hfb/mesh/mesh.hpp"
+#include "hfb/mesh/repair.hpp"
+
+namespace hfb {
+
+struct LoadOptions {
+  /// fix_harmless (default) or strict (fix nothing but coincident and unused vertices).
+  RepairMode repair = RepairMode::fix_harmless;
+};
+
+struct LoadedMesh {
+  Mesh mesh;            ///< triangulated, repaired, closed, outward oriented
+  RepairReport report;  ///< what was fixed
+  SolidCheck check;     ///< the checks the mesh passed (components, genus, volumes)
+};
+
+/// Reads `path` (see read_polygon_soup), triangulates it, repairs it as `options` allow and
+/// checks it. Throws InputError naming the file and saying what is wrong, with counts, when
+/// it cannot be read or is not usable (SolidCheck::usable).
+LoadedMesh load_solid(const std::filesystem::path& path, const LoadOptions& options = {});
+
+}  // namespace hfb

@@ -1,0 +1,165 @@
+#include "hfb/mesh/repair.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <map>
+#include <numeric>
+
+#include "hfb/mesh/topology.hpp"
+
+namespace hfb {
+namespace {
+
+/// Keeps the vertices with keep[v], in order, and renumbers the faces (which must use kept
+/// or remapped vertices only). `remap` may send a vertex to an earlier kept one.
+void compact_vertices(Mesh& mesh, const std::vector<bool>& keep, std::vector<int> remap) {
+  std::vector<int> new_index(mesh.vertices.size(), -1);
+  std::vector<Vec3> kept;
+  for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+    if (!keep[v]) continue;
+    new_index[v] = static_cast<int>(kept.size());
+    kept.push_back(mesh.vertices[v]);
+  }
+  for (Triangle& t : mesh.faces) {
+    for (int& v : t) v = new_index[remap[v]];
+  }
+  mesh.vertices = std::move(kept);
+}
+
+std::vector<int> identity(std::size_t size) {
+  std::vector<int> ids(size);
+  std::iota(ids.begin(), ids.end(), 0);
+  return ids;
+}
+
+/// Of the candidate faces, those whose directed edges cancel within the set: removing them
+/// takes both faces off every edge it touches.
+std::vector<int> self_cancelling(const Mesh& mesh, std::vector<int> candidates) {
+  for (;;) {
+    std::map<std::uint64_t, int> balance;
+    for (int f : candidates) {
+      const Triangle& t = mesh.faces[f];
+      for (int i = 0; i < 3; ++i) {
+        const int a = t[i];
+        const int b = t[(i + 1) % 3];
+        balance[topology::edge_key(a, b)] += a < b ? 1 : -1;
+      }
+    }
+    std::vector<int> kept;
+    for (int f : candidates) {
+      const Triangle& t = mesh.faces[f];
+      bool cancels = true;
+      for (int i = 0; i < 3; ++i)
+        cancels = cancels && balance[topology::edge_key(t[i], t[(i + 1) % 3])] == 0;
+      if (cancels) kept.push_back(f);
+    }
+    if (kept.size() == candidates.size()) return kept;
+    candidates = std::move(kept);
+  }
+}
+
+}  // namespace
+
+bool RepairReport::nothing_fixed() const {
+  return polygons_triangulated == 0 && unreferenced_vertices_removed == 0 &&
+         duplicate_vertices_merged == 0 && degenerate_faces_removed == 0 && components_flipped == 0;
+}
+
+int remove_unreferenced_vertices(Mesh& mesh) {
+  std::vector<bool> used(mesh.vertices.size(), false);
+  for (const Triangle& t : mesh.faces) {
+    for (int v : t) used[v] = true;
+  }
+  const auto removed = static_cast<int>(std::count(used.begin(), used.end(), false));
+  if (removed > 0) compact_vertices(mesh, used, identity(mesh.vertices.size()));
+  return removed;
+}
+
+int merge_duplicate_vertices(Mesh& mesh) {
+  assert(std::all_of(mesh.vertices.begin(), mesh.vertices.end(),
+                     [](const Vec3& p) { return p.allFinite(); }));
+  std::vector<int> order = identity(mesh.vertices.size());
+  const auto less = [&mesh](int a, int b) {
+    const Vec3& p = mesh.vertices[a];
+    const Vec3& q = mesh.vertices[b];
+    if (p.x() != q.x()) return p.x() < q.x();
+    if (p.y() != q.y()) return p.y() < q.y();
+    if (p.z() != q.z()) return p.z() < q.z();
+    return a < b;
+  };
+  std::sort(order.begin(), order.end(), less);
+  std::vector<int> remap = identity(mesh.vertices.size());
+  std::vector<bool> keep(mesh.vertices.size(), true);
+  int merged = 0;
+  for (std::size_t i = 1; i < order.size(); ++i) {
+    const int v = order[i];
+    const int previous = order[i - 1];
+    if (mesh.vertices[v] != mesh.vertices[previous]) continue;
+    remap[v] = remap[previous];  // the first of the equal run, the smallest index
+    keep[v] = false;
+    ++merged;
+  }
+  if (merged > 0) compact_vertices(mesh, keep, remap);
+  return merged;
+}
+
+int remove_degenerate_faces(Mesh& mesh) {
+  std::vector<bool> remove(mesh.faces.size(), false);
+  std::vector<int> zero_area;
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+    if (topology::has_repeated_index(mesh.faces[f])) {
+      remove[f] = true;
+    } else if (topology::is_zero_area(mesh, f)) {
+      zero_area.push_back(f);
+    }
+  }
+  for (int f : self_cancelling(mesh, zero_area)) remove[f] = true;
+  std::vector<Triangle> kept;
+  kept.reserve(mesh.faces.size());
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+    if (!remove[f]) kept.push_back(mesh.faces[f]);
+  }
+  const auto removed = static_cast<int>(mesh.faces.size() - kept.size());
+  mesh.faces = std::move(kept);
+  return removed;
+}
+
+int orient_outward(Mesh& mesh) {
+  const topology::EdgeTable edges = topology::build_edge_table(mesh);
+  const topology::Components components = topology::face_components(mesh, edges);
+  std::vector<bool> closed(components.count, true);
+  for (int e = 0; e < edges.edge_count(); ++e) {
+    if (!edges.is_manifold_edge(e))
+      closed[components.of_face[edges.uses[edges.group_starts[e]].face]] = false;
+  }
+  const Vec3 origin = bounding_box(mesh).center();
+  std::vector<double> volume(components.count, 0.0);
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+    const int c = components.of_face[f];
+    if (c < 0) continue;
+    const Triangle& t = mesh.faces[f];
+    const Vec3 a = mesh.vertices[t[0]] - origin;
+    volume[c] += a.dot((mesh.vertices[t[1]] - origin).cross(mesh.vertices[t[2]] - origin));
+  }
+  int flipped = 0;
+  for (int c = 0; c < components.count; ++c) flipped += closed[c] && volume[c] < 0.0 ? 1 : 0;
+  if (flipped == 0) return 0;
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+    const int c = components.of_face[f];
+    if (c >= 0 && closed[c] && volume[c] < 0.0) std::swap(mesh.faces[f][1], mesh.faces[f][2]);
+  }
+  return flipped;
+}
+
+RepairReport repair_solid(Mesh& mesh, RepairMode mode) {
+  RepairReport report;
+  report.unreferenced_vertices_removed = remove_unreferenced_vertices(mesh);
+  report.duplicate_vertices_merged = merge_duplicate_vertices(mesh);
+  if (mode == RepairMode::strict) return report;
+  report.degenerate_faces_removed = remove_degenerate_faces(mesh);
+  report.unreferenced_vertices_removed += remove_unreferenced_vertices(mesh);
+  report.components_flipped = orient_outward(mesh);
+  return report;
+}
+
+}  // namespace hfb

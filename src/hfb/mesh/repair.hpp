@@ -1,0 +1,52 @@
+// Repairs of harmless defects: each changes the representation, never the solid, and says
+// how much it did. Whatever they cannot fix is left for check_solid to report.
+#pragma once
+
+#include "hfb/mesh/mesh.hpp"
+
+namespace hfb {
+
+/// What repair_solid may change.
+enum class RepairMode {
+  /// Also remove degenerate faces and flip inward components.
+  fix_harmless,
+  /// Only merge exactly coincident vertices and drop unused ones (STL files store every
+  /// triangle's corners separately); everything else is left for check_solid to report. The
+  /// validator reads blocks this way so that defective blocks are caught, not mended.
+  strict,
+};
+
+/// How much each repair did.
+struct RepairReport {
+  int polygons_triangulated = 0;          ///< polygons with more than three corners split
+  int unreferenced_vertices_removed = 0;  ///< vertices no face uses
+  int duplicate_vertices_merged = 0;      ///< vertices equal to an earlier one, merged into it
+  int degenerate_faces_removed = 0;       ///< repeated-vertex or zero-area faces removed
+  int components_flipped = 0;             ///< closed components turned from inward to outward
+
+  [[nodiscard]] bool nothing_fixed() const;
+};
+
+/// Removes vertices that no face uses, keeping the others in order. Returns how many.
+int remove_unreferenced_vertices(Mesh& mesh);
+
+/// Merges vertices with exactly equal coordinates into the first of them and removes the
+/// copies. Merging can only close a mesh or expose a touching (unusable) configuration.
+/// Returns the number of vertices removed. Coordinates must be finite.
+int merge_duplicate_vertices(Mesh& mesh);
+
+/// Removes faces with a repeated vertex (their edges cancel) and sets of zero-area faces whose
+/// edges cancel each other (exact test), so that no edge loses a face it was paired with:
+/// the mesh is never opened. Zero-area faces needed to keep it closed stay. Returns how many
+/// faces were removed; vertices left unused stay (see remove_unreferenced_vertices).
+int remove_degenerate_faces(Mesh& mesh);
+
+/// Reverses every closed, consistently oriented component whose signed volume is negative.
+/// Returns the number of components flipped.
+int orient_outward(Mesh& mesh);
+
+/// Applies the repairs `mode` allows, in order: unreferenced vertices, duplicate vertices,
+/// degenerate faces, unreferenced vertices again, orientation.
+RepairReport repair_solid(Mesh& mesh, RepairMode mode = RepairMode::fix_harmless);
+
+}  // namespace hfb
