@@ -1,0 +1,663 @@
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <numbers>
+#include <random>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "hfb/core/error.hpp"
+#include "hfb/mesh/check.hpp"
+#include "hfb/mesh/info.hpp"
+#include "hfb/mesh/io.hpp"
+#include "hfb/mesh/load.hpp"
+#include "hfb/mesh/repair.hpp"
+#include "hfb/mesh/triangulate.hpp"
+
+#include "support/support.hpp"
+
+namespace fs = std::filesystem;
+
+namespace hfb {
+namespace {
+
+// ---- small meshes built in code --------------------------------------------------------
+
+Mesh tetrahedron() {
+  Mesh m;
+  m.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  m.faces = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  return m;
+}
+
+/// Axis-aligned cube [lo, lo + size]^3, outward, 8 vertices and 12 triangles.
+Mesh cube(const Vec3& lo = Vec3::Zero(), double size = 1.0) {
+  Mesh m;
+  for (int i = 0; i < 8; ++i)
+    m.vertices.push_back(lo + size * Vec3(i & 1, (i >> 1) & 1, (i >> 2) & 1));
+  m.faces = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+             {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  return m;
+}
+
+Mesh combined(Mesh a, const Mesh& b) {
+  const int offset = static_cast<int>(a.vertices.size());
+  a.vertices.insert(a.vertices.end(), b.vertices.begin(), b.vertices.end());
+  for (Triangle t : b.faces) a.faces.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  return a;
+}
+
+Mesh inverted(Mesh m) {
+  for (Triangle& t : m.faces) std::swap(t[1], t[2]);
+  return m;
+}
+
+/// A torus (genus 1) with `around` x `across` quads split into triangles.
+Mesh torus(int around = 24, int across = 12) {
+  Mesh m;
+  for (int i = 0; i < around; ++i) {
+    for (int j = 0; j < across; ++j) {
+      const double u = 2 * std::numbers::pi * i / around;
+      const double v = 2 * std::numbers::pi * j / across;
+      m.vertices.emplace_back((3 + std::cos(v)) * std::cos(u), (3 + std::cos(v)) * std::sin(u),
+                              std::sin(v));
+    }
+  }
+  const auto id = [&](int i, int j) { return (i % around) * across + (j % across); };
+  for (int i = 0; i < around; ++i) {
+    for (int j = 0; j < across; ++j) {
+      m.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      m.faces.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  }
+  return m;
+}
+
+fs::path write_text(const std::string& dir, const std::string& name, const std::string& content) {
+  const fs::path path = test::scratch_dir(dir) / name;
+  test::write_file(path, content);
+  return path;
+}
+
+template <class T>
+void append_raw(std::string& out, T value, bool big_endian = false) {
+  char raw[sizeof(T)];
+  std::memcpy(raw, &value, sizeof(T));
+  if (big_endian) std::reverse(raw, raw + sizeof(T));
+  out.append(raw, sizeof(T));
+}
+
+/// The InputError message of read_polygon_soup, or "" when it succeeds.
+std::string read_error(const fs::path& path) {
+  try {
+    read_polygon_soup(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// ---- readers and writers ----------------------------------------------------------------
+
+class WriteRead : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(WriteRead, RoundTripsExactly) {
+  Mesh mesh = cube(Vec3(0.1, -1.0 / 3.0, 1e-7), 1.0 + 1e-12);
+  const bool stl = GetParam() == ".stl";
+  if (stl) mesh = cube(Vec3(0.5, -2, 4), 0.25);  // float-exact, as STL stores floats
+  const fs::path path = test::scratch_dir("mesh-roundtrip") / ("cube" + GetParam());
+  write_mesh(mesh, path);
+  const PolygonSoup soup = read_polygon_soup(path);
+  Mesh back = triangulate_polygons(soup);
+  if (stl) {
+    EXPECT_EQ(back.vertices.size(), 36U);  // STL stores three corners per triangle
+    EXPECT_EQ(merge_duplicate_vertices(back), 28);
+  }
+  ASSERT_EQ(back.faces.size(), mesh.faces.size());
+  ASSERT_EQ(back.vertices.size(), mesh.vertices.size());
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+    for (int i = 0; i < 3; ++i)
+      EXPECT_EQ(back.vertices[back.faces[f][i]], mesh.vertices[mesh.faces[f][i]]);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Formats, WriteRead,
+                         ::testing::Values(".obj", ".off", ".ply", ".stl", ".OBJ"));
+
+TEST(ReadObj, ReadsSlashesNegativeIndicesColoursAndPolygons) {
+  const fs::path path =
+      write_text("read-obj", "quad.obj",
+                 "# comment\nmtllib x.mtl\nv 0 0 0 0.5 0.5 0.5\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+                 "vn 0 0 1\nvt 0 0\no thing\ng part\ns off\nusemtl m\n"
+                 "f 1/1/1 2/1/1 3//1 4\nf -4 -2 -1  # relative\nl 1 2\n");
+  const PolygonSoup soup = read_polygon_soup(path);
+  ASSERT_EQ(soup.points.size(), 4U);
+  ASSERT_EQ(soup.polygons.size(), 2U);
+  EXPECT_EQ(soup.polygons[0], (std::vector<int>{0, 1, 2, 3}));
+  EXPECT_EQ(soup.polygons[1], (std::vector<int>{0, 2, 3}));
+}
+
+TEST(ReadOff, ReadsCommentsColoursAndCountsOnTheKeywordLine) {
+  const fs::path path =
+      write_text("read-off", "tet.off",
+                 "COFF 4 4 6\n# a comment\n0 0 0 255 0 0 255\n1 0 0 0 255 0 255\n\n"
+                 "0 1 0 0 0 255 255\n0 0 1 9 9 9 255\n3 0 2 1\n3 0 1 3 1 0 0\n3 0 3 2\n3 1 2 3\n");
+  const PolygonSoup soup = read_polygon_soup(path);
+  EXPECT_EQ(soup.points.size(), 4U);
+  ASSERT_EQ(soup.polygons.size(), 4U);
+  EXPECT_EQ(soup.polygons[1], (std::vector<int>{0, 1, 3}));
+  EXPECT_EQ(soup.points[3], Vec3(0, 0, 1));
+}
+
+TEST(ReadOff, ReadsBinaryOff) {
+  const Mesh tet = tetrahedron();
+  std::string bytes = "OFF BINARY\n";
+  for (std::int32_t count : {4, 4, 0}) append_raw(bytes, count, true);
+  for (const Vec3& p : tet.vertices) {
+    for (int i = 0; i < 3; ++i) append_raw(bytes, static_cast<float>(p[i]), true);
+  }
+  for (const Triangle& t : tet.faces) {
+    append_raw(bytes, std::int32_t{3}, true);
+    for (int v : t) append_raw(bytes, std::int32_t{v}, true);
+    append_raw(bytes, std::int32_t{0}, true);
+  }
+  const PolygonSoup soup = read_polygon_soup(write_text("read-off-binary", "tet.off", bytes));
+  EXPECT_EQ(soup.points, tet.vertices);
+  ASSERT_EQ(soup.polygons.size(), 4U);
+  EXPECT_EQ(soup.polygons[3], (std::vector<int>{1, 2, 3}));
+}
+
+TEST(ReadStl, ReadsAsciiStl) {
+  const fs::path path =
+      write_text("read-stl", "tri.stl",
+                 "solid my part\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n"
+                 "   vertex 1 0 0\n   vertex 0 1 0\n  endloop\n endfacet\nendsolid my part\n");
+  const PolygonSoup soup = read_polygon_soup(path);
+  ASSERT_EQ(soup.polygons.size(), 1U);
+  EXPECT_EQ(soup.points[1], Vec3(1, 0, 0));
+}
+
+TEST(ReadStl, BinaryStlWhoseHeaderStartsWithSolidIsBinary) {
+  std::string bytes = "solid but binary";
+  bytes.resize(80, ' ');
+  append_raw(bytes, std::uint32_t{1});
+  for (float value : {0.F, 0.F, 1.F, 0.F, 0.F, 0.F, 1.F, 0.F, 0.F, 0.F, 1.F, 0.F})
+    append_raw(bytes, value);
+  append_raw(bytes, std::uint16_t{0});
+  const PolygonSoup soup = read_polygon_soup(write_text("read-stl-solid", "tri.stl", bytes));
+  ASSERT_EQ(soup.polygons.size(), 1U);
+  EXPECT_EQ(soup.points[2], Vec3(0, 1, 0));
+}
+
+TEST(ReadPly, ReadsAsciiPlyWithExtraElementsAndProperties) {
+  const fs::path path = write_text(
+      "read-ply", "tet.ply",
+      "ply\nformat ascii 1.0\ncomment made by hand\nelement vertex 4\n"
+      "property float x\nproperty float y\nproperty float z\nproperty uchar red\n"
+      "element face 4\nproperty list uchar int vertex_indices\nproperty int flags\n"
+      "element edge 1\nproperty int vertex1\nproperty int vertex2\nend_header\n"
+      "0 0 0 1\n1 0 0 2\n0 1 0 3\n0 0 1 4\n3 0 2 1 7\n3 0 1 3 7\n3 0 3 2 7\n3 1 2 3 7\n0 1\n");
+  const PolygonSoup soup = read_polygon_soup(path);
+  EXPECT_EQ(soup.points, tetrahedron().vertices);
+  ASSERT_EQ(soup.polygons.size(), 4U);
+  EXPECT_EQ(soup.polygons[1], (std::vector<int>{0, 1, 3}));
+}
+
+TEST(ReadPly, ReadsBigEndianPly) {
+  std::string bytes =
+      "ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
+      "property double z\nelement face 1\nproperty list uchar uint vertex_index\nend_header\n";
+  for (double value : {0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0}) append_raw(bytes, value, true);
+  append_raw(bytes, std::uint8_t{3});
+  for (std::uint32_t v : {0U, 1U, 2U}) append_raw(bytes, v, true);
+  const PolygonSoup soup = read_polygon_soup(write_text("read-ply-be", "tri.ply", bytes));
+  ASSERT_EQ(soup.polygons.size(), 1U);
+  EXPECT_EQ(soup.points[1], Vec3(1, 0, 0));
+  EXPECT_EQ(soup.polygons[0], (std::vector<int>{0, 1, 2}));
+}
+
+// ---- hostile and malformed files --------------------------------------------------------
+
+struct BadFile {
+  std::string name;
+  std::string content;
+  std::string expected;  ///< part of the message
+};
+
+std::string binary_stl_claiming(std::uint32_t triangles) {
+  std::string bytes(80, 'x');
+  append_raw(bytes, triangles);
+  bytes += std::string(50, '\0');
+  return bytes;
+}
+
+std::string stl_with_nan() {
+  std::string bytes(80, 'x');
+  append_raw(bytes, std::uint32_t{1});
+  for (int i = 0; i < 12; ++i)
+    append_raw(bytes, i == 4 ? std::numeric_limits<float>::quiet_NaN() : 0.F);
+  append_raw(bytes, std::uint16_t{0});
+  return bytes;
+}
+
+std::string junk(std::size_t size) {
+  std::mt19937 random(7);
+  std::string bytes;
+  for (std::size_t i = 0; i < size; ++i) bytes += static_cast<char>(random() & 0xff);
+  return bytes;
+}
+
+std::string binary_off_claiming(std::int32_t faces) {
+  std::string bytes = "OFF BINARY\n";
+  for (std::int32_t count : {3, faces, 0}) append_raw(bytes, count, true);
+  for (int i = 0; i < 9; ++i) append_raw(bytes, 0.F, true);
+  return bytes;
+}
+
+void PrintTo(const BadFile& bad, std::ostream* out) {
+  *out << bad.name;
+}
+
+class Malformed : public ::testing::TestWithParam<BadFile> {};
+
+TEST_P(Malformed, IsRejectedWithAMessageNamingTheFile) {
+  const BadFile& bad = GetParam();
+  const fs::path path = write_text("malformed", bad.name, bad.content);
+  const std::string message = read_error(path);
+  EXPECT_NE(message.find(path.string()), std::string::npos) << message;
+  EXPECT_NE(message.find(bad.expected), std::string::npos) << message;
+}
+
+const std::string ply_header =
+    "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+    "property float y\nproperty float z\n";
+
+INSTANTIATE_TEST_SUITE_P(
+    Files, Malformed,
+    ::testing::Values(
+        BadFile{"empty.obj", "", "empty"}, BadFile{"empty.stl", "", "empty"},
+        BadFile{"junk.stl", junk(4000), "declares"}, BadFile{"junk.ply", junk(4000), "line 'ply'"},
+        BadFile{"junk.off", junk(4000), "OFF keyword"}, BadFile{"junk.obj", junk(4000), "no faces"},
+        BadFile{"vertices.obj", "v 0 0 0\nv 1 0 0\n", "no faces"},
+        BadFile{"nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", "non-finite"},
+        BadFile{"inf.obj", "v 0 0 1e999\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "non-finite"},
+        BadFile{"nan.stl", stl_with_nan(), "non-finite"},
+        BadFile{"short-vertex.obj", "v 0 0\n", "line 1"},
+        BadFile{"range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", "do not exist"},
+        BadFile{"zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", "do not exist"},
+        BadFile{"two.obj", "v 0 0 0\nv 1 0 0\nf 1 2\n", "fewer than 3"},
+        BadFile{"range.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n", "do not exist"},
+        BadFile{"huge.stl", binary_stl_claiming(1U << 31), "declares 2147483648 triangles"},
+        BadFile{"huge.off", "OFF\n3 2147483646 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+                "face 1 of 2147483646"},
+        BadFile{"huge-face.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2147483647 0 1 2\n",
+                "invalid face size"},
+        BadFile{"huge-binary.off", binary_off_claiming(std::numeric_limits<std::int32_t>::max()),
+                "declares"},
+        BadFile{
+            "huge.ply",
+            ply_header +
+                "element face 2147483648\nproperty list uchar int vertex_indices\nend_header\n" +
+                std::string(40, '\0'),
+            "declares 2147483648 face"},
+        BadFile{"huge-list.ply",
+                ply_header + "element face 1\nproperty list uint int vertex_indices\nend_header\n" +
+                    std::string(36, '\0') + std::string("\x00\x00\x00\x40", 4) +
+                    std::string(12, '\0'),
+                "file ends early"},
+        BadFile{"bad.ply",
+                "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n0\n",
+                "no x, y and z"},
+        BadFile{"model.xyz", "v 0 0 0\n", "unknown mesh format"}));
+
+TEST(ReadPolygonSoup, MissingFileAndFolderAreInputErrors) {
+  const fs::path dir = test::scratch_dir("missing");
+  EXPECT_NE(read_error(dir / "none.obj").find("no such file"), std::string::npos);
+  fs::create_directories(dir / "folder.obj");
+  EXPECT_NE(read_error(dir / "folder.obj").find("folder"), std::string::npos);
+}
+
+TEST(WriteMesh, UnknownExtensionAndUnwritablePathFail) {
+  const fs::path dir = test::scratch_dir("write-fail");
+  EXPECT_THROW(write_mesh(cube(), dir / "cube.xyz"), UsageError);
+  EXPECT_THROW(write_mesh(cube(), dir / "no-such-folder" / "cube.obj"), IoError);
+}
+
+// ---- triangulation ----------------------------------------------------------------------
+
+/// An L-shaped prism whose end faces are non-convex hexagons starting at the reflex corner's
+/// neighbour, where a fan triangulation would leave the polygon.
+PolygonSoup l_prism() {
+  const std::vector<Vec3> outline = {{2, 1, 0}, {1, 1, 0}, {1, 2, 0},
+                                     {0, 2, 0}, {0, 0, 0}, {2, 0, 0}};
+  PolygonSoup soup;
+  for (const Vec3& p : outline) soup.points.push_back(p);
+  for (const Vec3& p : outline) soup.points.push_back(p + Vec3(0, 0, 1));
+  soup.polygons.push_back({5, 4, 3, 2, 1, 0});    // bottom, seen from below
+  soup.polygons.push_back({6, 7, 8, 9, 10, 11});  // top
+  for (int i = 0; i < 6; ++i) soup.polygons.push_back({i, (i + 1) % 6, (i + 1) % 6 + 6, i + 6});
+  return soup;
+}
+
+TEST(Triangulate, NonConvexPolygonsComeOutRight) {
+  int triangulated = 0;
+  const Mesh mesh = triangulate_polygons(l_prism(), &triangulated);
+  EXPECT_EQ(triangulated, 8);
+  EXPECT_EQ(mesh.faces.size(), 2U * 4 + 6U * 2);
+  EXPECT_NEAR(surface_area(mesh), 2 * 3 + 8, 1e-12);
+  EXPECT_NEAR(signed_volume(mesh), 3, 1e-12);
+  EXPECT_TRUE(check_solid(mesh).usable()) << describe_problems(check_solid(mesh));
+}
+
+TEST(Triangulate, SelfCrossingPolygonsAreRejected) {
+  PolygonSoup bowtie;
+  bowtie.points = {{0, 0, 0}, {1, 1, 0}, {1, 0, 0}, {0, 1, 0}};
+  bowtie.polygons = {{0, 1, 2, 3}};
+  EXPECT_THROW(triangulate_polygons(bowtie), InputError);
+  PolygonSoup star;
+  for (int i = 0; i < 5; ++i) {
+    const double angle = 2 * std::numbers::pi * i / 5;
+    star.points.emplace_back(std::cos(angle), std::sin(angle), 0);
+  }
+  star.polygons = {{0, 2, 4, 1, 3}};
+  EXPECT_THROW(triangulate_polygons(star), InputError);
+}
+
+TEST(Triangulate, RepeatedCornersCollapse) {
+  PolygonSoup soup;
+  soup.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  soup.polygons = {{0, 1, 1, 2, 0}, {0, 1, 0, 1}};
+  const Mesh mesh = triangulate_polygons(soup);
+  ASSERT_EQ(mesh.faces.size(), 2U);
+  EXPECT_EQ(mesh.faces[0], (Triangle{0, 1, 2}));
+  EXPECT_EQ(mesh.faces[1][0], mesh.faces[1][2]);  // degenerate, left for the repair
+}
+
+// ---- checks -----------------------------------------------------------------------------
+
+TEST(CheckSolid, ClosedSolidsAreUsable) {
+  for (const Mesh& mesh : {tetrahedron(), cube(), torus()}) {
+    const SolidCheck check = check_solid(mesh);
+    EXPECT_TRUE(check.usable()) << describe_problems(check);
+    EXPECT_TRUE(describe_problems(check).empty());
+    ASSERT_EQ(check.components.size(), 1U);
+    EXPECT_GT(check.components[0].signed_volume, 0.0);
+  }
+  EXPECT_EQ(check_solid(cube()).components[0].genus(), 0);
+  EXPECT_EQ(check_solid(torus()).components[0].genus(), 1);
+  EXPECT_DOUBLE_EQ(check_solid(cube(Vec3(5, 5, 5), 2)).components[0].signed_volume, 8.0);
+}
+
+TEST(CheckSolid, TwoSeparateCubesAreTwoComponents) {
+  const SolidCheck check = check_solid(combined(cube(), cube(Vec3(2, 0, 0))));
+  EXPECT_TRUE(check.usable()) << describe_problems(check);
+  EXPECT_EQ(check.components.size(), 2U);
+  EXPECT_TRUE(check.intersections_tested);
+}
+
+TEST(CheckSolid, HoleIsBoundary) {
+  Mesh mesh = cube();
+  mesh.faces.pop_back();
+  const SolidCheck check = check_solid(mesh);
+  EXPECT_FALSE(check.usable());
+  EXPECT_EQ(check.boundary_edges, 3);
+  EXPECT_FALSE(check.intersections_tested);
+  EXPECT_FALSE(check.components[0].genus());
+  EXPECT_NE(describe_problems(check).find("not a closed 2-manifold: 3 boundary edges"),
+            std::string::npos);
+}
+
+TEST(CheckSolid, CubesSharingAnEdgeAreNonManifold) {
+  Mesh mesh = combined(cube(), cube(Vec3(1, 1, 0)));
+  merge_duplicate_vertices(mesh);
+  const SolidCheck check = check_solid(mesh);
+  EXPECT_FALSE(check.usable());
+  EXPECT_EQ(check.non_manifold_edges, 1);
+  EXPECT_EQ(check.non_manifold_vertices, 2);
+  EXPECT_EQ(check.boundary_edges, 0);
+  EXPECT_NE(describe_problems(check).find("1 non-manifold edge, 2 non-manifold vertices"),
+            std::string::npos);
+}
+
+TEST(CheckSolid, CubesSharingAVertexHaveANonManifoldVertex) {
+  Mesh mesh = combined(cube(), cube(Vec3(1, 1, 1)));
+  merge_duplicate_vertices(mesh);
+  const SolidCheck check = check_solid(mesh);
+  EXPECT_EQ(check.non_manifold_vertices, 1);
+  EXPECT_EQ(check.non_manifold_edges, 0);
+  EXPECT_FALSE(check.usable());
+}
+
+TEST(CheckSolid, FlippedFaceIsMisoriented) {
+  Mesh mesh = cube();
+  std::swap(mesh.faces[0][1], mesh.faces[0][2]);
+  const SolidCheck check = check_solid(mesh);
+  EXPECT_EQ(check.misoriented_edges, 3);
+  EXPECT_FALSE(check.usable());
+  EXPECT_NE(describe_problems(check).find("disagree in orientation"), std::string::npos);
+}
+
+TEST(CheckSolid, InterpenetratingCubesIntersect) {
+  const SolidCheck check = check_solid(combined(cube(), cube(Vec3(0.5, 0.5, 0.5))));
+  EXPECT_TRUE(check.closed_manifold());
+  EXPECT_GT(check.intersecting_face_pairs, 0);
+  ASSERT_EQ(check.intersecting_components.size(), 1U);
+  EXPECT_EQ(check.intersecting_components[0], (std::pair<int, int>{0, 1}));
+  EXPECT_FALSE(check.usable());
+  EXPECT_NE(describe_problems(check).find("components 1 and 2 intersect"), std::string::npos);
+}
+
+TEST(CheckSolid, FoldedCubeSelfIntersects) {
+  Mesh mesh = cube();
+  mesh.vertices[7] = Vec3(0.4, 0.3, -0.5);  // the top corner pushed through the bottom
+  const SolidCheck check = check_solid(mesh);
+  EXPECT_TRUE(check.closed_manifold());
+  EXPECT_GT(check.intersecting_face_pairs, 0);
+  EXPECT_TRUE(check.intersecting_components.empty());
+  EXPECT_FALSE(check.usable());
+}
+
+TEST(CheckSolid, NestedCubesAreReported) {
+  const SolidCheck check =
+      check_solid(combined(cube(Vec3::Zero(), 3), inverted(cube(Vec3(1, 1, 1)))));
+  EXPECT_EQ(check.intersecting_face_pairs, 0);
+  ASSERT_EQ(check.nested_components.size(), 1U);
+  EXPECT_EQ(check.nested_components[0], (std::pair<int, int>{1, 0}));
+  EXPECT_EQ(check.inward_components(), 1);
+  EXPECT_FALSE(check.usable());
+  EXPECT_NE(describe_problems(check).find("inside another"), std::string::npos);
+}
+
+TEST(CheckSolid, InvertedCubeIsInward) {
+  const SolidCheck check = check_solid(inverted(cube()));
+  EXPECT_TRUE(check.closed_manifold());
+  EXPECT_EQ(check.inward_components(), 1);
+  EXPECT_FALSE(check.usable());
+  EXPECT_NE(describe_problems(check).find("oriented inward"), std::string::npos);
+}
+
+TEST(CheckSolid, EmptyMeshIsNotUsable) {
+  EXPECT_FALSE(check_solid(Mesh{}).usable());
+  EXPECT_EQ(describe_problems(check_solid(Mesh{})), "no faces");
+}
+
+// ---- repairs ----------------------------------------------------------------------------
+
+TEST(Repair, UnreferencedVerticesAreRemoved) {
+  Mesh mesh = cube();
+  mesh.vertices.insert(mesh.vertices.begin(), Vec3(9, 9, 9));
+  for (Triangle& t : mesh.faces) {
+    for (int& v : t) ++v;
+  }
+  mesh.vertices.emplace_back(7, 7, 7);
+  EXPECT_EQ(remove_unreferenced_vertices(mesh), 2);
+  EXPECT_EQ(mesh.vertices, cube().vertices);
+  EXPECT_EQ(mesh.faces, cube().faces);
+}
+
+/// A cube whose +x side uses its own copies of its four corners: open along the seam.
+Mesh cube_with_seam() {
+  Mesh mesh = cube();
+  for (int v : {1, 3, 5, 7}) mesh.vertices.push_back(mesh.vertices[v]);
+  for (int f : {10, 11}) {
+    for (int& v : mesh.faces[f]) v = 8 + (v - 1) / 2;
+  }
+  return mesh;
+}
+
+TEST(Repair, DuplicateVerticesAlongASeamAreMerged) {
+  Mesh mesh = cube_with_seam();
+  EXPECT_EQ(check_solid(mesh).boundary_edges, 8);
+  EXPECT_EQ(merge_duplicate_vertices(mesh), 4);
+  EXPECT_EQ(mesh.vertices.size(), 8U);
+  EXPECT_TRUE(check_solid(mesh).usable());
+}
+
+TEST(Repair, DegenerateFacesThatCancelAreRemoved) {
+  Mesh mesh = cube();
+  mesh.faces.push_back({0, 0, 5});        // repeated index
+  mesh.vertices.emplace_back(0.5, 0, 0);  // a zero-area fin on the edge 0-1
+  mesh.faces.push_back({0, 1, 8});
+  mesh.faces.push_back({8, 1, 0});
+  EXPECT_EQ(check_solid(mesh).degenerate_faces, 3);
+  EXPECT_EQ(remove_degenerate_faces(mesh), 3);
+  EXPECT_EQ(mesh.faces, cube().faces);
+  EXPECT_EQ(remove_unreferenced_vertices(mesh), 1);
+}
+
+TEST(Repair, ZeroAreaCapNeededToStayClosedIsKept) {
+  // Split the bottom triangle {0, 2, 1} at the midpoint m of its edge 0-1 (a T-junction with
+  // the side face {0, 1, 4}) and close the crack with the zero-area cap {0, m, 1}.
+  Mesh mesh = cube();
+  mesh.vertices.emplace_back(0.5, 0, 0);
+  mesh.faces[0] = {0, 2, 8};
+  mesh.faces.push_back({8, 2, 1});
+  mesh.faces.push_back({0, 8, 1});
+  const SolidCheck before = check_solid(mesh);
+  ASSERT_TRUE(before.closed_manifold()) << describe_problems(before);
+  EXPECT_EQ(before.degenerate_faces, 1);
+  EXPECT_EQ(remove_degenerate_faces(mesh), 0);
+  EXPECT_FALSE(check_solid(mesh).usable());
+  EXPECT_NE(describe_problems(check_solid(mesh)).find("1 degenerate (zero-area) face"),
+            std::string::npos);
+}
+
+TEST(Repair, InwardComponentsAreFlipped) {
+  Mesh mesh =
+      combined(combined(inverted(cube()), cube(Vec3(3, 0, 0))), inverted(cube(Vec3(-3, 0, 0))));
+  EXPECT_EQ(orient_outward(mesh), 2);
+  const SolidCheck check = check_solid(mesh);
+  EXPECT_TRUE(check.usable()) << describe_problems(check);
+  EXPECT_EQ(orient_outward(mesh), 0);
+}
+
+TEST(Repair, OpenComponentIsNotFlipped) {
+  Mesh mesh = inverted(cube());
+  mesh.faces.pop_back();
+  EXPECT_EQ(orient_outward(mesh), 0);
+}
+
+TEST(Repair, RepairSolidFixesOnlyWhatTheModeAllows) {
+  Mesh mesh = inverted(cube_with_seam());
+  mesh.faces.push_back({2, 2, 3});
+  mesh.vertices.emplace_back(4, 4, 4);
+  Mesh strict = mesh;
+
+  const RepairReport report = repair_solid(mesh);
+  EXPECT_EQ(report.unreferenced_vertices_removed, 1);
+  EXPECT_EQ(report.duplicate_vertices_merged, 4);
+  EXPECT_EQ(report.degenerate_faces_removed, 1);
+  EXPECT_EQ(report.components_flipped, 1);
+  EXPECT_FALSE(report.nothing_fixed());
+  EXPECT_TRUE(check_solid(mesh).usable());
+
+  const RepairReport strict_report = repair_solid(strict, RepairMode::strict);
+  EXPECT_EQ(strict_report.duplicate_vertices_merged, 4);
+  EXPECT_EQ(strict_report.degenerate_faces_removed, 0);
+  EXPECT_EQ(strict_report.components_flipped, 0);
+  const SolidCheck check = check_solid(strict);
+  EXPECT_EQ(check.degenerate_faces, 1);
+  EXPECT_EQ(check.inward_components(), 1);
+  EXPECT_FALSE(check.usable());
+}
+
+// ---- loading ----------------------------------------------------------------------------
+
+TEST(LoadSolid, RepairsAndReportsOrRejectsNamingTheFile) {
+  const fs::path dir = test::scratch_dir("load-solid");
+  write_mesh(inverted(cube()), dir / "inverted.off");
+  const LoadedMesh loaded = load_solid(dir / "inverted.off");
+  EXPECT_EQ(loaded.report.components_flipped, 1);
+  EXPECT_TRUE(loaded.check.usable());
+  EXPECT_GT(signed_volume(loaded.mesh), 0.0);
+
+  try {
+    load_solid(dir / "inverted.off", {RepairMode::strict});
+    FAIL() << "strict mode must not fix the orientation";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("inverted.off: 1 component is oriented inward"),
+              std::string::npos)
+        << e.what();
+  }
+
+  Mesh open = cube();
+  open.faces.resize(10);
+  write_mesh(open, dir / "open.stl");
+  try {
+    load_solid(dir / "open.stl");
+    FAIL() << "an open mesh must be rejected";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("open.stl: not a closed 2-manifold: 4 boundary edges"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(LoadSolid, StlIsMergedEvenInStrictMode) {
+  const fs::path path = test::scratch_dir("load-stl") / "cube.stl";
+  write_mesh(cube(), path);
+  const LoadedMesh loaded = load_solid(path, {RepairMode::strict});
+  EXPECT_EQ(loaded.mesh.vertices.size(), 8U);
+  EXPECT_EQ(loaded.report.duplicate_vertices_merged, 28);
+}
+
+TEST(LoadSolid, PolygonMeshIsTriangulated) {
+  const fs::path path =
+      write_text("load-polygons", "cube.obj",
+                 "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0 0 1\nv 1 0 1\nv 0 1 1\nv 1 1 1\n"
+                 "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n");
+  const LoadedMesh loaded = load_solid(path);
+  EXPECT_EQ(loaded.report.polygons_triangulated, 6);
+  EXPECT_EQ(loaded.mesh.faces.size(), 12U);
+  EXPECT_NEAR(signed_volume(loaded.mesh), 1.0, 1e-15);
+}
+
+TEST(MeshInfo, FiguresInModelUnitsAndMillimetres) {
+  LoadedMesh loaded;
+  loaded.mesh = combined(cube(), cube(Vec3(2, 0, 0), 2));
+  loaded.check = check_solid(loaded.mesh);
+  loaded.report.unreferenced_vertices_removed = 3;
+  const MeshInfo info = mesh_info(loaded, "two.obj", Unit::cm);
+  EXPECT_EQ(info.faces, 24);
+  EXPECT_EQ(info.components.size(), 2U);
+  EXPECT_DOUBLE_EQ(info.volume, 9.0);
+  EXPECT_DOUBLE_EQ(info.surface_area, 6.0 + 24.0);
+  const std::string text = format_text(info);
+  EXPECT_NE(text.find("2 (2 of genus 0)"), std::string::npos) << text;
+  EXPECT_NE(text.find("4 x 2 x 2 cm = 40 x 20 x 20 mm"), std::string::npos) << text;
+  EXPECT_NE(text.find("9000 mm^3"), std::string::npos) << text;
+  EXPECT_NE(text.find("3 unreferenced vertices removed"), std::string::npos) << text;
+  const nlohmann::json json = to_json(info);
+  EXPECT_EQ(json["faces"], 24);
+  EXPECT_EQ(json["size_mm"][0], 40.0);
+  EXPECT_DOUBLE_EQ(json["components"][1]["volume"].get<double>(), 8.0);
+  EXPECT_EQ(json["fixed"]["unreferenced_vertices_removed"], 3);
+}
+
+}  // namespace
+}  // namespace hfb
