@@ -470,7 +470,8 @@ TEST(CheckSolid, NestedCubesAreReported) {
   EXPECT_EQ(check.nested_components[0], (std::pair<int, int>{1, 0}));
   EXPECT_EQ(check.inward_components(), 1);
   EXPECT_FALSE(check.usable());
-  EXPECT_NE(describe_problems(check).find("inside another"), std::string::npos);
+  EXPECT_NE(describe_problems(check).find("component 2 lies inside component 1"),
+            std::string::npos);
 }
 
 TEST(CheckSolid, InvertedCubeIsInward) {

@@ -279,8 +279,14 @@ std::string describe_problems(const SolidCheck& check) {
       counts.push_back(plural(check.misoriented_edges, "edge", "edges") +
                        " where neighbouring faces disagree in orientation");
     }
-    problems.push_back("not a closed 2-manifold: " + join(counts, ", ") +
-                       "; close the holes or remesh");
+    std::vector<std::string> remedies;
+    if (check.boundary_edges > 0) remedies.emplace_back("close the holes");
+    if (check.non_manifold_edges > 0 || check.non_manifold_vertices > 0) {
+      remedies.emplace_back("separate the parts that touch in edges or vertices");
+    }
+    if (check.misoriented_edges > 0) remedies.emplace_back("orient the faces consistently");
+    problems.push_back("not a closed 2-manifold: " + join(counts, ", ") + "; " +
+                       join(remedies, ", ") + " or remesh");
   }
   if (check.degenerate_faces > 0) {
     problems.push_back(plural(check.degenerate_faces, "degenerate (zero-area) face",
@@ -303,11 +309,15 @@ std::string describe_problems(const SolidCheck& check) {
     problems.push_back(text + "; repair the mesh, e.g. with a boolean union of its parts");
   }
   if (!check.nested_components.empty()) {
-    problems.push_back(
-        plural(static_cast<int>(check.nested_components.size()), "component lies",
-               "components lie") +
-        " inside another (inner in outer: " + component_list(check.nested_components, " in ") +
-        "); cavities and nested parts cannot be milled, remove them");
+    const auto& nested = check.nested_components;
+    const std::string which =
+        nested.size() == 1 ? "component " + std::to_string(nested[0].first + 1) +
+                                 " lies inside component " + std::to_string(nested[0].second + 1)
+                           : std::to_string(nested.size()) + " components lie inside others (" +
+                                 component_list(nested, " in ") + ")";
+    problems.push_back(which +
+                       ": a cavity or a nested part, which cannot be milled; remove the inner "
+                       "component");
   }
   return join(problems, "; ");
 }

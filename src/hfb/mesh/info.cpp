@@ -36,15 +36,17 @@ std::string components_text(const MeshInfo& info) {
 std::string fixed_text(const RepairReport& fixed) {
   if (fixed.nothing_fixed()) return "nothing";
   std::string text;
-  const auto add = [&text](int count, const char* what) {
+  const auto add = [&text](int count, const char* singular, const char* plural) {
     if (count == 0) return;
-    text += (text.empty() ? "" : ", ") + std::to_string(count) + " " + what;
+    text +=
+        (text.empty() ? "" : ", ") + std::to_string(count) + " " + (count == 1 ? singular : plural);
   };
-  add(fixed.polygons_triangulated, "polygons triangulated");
-  add(fixed.unreferenced_vertices_removed, "unreferenced vertices removed");
-  add(fixed.duplicate_vertices_merged, "duplicate vertices merged");
-  add(fixed.degenerate_faces_removed, "degenerate faces removed");
-  add(fixed.components_flipped, "inward components flipped");
+  add(fixed.polygons_triangulated, "polygon triangulated", "polygons triangulated");
+  add(fixed.unreferenced_vertices_removed, "unreferenced vertex removed",
+      "unreferenced vertices removed");
+  add(fixed.duplicate_vertices_merged, "duplicate vertex merged", "duplicate vertices merged");
+  add(fixed.degenerate_faces_removed, "degenerate face removed", "degenerate faces removed");
+  add(fixed.components_flipped, "inward component flipped", "inward components flipped");
   return text;
 }
 

@@ -52,6 +52,16 @@ PolygonSoup parse_by_extension(const std::string& extension, std::string_view co
   return format::parse_ply(content);
 }
 
+std::string count_of(std::size_t count, const char* singular, const char* plural) {
+  return std::to_string(count) + " " + (count == 1 ? singular : plural);
+}
+
+std::string upper(std::string text) {
+  std::transform(text.begin(), text.end(), text.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
+  return text;
+}
+
 /// The checks every format shares; throws InputError naming the file.
 void validate_soup(const PolygonSoup& soup, const std::string& name) {
   if (soup.points.size() >= static_cast<std::size_t>(std::numeric_limits<int>::max())) {
@@ -74,14 +84,14 @@ void validate_soup(const PolygonSoup& soup, const std::string& name) {
     }
   }
   if (short_polygons > 0) {
-    throw InputError(name + ": " + std::to_string(short_polygons) +
-                     " faces have fewer than 3 vertices");
+    throw InputError(name + ": " + count_of(short_polygons, "face has", "faces have") +
+                     " fewer than 3 vertices");
   }
   if (bad_indices > 0) {
-    throw InputError(name + ": " + std::to_string(bad_indices) +
-                     " face corners refer to vertices that do not exist (first in face " +
-                     std::to_string(first_bad_polygon) + ", counting from 0; the file has " +
-                     std::to_string(vertex_count) + " vertices)");
+    throw InputError(
+        name + ": " + count_of(bad_indices, "face corner refers", "face corners refer") +
+        " to vertices that do not exist (first in face " + std::to_string(first_bad_polygon) +
+        ", counting from 0; the file has " + std::to_string(vertex_count) + " vertices)");
   }
   std::size_t non_finite = 0;
   std::size_t first_non_finite = 0;
@@ -89,8 +99,8 @@ void validate_soup(const PolygonSoup& soup, const std::string& name) {
     if (!soup.points[v].allFinite() && non_finite++ == 0) first_non_finite = v;
   }
   if (non_finite > 0) {
-    throw InputError(name + ": " + std::to_string(non_finite) +
-                     " vertices have non-finite coordinates (NaN or infinite; first: vertex " +
+    throw InputError(name + ": " + count_of(non_finite, "vertex has", "vertices have") +
+                     " non-finite coordinates (NaN or infinite; first: vertex " +
                      std::to_string(first_non_finite) + ", counting from 0)");
   }
 }
@@ -109,7 +119,7 @@ PolygonSoup read_polygon_soup(const fs::path& path) {
   try {
     soup = parse_by_extension(extension, content);
   } catch (const format::FormatError& e) {
-    throw InputError(name + ": not a valid " + extension.substr(1) + " file: " + e.what());
+    throw InputError(name + ": not a valid " + upper(extension.substr(1)) + " file: " + e.what());
   }
   validate_soup(soup, name);
   return soup;
