@@ -7,6 +7,7 @@
 #include <numbers>
 #include <random>
 #include <string>
+#include <sys/stat.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -315,11 +316,13 @@ INSTANTIATE_TEST_SUITE_P(
                 "no x, y and z"},
         BadFile{"model.xyz", "v 0 0 0\n", "unknown mesh format"}));
 
-TEST(ReadPolygonSoup, MissingFileAndFolderAreInputErrors) {
+TEST(ReadPolygonSoup, MissingFileFolderAndPipeAreInputErrors) {
   const fs::path dir = test::scratch_dir("missing");
   EXPECT_NE(read_error(dir / "none.obj").find("no such file"), std::string::npos);
   fs::create_directories(dir / "folder.obj");
   EXPECT_NE(read_error(dir / "folder.obj").find("folder"), std::string::npos);
+  ASSERT_EQ(mkfifo((dir / "pipe.obj").c_str(), 0600), 0);  // reading it would block
+  EXPECT_NE(read_error(dir / "pipe.obj").find("not a regular file"), std::string::npos);
 }
 
 TEST(WriteMesh, UnknownExtensionAndUnwritablePathFail) {
@@ -391,6 +394,15 @@ TEST(CheckSolid, ClosedSolidsAreUsable) {
   EXPECT_EQ(check_solid(cube()).components[0].genus(), 0);
   EXPECT_EQ(check_solid(torus()).components[0].genus(), 1);
   EXPECT_DOUBLE_EQ(check_solid(cube(Vec3(5, 5, 5), 2)).components[0].signed_volume, 8.0);
+}
+
+TEST(CheckSolid, FaceOrderDoesNotMatter) {
+  Mesh mesh = torus();
+  std::mt19937 random(3);
+  std::shuffle(mesh.faces.begin(), mesh.faces.end(), random);
+  const SolidCheck check = check_solid(mesh);
+  EXPECT_TRUE(check.intersections_tested);
+  EXPECT_TRUE(check.usable()) << describe_problems(check);
 }
 
 TEST(CheckSolid, TwoSeparateCubesAreTwoComponents) {

@@ -8,6 +8,7 @@
 #include <CGAL/Side_of_triangle_mesh.h>
 
 #include "hfb/mesh/cgal_mesh.hpp"
+#include "hfb/mesh/repair.hpp"
 #include "hfb/mesh/topology.hpp"
 
 namespace hfb {
@@ -99,8 +100,9 @@ void measure_components(const Mesh& mesh, const topology::Components& components
   }
 }
 
-/// Pairs of faces (mesh indices) that intersect other than in a shared edge or vertex.
-std::vector<std::pair<int, int>> intersecting_faces(const Mesh& mesh) {
+/// Pairs of faces (mesh indices) that intersect other than in a shared edge or vertex;
+/// nullopt when some face could not be added to the halfedge mesh (and so not be tested).
+std::optional<std::vector<std::pair<int, int>>> intersecting_faces(const Mesh& mesh) {
   cgal::InexactMesh sm;
   std::vector<cgal::InexactMesh::Vertex_index> vertex;
   vertex.reserve(mesh.vertices.size());
@@ -109,9 +111,10 @@ std::vector<std::pair<int, int>> intersecting_faces(const Mesh& mesh) {
   for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
     const Triangle& t = mesh.faces[f];
     if (topology::has_repeated_index(t)) continue;
-    if (sm.add_face(vertex[t[0]], vertex[t[1]], vertex[t[2]]) != cgal::InexactMesh::null_face()) {
-      mesh_face.push_back(f);
+    if (sm.add_face(vertex[t[0]], vertex[t[1]], vertex[t[2]]) == cgal::InexactMesh::null_face()) {
+      return std::nullopt;
     }
+    mesh_face.push_back(f);
   }
   std::vector<std::pair<cgal::InexactMesh::Face_index, cgal::InexactMesh::Face_index>> found;
   CGAL::Polygon_mesh_processing::self_intersections(sm, std::back_inserter(found));
@@ -128,7 +131,10 @@ std::vector<std::pair<int, int>> intersecting_faces(const Mesh& mesh) {
 
 void find_intersections(const Mesh& mesh, const topology::Components& components,
                         SolidCheck& check) {
-  const std::vector<std::pair<int, int>> pairs = intersecting_faces(mesh);
+  const std::optional<std::vector<std::pair<int, int>>> found = intersecting_faces(mesh);
+  check.intersections_tested = found.has_value();
+  if (!found) return;
+  const std::vector<std::pair<int, int>>& pairs = *found;
   check.intersecting_face_pairs = static_cast<int>(pairs.size());
   for (const auto& [f, g] : pairs) {
     const int a = components.of_face[f];
@@ -150,6 +156,7 @@ cgal::InexactMesh component_mesh(const Mesh& mesh, const topology::Components& c
   for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
     if (components.of_face[f] == c) part.faces.push_back(mesh.faces[f]);
   }
+  remove_unreferenced_vertices(part);
   return cgal::to_surface_mesh<cgal::InexactMesh>(part);
 }
 
@@ -253,10 +260,10 @@ SolidCheck check_solid(const Mesh& mesh) {
     check.components[c].closed_manifold = component_closed[c];
 
   if (check.faces > 0 && check.closed_manifold()) {
-    check.intersections_tested = true;
     find_intersections(mesh, components, check);
-    if (check.intersecting_face_pairs == 0 && components.count > 1)
+    if (check.intersections_tested && check.intersecting_face_pairs == 0 && components.count > 1) {
       find_nesting(mesh, components, check);
+    }
   }
   return check;
 }
@@ -282,11 +289,16 @@ std::string describe_problems(const SolidCheck& check) {
     std::vector<std::string> remedies;
     if (check.boundary_edges > 0) remedies.emplace_back("close the holes");
     if (check.non_manifold_edges > 0 || check.non_manifold_vertices > 0) {
-      remedies.emplace_back("separate the parts that touch in edges or vertices");
+      remedies.emplace_back("separate or unite the parts that touch");
     }
     if (check.misoriented_edges > 0) remedies.emplace_back("orient the faces consistently");
     problems.push_back("not a closed 2-manifold: " + join(counts, ", ") + "; " +
                        join(remedies, ", ") + " or remesh");
+  }
+  if (check.closed_manifold() && !check.intersections_tested) {
+    problems.emplace_back(
+        "self-intersections could not be tested (CGAL's halfedge mesh rejected a face); "
+        "please report this mesh");
   }
   if (check.degenerate_faces > 0) {
     problems.push_back(plural(check.degenerate_faces, "degenerate (zero-area) face",

@@ -42,7 +42,8 @@ struct SolidCheck {
   /// Ordered by their first face; faces with a repeated vertex belong to none.
   std::vector<ComponentCheck> components;
   /// Intersections and nesting are tested on closed 2-manifolds only (they are meaningless
-  /// otherwise); nesting only when nothing intersects.
+  /// otherwise); nesting only when nothing intersects. False also when CGAL's halfedge mesh
+  /// refuses a face, which makes the mesh unusable rather than unchecked.
   bool intersections_tested = false;
   /// Pairs of faces that meet other than in a shared edge or vertex (exact predicates).
   int intersecting_face_pairs = 0;
@@ -59,7 +60,8 @@ struct SolidCheck {
 };
 
 /// Checks topology (edges, vertices, components, genus), orientation, degenerate faces,
-/// self-intersections (CGAL, exact predicates) and nested components.
+/// self-intersections (CGAL, exact predicates) and nested components. Faces must index
+/// existing vertices and coordinates must be finite (read_polygon_soup guarantees both).
 SolidCheck check_solid(const Mesh& mesh);
 
 /// What makes the mesh unusable, with counts and what to do about it ("not a closed

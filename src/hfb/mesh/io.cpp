@@ -34,6 +34,8 @@ std::string read_whole_file(const fs::path& path) {
   const fs::file_status status = fs::status(path, error);
   if (!fs::exists(status)) throw InputError(name + ": no such file");
   if (fs::is_directory(status)) throw InputError(name + ": is a folder, not a mesh file");
+  // Devices and pipes could stream without end.
+  if (!fs::is_regular_file(status)) throw InputError(name + ": not a regular file");
   std::ifstream file(path, std::ios::binary);
   if (!file) throw InputError(name + ": cannot be opened: " + std::strerror(errno));
   std::string content;
