@@ -40,13 +40,13 @@ Mesh inverted(Mesh m) {
 }
 
 fs::path write_mesh_file(const std::string& name, const Mesh& mesh) {
-  const fs::path path = test::scratch_dir("cli-info-" + name) / name;
+  fs::path path = test::scratch_dir("cli-info-" + name) / name;
   write_mesh(mesh, path);
   return path;
 }
 
 fs::path write_text_file(const std::string& name, const std::string& content) {
-  const fs::path path = test::scratch_dir("cli-info-" + name) / name;
+  fs::path path = test::scratch_dir("cli-info-" + name) / name;
   test::write_file(path, content);
   return path;
 }

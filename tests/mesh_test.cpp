@@ -80,7 +80,7 @@ Mesh torus(int around = 24, int across = 12) {
 }
 
 fs::path write_text(const std::string& dir, const std::string& name, const std::string& content) {
-  const fs::path path = test::scratch_dir(dir) / name;
+  fs::path path = test::scratch_dir(dir) / name;
   test::write_file(path, content);
   return path;
 }

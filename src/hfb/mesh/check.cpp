@@ -15,14 +15,7 @@ namespace hfb {
 namespace {
 
 using topology::EdgeTable;
-
-int find_root(std::vector<int>& parent, int x) {
-  while (parent[x] != x) {
-    parent[x] = parent[parent[x]];
-    x = parent[x];
-  }
-  return x;
-}
+using topology::find_root;
 
 int corner_of(const Triangle& t, int vertex) {
   return t[0] == vertex ? 0 : (t[1] == vertex ? 1 : 2);

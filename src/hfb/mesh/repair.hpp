@@ -18,7 +18,7 @@ enum class RepairMode {
 
 /// How much each repair did.
 struct RepairReport {
-  int polygons_triangulated = 0;          ///< polygons with more than three corners split
+  int polygons_triangulated = 0;          ///< polygons with over three corners split (load_solid)
   int unreferenced_vertices_removed = 0;  ///< vertices no face uses
   int duplicate_vertices_merged = 0;      ///< vertices equal to an earlier one, merged into it
   int degenerate_faces_removed = 0;       ///< repeated-vertex or zero-area faces removed

@@ -6,7 +6,6 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 namespace hfb::topology {
-namespace {
 
 int find_root(std::vector<int>& parent, int x) {
   while (parent[x] != x) {
@@ -15,8 +14,6 @@ int find_root(std::vector<int>& parent, int x) {
   }
   return x;
 }
-
-}  // namespace
 
 bool has_repeated_index(const Triangle& t) {
   return t[0] == t[1] || t[1] == t[2] || t[2] == t[0];

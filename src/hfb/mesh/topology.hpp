@@ -9,6 +9,9 @@
 
 namespace hfb::topology {
 
+/// Root of x in a union-find forest (parent[root] == root), halving paths on the way.
+int find_root(std::vector<int>& parent, int x);
+
 /// True when the triangle names a vertex twice.
 bool has_repeated_index(const Triangle& t);
 /// True when the three points are exactly collinear (exact predicate), coincident ones included.

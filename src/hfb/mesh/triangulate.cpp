@@ -31,8 +31,10 @@ bool triangulate_polygon(const std::vector<Vec3>& points, const std::vector<int>
                          cgal::InexactMesh& scratch, std::vector<Triangle>& out) {
   scratch.clear();
   std::vector<cgal::InexactMesh::Vertex_index> vertices;
-  for (int v : corners)
+  vertices.reserve(corners.size());
+  for (int v : corners) {
     vertices.push_back(scratch.add_vertex({points[v].x(), points[v].y(), points[v].z()}));
+  }
   if (scratch.add_face(vertices) == cgal::InexactMesh::null_face()) return false;
   if (!CGAL::Polygon_mesh_processing::triangulate_faces(scratch)) return false;
   for (auto f : scratch.faces()) {
