@@ -371,6 +371,28 @@ TEST(Triangulate, SelfCrossingPolygonsAreRejected) {
   EXPECT_THROW(triangulate_polygons(star), InputError);
 }
 
+TEST(Triangulate, ReflexQuadUsesTheInnerDiagonal) {
+  PolygonSoup dart;
+  dart.points = {{0, 0, 0}, {2, 1, 0}, {0, 2, 0}, {1, 1, 0}};
+  dart.polygons = {{0, 1, 2, 3}};
+  const Mesh mesh = triangulate_polygons(dart);
+  ASSERT_EQ(mesh.faces.size(), 2U);
+  EXPECT_DOUBLE_EQ(surface_area(mesh), 1.0);  // the outer diagonal would cover area 3
+  for (int f = 0; f < 2; ++f) EXPECT_GT(face_normal(mesh, f).z(), 0.0);  // as the polygon
+}
+
+TEST(Triangulate, TouchingOutlinesAreRejected) {
+  PolygonSoup soup;
+  soup.points = {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0}, {1, 0, 0}, {2, 0, 0}};
+  for (const std::vector<int>& polygon :
+       std::vector<std::vector<int>>{{0, 1, 2, 3, 4},     // corner 4 lies on the edge 0-1
+                                     {0, 1, 2, 3, 5},     // corners 1 and 5 coincide
+                                     {0, 1, 2, 1, 3}}) {  // corner 1 twice, not in a row
+    soup.polygons = {polygon};
+    EXPECT_THROW(triangulate_polygons(soup), InputError) << ::testing::PrintToString(polygon);
+  }
+}
+
 TEST(Triangulate, RepeatedCornersCollapse) {
   PolygonSoup soup;
   soup.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
