@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 #include <random>
+#include <sstream>
 #include <string>
 #include <sys/stat.h>
 
@@ -181,6 +182,37 @@ TEST(ReadStl, ReadsAsciiStl) {
   const PolygonSoup soup = read_polygon_soup(path);
   ASSERT_EQ(soup.polygons.size(), 1U);
   EXPECT_EQ(soup.points[1], Vec3(1, 0, 0));
+}
+
+TEST(ReadStl, AsciiAndBinaryStlGiveTheSameSolid) {
+  const Mesh mesh = cube(Vec3(-1, 2, 0.5), 0.75);
+  std::ostringstream ascii;
+  ascii.precision(9);
+  ascii << "solid cube\n";
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+    const Vec3 n = face_normal(mesh, f);
+    ascii << "facet normal " << n.x() << ' ' << n.y() << ' ' << n.z() << "\nouter loop\n";
+    for (int v : mesh.faces[f]) {
+      ascii << "vertex " << mesh.vertices[v].x() << ' ' << mesh.vertices[v].y() << ' '
+            << mesh.vertices[v].z() << '\n';
+    }
+    ascii << "endloop\nendfacet\n";
+  }
+  ascii << "endsolid cube\n";
+  const fs::path dir = test::scratch_dir("stl-ascii-binary");
+  test::write_file(dir / "ascii.stl", ascii.str());
+  write_mesh(mesh, dir / "binary.stl");
+  const LoadedMesh from_ascii = load_solid(dir / "ascii.stl");
+  const LoadedMesh from_binary = load_solid(dir / "binary.stl");
+  EXPECT_EQ(from_ascii.mesh.vertices, from_binary.mesh.vertices);
+  EXPECT_EQ(from_ascii.mesh.faces, from_binary.mesh.faces);
+  ASSERT_EQ(from_ascii.mesh.faces.size(), mesh.faces.size());
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_EQ(from_ascii.mesh.vertices[from_ascii.mesh.faces[f][i]],
+                mesh.vertices[mesh.faces[f][i]]);
+    }
+  }
 }
 
 TEST(ReadStl, BinaryStlWhoseHeaderStartsWithSolidIsBinary) {

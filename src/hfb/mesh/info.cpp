@@ -92,7 +92,7 @@ std::string format_text(const MeshInfo& info) {
   line("components", components_text(info));
   line("surface", surface);
   line("bounding box",
-       "[" + triple(info.box.lo, ", ") + "] to [" + triple(info.box.hi, ", ") + "] " + unit);
+       "[" + triple(info.box.lo, ", ") + "] to [" + triple(info.box.hi, ", ") + "] (" + unit + ")");
   line("size", size);
   line("surface area", number(info.surface_area * mm * mm) + " mm^2");
   line("volume", number(info.volume * mm * mm * mm) + " mm^3");
