@@ -81,7 +81,7 @@ Mesh torus(int around = 24, int across = 12) {
 }
 
 fs::path write_text(const std::string& dir, const std::string& name, const std::string& content) {
-  fs::path path = test::scratch_dir(dir) / name;
+  fs::path path = test::scratch_dir("mesh-" + dir) / name;
   test::write_file(path, content);
   return path;
 }
@@ -112,7 +112,7 @@ TEST_P(WriteRead, RoundTripsExactly) {
   Mesh mesh = cube(Vec3(0.1, -1.0 / 3.0, 1e-7), 1.0 + 1e-12);
   const bool stl = GetParam() == ".stl";
   if (stl) mesh = cube(Vec3(0.5, -2, 4), 0.25);  // float-exact, as STL stores floats
-  const fs::path path = test::scratch_dir("mesh-roundtrip") / ("cube" + GetParam());
+  const fs::path path = test::scratch_dir("mesh-roundtrip" + GetParam()) / ("cube" + GetParam());
   write_mesh(mesh, path);
   const PolygonSoup soup = read_polygon_soup(path);
   Mesh back = triangulate_polygons(soup);
@@ -199,7 +199,7 @@ TEST(ReadStl, AsciiAndBinaryStlGiveTheSameSolid) {
     ascii << "endloop\nendfacet\n";
   }
   ascii << "endsolid cube\n";
-  const fs::path dir = test::scratch_dir("stl-ascii-binary");
+  const fs::path dir = test::scratch_dir("mesh-stl-ascii-binary");
   test::write_file(dir / "ascii.stl", ascii.str());
   write_mesh(mesh, dir / "binary.stl");
   const LoadedMesh from_ascii = load_solid(dir / "ascii.stl");
@@ -300,7 +300,7 @@ class Malformed : public ::testing::TestWithParam<BadFile> {};
 
 TEST_P(Malformed, IsRejectedWithAMessageNamingTheFile) {
   const BadFile& bad = GetParam();
-  const fs::path path = write_text("malformed", bad.name, bad.content);
+  const fs::path path = write_text("malformed-" + bad.name, bad.name, bad.content);
   const std::string message = read_error(path);
   EXPECT_NE(message.find(path.string()), std::string::npos) << message;
   EXPECT_NE(message.find(bad.expected), std::string::npos) << message;
@@ -349,7 +349,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"model.xyz", "v 0 0 0\n", "unknown mesh format"}));
 
 TEST(ReadPolygonSoup, MissingFileFolderAndPipeAreInputErrors) {
-  const fs::path dir = test::scratch_dir("missing");
+  const fs::path dir = test::scratch_dir("mesh-missing");
   EXPECT_NE(read_error(dir / "none.obj").find("no such file"), std::string::npos);
   fs::create_directories(dir / "folder.obj");
   EXPECT_NE(read_error(dir / "folder.obj").find("folder"), std::string::npos);
@@ -358,7 +358,7 @@ TEST(ReadPolygonSoup, MissingFileFolderAndPipeAreInputErrors) {
 }
 
 TEST(WriteMesh, UnknownExtensionAndUnwritablePathFail) {
-  const fs::path dir = test::scratch_dir("write-fail");
+  const fs::path dir = test::scratch_dir("mesh-write-fail");
   EXPECT_THROW(write_mesh(cube(), dir / "cube.xyz"), UsageError);
   EXPECT_THROW(write_mesh(cube(), dir / "no-such-folder" / "cube.obj"), IoError);
 }
@@ -656,7 +656,7 @@ TEST(Repair, RepairSolidFixesOnlyWhatTheModeAllows) {
 // ---- loading ----------------------------------------------------------------------------
 
 TEST(LoadSolid, RepairsAndReportsOrRejectsNamingTheFile) {
-  const fs::path dir = test::scratch_dir("load-solid");
+  const fs::path dir = test::scratch_dir("mesh-load-solid");
   write_mesh(inverted(cube()), dir / "inverted.off");
   const LoadedMesh loaded = load_solid(dir / "inverted.off");
   EXPECT_EQ(loaded.report.components_flipped, 1);
@@ -686,7 +686,7 @@ TEST(LoadSolid, RepairsAndReportsOrRejectsNamingTheFile) {
 }
 
 TEST(LoadSolid, StlIsMergedEvenInStrictMode) {
-  const fs::path path = test::scratch_dir("load-stl") / "cube.stl";
+  const fs::path path = test::scratch_dir("mesh-load-stl") / "cube.stl";
   write_mesh(cube(), path);
   const LoadedMesh loaded = load_solid(path, {RepairMode::strict});
   EXPECT_EQ(loaded.mesh.vertices.size(), 8U);
