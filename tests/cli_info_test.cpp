@@ -257,7 +257,8 @@ TEST(CliInfo, SharedModels) {
     EXPECT_GT(json["volume"].get<double>(), 0.0) << name;
     EXPECT_EQ(json["fixed"]["unreferenced_vertices_removed"], name == "airplane.obj" ? 1617 : 0)
         << name;
-    EXPECT_LT(seconds, 3.0) << name << " took " << seconds << " s (measured 0.05-0.2 s in Release)";
+    EXPECT_LT(seconds, 3.0) << name << " took " << seconds
+                            << " s (measured 0.12-0.45 s in Release on a busy machine)";
   }
 }
 
