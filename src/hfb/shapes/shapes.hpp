@@ -1,0 +1,109 @@
+// Procedural closed test meshes for tests, benchmarks and the demo. Every shape is a closed,
+// outward oriented 2-manifold without self-intersections or degenerate faces, with a
+// resolution parameter for small (tests) or large (benchmarks) meshes, and the same output on
+// every run. All lengths are in model units. Invalid options throw UsageError naming the
+// option. docs/shapes.md describes each shape and what it is good for testing.
+#pragma once
+
+#include <cstdint>
+
+#include "hfb/mesh/mesh.hpp"
+
+namespace hfb::shapes {
+
+/// An axis-aligned box with its minimum corner at the origin, each face a grid of quads.
+struct BoxOptions {
+  double size_x = 2.0;  ///< extent along x, model units, (0, 1e6]
+  double size_y = 2.0;  ///< extent along y, model units, (0, 1e6]
+  double size_z = 2.0;  ///< extent along z, model units, (0, 1e6]
+  int resolution = 8;   ///< grid cells along the longest side, [1, 1000]
+};
+Mesh box(const BoxOptions& options = {});
+
+/// An L profile in the xz plane (a foot along x, an upright along z, meeting at the origin)
+/// extruded along y.
+struct LShapeOptions {
+  double width = 2.0;      ///< foot length along x, model units, (0, 1e6]
+  double height = 2.0;     ///< upright height along z, model units, (0, 1e6]
+  double depth = 1.0;      ///< extrusion along y, model units, (0, 1e6]
+  double thickness = 0.5;  ///< thickness of foot and upright, model units, (0, min(width, height))
+  int resolution = 16;     ///< grid cells along the longest side, [1, 1000]
+};
+Mesh l_shape(const LShapeOptions& options = {});
+
+/// A staircase profile in the xz plane extruded along y: step i (from 0) spans
+/// x in [i, i + 1] * tread and rises to (i + 1) * rise.
+struct StairsOptions {
+  int steps = 4;        ///< number of steps, [1, 1000]
+  double tread = 0.5;   ///< step length along x, model units, (0, 1e6]
+  double rise = 0.5;    ///< step height along z, model units, (0, 1e6]
+  double depth = 1.0;   ///< extrusion along y, model units, (0, 1e6]
+  int resolution = 16;  ///< grid cells along the longest side, [1, 1000]
+};
+Mesh stairs(const StairsOptions& options = {});
+
+/// A square stem under a wider square cap, both centred on the z axis, stem base at z = 0.
+/// The cap's underside overhangs the stem on all four sides.
+struct MushroomOptions {
+  double stem_width = 0.6;   ///< stem side length, model units, (0, cap_width)
+  double stem_height = 1.0;  ///< model units, (0, 1e6]
+  double cap_width = 1.6;    ///< cap side length, model units, (stem_width, 1e6]
+  double cap_height = 0.5;   ///< cap thickness, model units, (0, 1e6]
+  int resolution = 16;       ///< grid cells along the longest side, [1, 1000]
+};
+Mesh mushroom(const MushroomOptions& options = {});
+
+/// A slab with a row of square through-holes along x (genus = holes), minimum corner at the
+/// origin; the holes are evenly spaced along x and centred along y.
+struct HoledSlabOptions {
+  double width = 4.0;      ///< extent along x, model units, (holes * hole_size, 1e6]
+  double depth = 1.5;      ///< extent along y, model units, (hole_size, 1e6]
+  double thickness = 0.5;  ///< extent along z, model units, (0, 1e6]
+  int holes = 3;           ///< number of through-holes (the genus), [1, 100]
+  double hole_size = 0.5;  ///< side length of each square hole, model units, (0, 1e6]
+  int resolution = 32;     ///< grid cells along the longest side, [1, 1000]
+};
+Mesh holed_slab(const HoledSlabOptions& options = {});
+
+/// A cube centred at the origin with square-pyramid spikes on its six faces (after the
+/// paper's cube-spike model, Figure 6): each face is split into spikes x spikes tiles, and
+/// each tile carries one pyramid on a centred square base.
+struct SpikyCubeOptions {
+  double size = 2.0;          ///< cube side length, model units, (0, 1e6]
+  int spikes = 1;             ///< spikes along each side of a face (spikes^2 per face), [1, 50]
+  double spike_height = 1.0;  ///< pyramid height above the face, model units, (0, 1e6]
+  double spike_base = 0.6;    ///< pyramid base side as a fraction of its tile side, (0, 1)
+  int resolution = 15;        ///< grid cells along a cube side, [spikes, 1000]
+};
+Mesh spiky_cube(const SpikyCubeOptions& options = {});
+
+/// A sphere centred at the origin: an icosahedron whose faces are split `subdivisions`
+/// times into four, projected onto the sphere (20 * 4^subdivisions faces).
+struct SphereOptions {
+  double radius = 1.0;   ///< model units, (0, 1e6]
+  int subdivisions = 3;  ///< [0, 9]
+};
+Mesh sphere(const SphereOptions& options = {});
+
+/// A torus (genus 1) around the z axis, centred at the origin.
+struct TorusOptions {
+  double major_radius = 1.0;   ///< centre of the tube to the z axis, model units, (0, 1e6]
+  double minor_radius = 0.35;  ///< tube radius, model units, (0, major_radius)
+  int major_segments = 48;     ///< segments around the z axis, [3, 4000]
+  int minor_segments = 16;     ///< segments around the tube, [3, 4000]
+};
+Mesh torus(const TorusOptions& options = {});
+
+/// An organic genus-0 blob: a metaball body with a head, a thin ear and a thin arm, meshed by
+/// CGAL's surface mesher. About 2.4 x 2.1 x 1.9 model units, body centred at the origin.
+struct BlobOptions {
+  double thickness = 0.16;  ///< thickness of the ear and diameter of the arm, model units,
+                            ///< [0.08, 0.4]
+  int resolution = 24;      ///< facet size bound is 2 / resolution model units (capped
+                        ///< at thickness / 2, so that the thin parts keep their shape), [4, 400]
+  std::uint64_t seed = 1;  ///< chooses the initial surface samples; any value gives a valid
+                           ///< mesh, the same value the same mesh
+};
+Mesh blob(const BlobOptions& options = {});
+
+}  // namespace hfb::shapes
