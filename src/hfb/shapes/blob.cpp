@@ -14,6 +14,7 @@
 #include <CGAL/Delaunay_triangulation_cell_base_with_circumcenter_3.h>
 #include <CGAL/IO/facets_in_complex_2_to_triangle_mesh.h>
 #include <CGAL/Implicit_surface_3.h>
+#include <CGAL/Polygon_mesh_processing/connected_components.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Robust_circumcenter_traits_3.h>
 #include <CGAL/Surface_mesh_cell_base_3.h>
@@ -161,6 +162,24 @@ std::vector<Point> initial_points(const Metaballs& field, double reach, std::uin
   return points;
 }
 
+// The mesher guarantees the topology only for fine enough sampling: never return a mesh that
+// is not one closed genus-0 surface.
+void check_closed_sphere(const cgal::InexactMesh& mesh, const BlobOptions& o) {
+  const auto euler = static_cast<long>(mesh.number_of_vertices()) -
+                     static_cast<long>(mesh.number_of_edges()) +
+                     static_cast<long>(mesh.number_of_faces());
+  std::vector<std::size_t> component(mesh.number_of_faces());
+  const std::size_t components =
+      CGAL::Polygon_mesh_processing::connected_components(mesh, CGAL::make_property_map(component));
+  if (mesh.is_empty() || !CGAL::is_closed(mesh) || components != 1 || euler != 2) {
+    throw Error("blob: the surface mesher returned " + std::to_string(components) +
+                " components with Euler characteristic " + std::to_string(euler) +
+                " instead of one closed sphere (resolution " + std::to_string(o.resolution) +
+                ", thickness " + detail::format_number(o.thickness) + ", seed " +
+                std::to_string(o.seed) + "); try another seed, and please report it");
+  }
+}
+
 }  // namespace
 
 Mesh blob(const BlobOptions& o) {
@@ -178,19 +197,17 @@ Mesh blob(const BlobOptions& o) {
   const CGAL::Implicit_surface_3<Traits> surface(
       [&field](const Point& p) { return field(Vec3(p.x(), p.y(), p.z())); },
       Kernel::Sphere_3(CGAL::ORIGIN, reach * reach), 1e-6);
-  // Facet angles of at least 30 degrees, circumradii at most `size`, and a surface within
-  // `size` / 10 of each facet: the distance bound refines the thin, curved parts.
+  // Facet angles of at least 30 degrees and circumradii at most `size`; the surface within a
+  // tenth of the size or of the thickness from each facet, which refines the thin parts
+  // enough for them to keep their topology even on coarse meshes.
   const double size = 2.0 / o.resolution;
-  const CGAL::Surface_mesh_default_criteria_3<Triangulation> criteria(30.0, size, 0.1 * size);
+  const double distance = 0.1 * std::min(size, o.thickness);
+  const CGAL::Surface_mesh_default_criteria_3<Triangulation> criteria(30.0, size, distance);
   CGAL::make_surface_mesh(complex, surface, criteria, CGAL::Manifold_tag(), 0);
 
   cgal::InexactMesh result;
   CGAL::facets_in_complex_2_to_triangle_mesh(complex, result);
-  if (!CGAL::is_closed(result) || result.number_of_faces() == 0) {
-    throw Error("blob: the surface mesher returned an open or empty surface (resolution " +
-                std::to_string(o.resolution) + ", thickness " + detail::format_number(o.thickness) +
-                "); this is a bug, please report it");
-  }
+  check_closed_sphere(result, o);
   if (!CGAL::Polygon_mesh_processing::is_outward_oriented(result)) {
     CGAL::Polygon_mesh_processing::reverse_face_orientations(result);
   }

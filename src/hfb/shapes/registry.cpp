@@ -172,7 +172,7 @@ const std::vector<Entry>& entries() {
           {field("thickness", &BlobOptions::thickness,
                  "ear thickness and arm diameter, model units, [0.08, 0.4]"),
            field("resolution", &BlobOptions::resolution,
-                 "facet size bound is 2 / resolution model units, [4, 400]"),
+                 "facet circumradius at most 2 / resolution model units, [4, 400]"),
            field("seed", &BlobOptions::seed,
                  "initial surface samples; same seed, same mesh, [0, 2^64)")},
           &blob),

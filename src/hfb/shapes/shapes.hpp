@@ -95,14 +95,13 @@ struct TorusOptions {
 Mesh torus(const TorusOptions& options = {});
 
 /// An organic genus-0 blob: a metaball body with a head, a thin ear and a thin arm, meshed by
-/// CGAL's surface mesher. About 2.4 x 2.1 x 1.9 model units, body centred at the origin.
+/// CGAL's surface mesher, spanning about [-1, 1.4] x [-0.7, 1.46] x [-0.7, 1.37].
 struct BlobOptions {
-  double thickness = 0.16;  ///< thickness of the ear and diameter of the arm, model units,
-                            ///< [0.08, 0.4]
-  int resolution = 24;      ///< facet size bound is 2 / resolution model units (capped
-                        ///< at thickness / 2, so that the thin parts keep their shape), [4, 400]
-  std::uint64_t seed = 1;  ///< chooses the initial surface samples; any value gives a valid
-                           ///< mesh, the same value the same mesh
+  double thickness = 0.16;  ///< ear thickness and arm diameter, model units, [0.08, 0.4]
+  int resolution = 24;      ///< facets have circumradii of at most 2 / resolution model units
+                            ///< (finer on the thin parts), [4, 400]
+  std::uint64_t seed = 1;   ///< chooses the initial surface samples; any value gives a valid
+                            ///< mesh, the same value the same mesh, [0, 2^64)
 };
 Mesh blob(const BlobOptions& options = {});
 
