@@ -145,6 +145,30 @@ std::vector<ShapeCase> shape_cases() {
   };
 }
 
+// The checker itself must see the defects it is there to catch.
+TEST(TopologyCheck, SeesFlippedMissingAndPinchedFaces) {
+  const Mesh cube = shapes::box({.resolution = 1});
+  EXPECT_EQ(topology(cube).unmatched_edges, 0);
+  EXPECT_EQ(topology(cube).euler_characteristic, 2);
+
+  Mesh flipped = cube;
+  std::swap(flipped.faces[3][0], flipped.faces[3][1]);
+  EXPECT_GT(topology(flipped).unmatched_edges, 0);
+
+  Mesh open = cube;
+  open.faces.pop_back();
+  EXPECT_GT(topology(open).unmatched_edges, 0);
+
+  // Two tetrahedra sharing one vertex: every edge is fine, the shared vertex is not.
+  Mesh pinched;
+  pinched.vertices = {{0, 0, 0},  {1, 0, 0},  {0, 1, 0}, {0, 0, 1},
+                      {-1, 0, 0}, {0, -1, 0}, {0, 0, -1}};
+  pinched.faces = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3},
+                   {0, 5, 4}, {0, 4, 6}, {0, 6, 5}, {4, 5, 6}};
+  EXPECT_EQ(topology(pinched).unmatched_edges, 0);
+  EXPECT_EQ(topology(pinched).non_manifold_vertices, 1);
+}
+
 class EveryShape : public testing::TestWithParam<ShapeCase> {};
 
 TEST_P(EveryShape, IsAClosedOrientedManifoldOfTheRightGenus) {
@@ -179,14 +203,6 @@ TEST_P(EveryShape, DoesNotSelfIntersect) {
   EXPECT_FALSE(CGAL::Polygon_mesh_processing::does_self_intersect(mesh));
 }
 
-TEST_P(EveryShape, HasTheAnalyticVolumeAndArea) {
-  const ShapeCase& c = GetParam();
-  if (!c.volume) GTEST_SKIP() << c.name << " has no closed-form volume";
-  const Mesh mesh = c.make();
-  EXPECT_NEAR(signed_volume(mesh), *c.volume, c.relative_tolerance * *c.volume);
-  EXPECT_NEAR(surface_area(mesh), *c.area, c.relative_tolerance * *c.area);
-}
-
 TEST_P(EveryShape, IsTheSameOnEveryCall) {
   const Mesh first = GetParam().make();
   const Mesh second = GetParam().make();
@@ -195,6 +211,24 @@ TEST_P(EveryShape, IsTheSameOnEveryCall) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, EveryShape, testing::ValuesIn(shape_cases()),
+                         [](const auto& info) { return info.param.name; });
+
+class AnalyticShape : public testing::TestWithParam<ShapeCase> {};
+
+TEST_P(AnalyticShape, HasTheAnalyticVolumeAndArea) {
+  const ShapeCase& c = GetParam();
+  const Mesh mesh = c.make();
+  EXPECT_NEAR(signed_volume(mesh), *c.volume, c.relative_tolerance * *c.volume);
+  EXPECT_NEAR(surface_area(mesh), *c.area, c.relative_tolerance * *c.area);
+}
+
+std::vector<ShapeCase> analytic_cases() {
+  std::vector<ShapeCase> cases = shape_cases();
+  std::erase_if(cases, [](const ShapeCase& c) { return !c.volume; });
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(Shapes, AnalyticShape, testing::ValuesIn(analytic_cases()),
                          [](const auto& info) { return info.param.name; });
 
 TEST(Shapes, ResolutionControlsTheFaceCount) {
