@@ -126,7 +126,10 @@ std::vector<ShapeCase> shape_cases() {
       {"box", [=] { return shapes::box(box); }, 0, 9.0, 27.0, 1e-12, 40.0},
       {"l_shape", [] { return shapes::l_shape({.resolution = 8}); }, 0, 1.75, 11.5, 1e-12, 44.9},
       {"stairs", [] { return shapes::stairs({.resolution = 8}); }, 0, 2.5, 13.0, 1e-12, 44.9},
-      {"mushroom", [] { return shapes::mushroom({.resolution = 8}); }, 0, 1.64, 10.72, 1e-12, 25.0},
+      {"mushroom", [] { return shapes::mushroom({.dome_height = 0.0, .resolution = 8}); }, 0, 1.64,
+       10.72, 1e-12, 25.0},
+      {"domed_mushroom", [] { return shapes::mushroom({.resolution = 8}); }, 0,
+       1.64 + 4.0 / 9.0 * 1.6 * 1.6 * 0.3, std::nullopt, 0.01, 20.0},
       {"holed_slab", [] { return shapes::holed_slab({.resolution = 16}); }, 3, 2.625, 19.0, 1e-12,
        35.0},
       {"spiky_cube", [=] { return shapes::spiky_cube(spiky); }, 0, spiky_volume(spiky),
@@ -219,7 +222,9 @@ TEST_P(AnalyticShape, HasTheAnalyticVolumeAndArea) {
   const ShapeCase& c = GetParam();
   const Mesh mesh = c.make();
   EXPECT_NEAR(signed_volume(mesh), *c.volume, c.relative_tolerance * *c.volume);
-  EXPECT_NEAR(surface_area(mesh), *c.area, c.relative_tolerance * *c.area);
+  if (c.area) {
+    EXPECT_NEAR(surface_area(mesh), *c.area, c.relative_tolerance * *c.area);
+  }
 }
 
 std::vector<ShapeCase> analytic_cases() {

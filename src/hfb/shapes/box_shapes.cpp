@@ -84,14 +84,26 @@ Mesh mushroom(const MushroomOptions& o) {
           "in (0, cap_width) model units");
   require_positive("mushroom", "stem_height", o.stem_height);
   require_positive("mushroom", "cap_height", o.cap_height);
+  require(o.dome_height >= 0.0 && o.dome_height <= 1e6, "mushroom", "dome_height", o.dome_height,
+          "in [0, 1e6] model units");
   require_in("mushroom", "resolution", o.resolution, 1, 1000);
   const std::vector<double> across = {-0.5 * o.cap_width, -0.5 * o.stem_width, 0.5 * o.stem_width,
                                       0.5 * o.cap_width};
+  const double top = o.stem_height + o.cap_height;
   // Layer z = 0 is the stem (the middle cell only), layer z = 1 the cap.
   const CellLayout layout =
-      make_layout({{across, across, {0.0, o.stem_height, o.stem_height + o.cap_height}}},
+      make_layout({{across, across, {0.0, o.stem_height, top}}},
                   [](int x, int y, int z) { return z == 1 || (x == 1 && y == 1); });
-  return mesh_layout(layout, o.resolution);
+  Mesh mesh = mesh_layout(layout, o.resolution);
+  // The dome lifts the cap's top grid as a height field over it, keeping its rim (and so the
+  // cap's sides) in place.
+  for (Vec3& v : mesh.vertices) {
+    if (v.z() != top) continue;
+    const double u = 2.0 * v.x() / o.cap_width;
+    const double w = 2.0 * v.y() / o.cap_width;
+    v.z() += o.dome_height * (1.0 - u * u) * (1.0 - w * w);
+  }
+  return mesh;
 }
 
 Mesh holed_slab(const HoledSlabOptions& o) {

@@ -43,12 +43,16 @@ struct StairsOptions {
 Mesh stairs(const StairsOptions& options = {});
 
 /// A square stem under a wider square cap, both centred on the z axis, stem base at z = 0.
-/// The cap's underside overhangs the stem on all four sides.
+/// The cap's underside overhangs the stem on all four sides, and its top is domed by
+/// dome_height * (1 - (2x / cap_width)^2) * (1 - (2y / cap_width)^2), which vanishes at the
+/// cap's edges: with a dome no direction mills the whole shape; with dome_height = 0 the
+/// shape is a single height field along -z.
 struct MushroomOptions {
   double stem_width = 0.6;   ///< stem side length, model units, (0, cap_width)
   double stem_height = 1.0;  ///< model units, (0, 1e6]
   double cap_width = 1.6;    ///< cap side length, model units, (stem_width, 1e6]
-  double cap_height = 0.5;   ///< cap thickness, model units, (0, 1e6]
+  double cap_height = 0.5;   ///< cap thickness at its edges, model units, (0, 1e6]
+  double dome_height = 0.3;  ///< rise of the cap's top at its centre, model units, [0, 1e6]
   int resolution = 16;       ///< grid cells along the longest side, [1, 1000]
 };
 Mesh mushroom(const MushroomOptions& options = {});
