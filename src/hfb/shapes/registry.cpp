@@ -13,6 +13,17 @@
 namespace hfb::shapes {
 namespace {
 
+// "a, b, c" from the names of `items`.
+template <class Items, class Name>
+std::string join_names(const Items& items, Name name_of) {
+  std::string joined;
+  for (const auto& item : items) {
+    if (!joined.empty()) joined += ", ";
+    joined += name_of(item);
+  }
+  return joined;
+}
+
 template <class Number>
 Number parse_number(const std::string& shape, const std::string& name, const std::string& text) {
   Number value{};
@@ -68,13 +79,13 @@ Entry make_entry(const char* name, const char* description, std::vector<Field<Op
                     generate](const std::map<std::string, std::string>& given) {
     Options options{};
     for (const auto& [key, text] : given) {
-      const auto found =
-          std::find_if(fields.begin(), fields.end(),
-                       [&key](const Field<Options>& f) { return key == f.info.name; });
+      const auto found = std::find_if(fields.begin(), fields.end(),
+                                      [&name = key](const auto& f) { return name == f.info.name; });
       if (found == fields.end()) {
-        std::string valid;
-        for (const Field<Options>& f : fields) valid += (valid.empty() ? "" : ", ") + f.info.name;
-        throw UsageError(shape + ": unknown parameter '" + key + "'; valid parameters: " + valid);
+        std::string message = shape;
+        message += ": unknown parameter '" + key + "'; valid parameters: ";
+        message += join_names(fields, [](const auto& f) { return f.info.name; });
+        throw UsageError(message);
       }
       found->set(options, shape, text);
     }
@@ -194,9 +205,8 @@ Mesh generate_shape(const std::string& name, const std::map<std::string, std::st
   for (const Entry& entry : entries()) {
     if (entry.info.name == name) return entry.generate(parameters);
   }
-  std::string valid;
-  for (const Entry& entry : entries()) valid += (valid.empty() ? "" : ", ") + entry.info.name;
-  throw UsageError("unknown shape '" + name + "'; valid shapes: " + valid);
+  throw UsageError("unknown shape '" + name + "'; valid shapes: " +
+                   join_names(entries(), [](const Entry& e) { return e.info.name; }));
 }
 
 }  // namespace hfb::shapes
