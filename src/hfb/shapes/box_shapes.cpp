@@ -96,7 +96,8 @@ Mesh mushroom(const MushroomOptions& o) {
                   [](int x, int y, int z) { return z == 1 || (x == 1 && y == 1); });
   Mesh mesh = mesh_layout(layout, o.resolution);
   // The dome lifts the cap's top grid as a height field over it, keeping its rim (and so the
-  // cap's sides) in place.
+  // cap's sides) in place. Comparing exactly is right: lattice coordinates are copies of the
+  // coarse ones.
   for (Vec3& v : mesh.vertices) {
     if (v.z() != top) continue;
     const double u = 2.0 * v.x() / o.cap_width;

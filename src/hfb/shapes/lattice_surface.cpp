@@ -1,5 +1,6 @@
 #include "hfb/shapes/lattice_surface.hpp"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <utility>
@@ -50,10 +51,9 @@ RefinedAxis refine_axis(const std::vector<double>& coarse, double cell_size) {
 
 LatticeSurface::LatticeSurface(std::array<std::vector<double>, 3> coordinates)
     : coordinates_(std::move(coordinates)) {
-  for (const auto& axis : coordinates_) {
-    assert(axis.size() < (std::size_t{1} << lattice_bits));
-    (void)axis;
-  }
+  assert(std::all_of(coordinates_.begin(), coordinates_.end(), [](const auto& axis) {
+    return axis.size() < (std::size_t{1} << lattice_bits);
+  }));
 }
 
 int LatticeSurface::vertex(const LatticePoint& p) {
