@@ -1,9 +1,12 @@
 // hfblocks generate: writes the shapes that the library builds, exactly, and nothing at all
 // when the command line is wrong.
+#include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -70,9 +73,15 @@ TEST(CliGenerate, WritesTheLibraryMeshExactly) {
   EXPECT_EQ(entries_in(dir / "sub"), 1) << "a temporary file was left behind";
 }
 
+// CGAL's default random generator is seeded with the time in seconds: the two runs are made
+// in different seconds so that any use of it would show.
 TEST(CliGenerate, BlobIsTheSameInEveryProcess) {
   const fs::path dir = test::scratch_dir("cli-generate-blob");
+  std::time_t previous = 0;
   for (const char* name : {"a.obj", "b.obj"}) {
+    while (std::time(nullptr) == previous)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    previous = std::time(nullptr);
     const auto result =
         run_cli({"generate", "blob", "-p", "resolution=10", "-o", (dir / name).string()});
     ASSERT_EQ(result.exit_code, 0) << result.err;
