@@ -18,10 +18,5 @@ foreach(source ${HFB_TEST_SOURCES})
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE hfb_test_support GTest::gtest_main)
   target_compile_options(${name} PRIVATE -Wall -Wextra)
-  # Tests that check meshes with CGAL directly link it themselves (the hfb target links it
-  # privately).
-  if(name STREQUAL "shapes_test")
-    target_link_libraries(${name} PRIVATE CGAL::CGAL)
-  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
