@@ -3,14 +3,13 @@
 #include <chrono>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "hfb/mesh/io.hpp"
 #include "hfb/mesh/mesh.hpp"
 #include "hfb/shapes/shapes.hpp"
 
@@ -23,25 +22,13 @@ namespace {
 
 using test::run_cli;
 
-// Vertices and triangles of an OBJ file as the command writes it ("v x y z", "f a b c").
-Mesh read_obj(const fs::path& path) {
+// The mesh as written, read back with the project's reader.
+Mesh read_back(const fs::path& path) {
+  const PolygonSoup soup = read_polygon_soup(path);
   Mesh mesh;
-  std::ifstream file(path);
-  std::string line;
-  while (std::getline(file, line)) {
-    std::istringstream in(line);
-    std::string tag;
-    in >> tag;
-    if (tag == "v") {
-      Vec3 p;
-      in >> p.x() >> p.y() >> p.z();
-      mesh.vertices.push_back(p);
-    } else if (tag == "f") {
-      Triangle t{};
-      in >> t[0] >> t[1] >> t[2];
-      mesh.faces.push_back({t[0] - 1, t[1] - 1, t[2] - 1});
-    }
-  }
+  mesh.vertices = soup.points;
+  for (const auto& polygon : soup.polygons)
+    mesh.faces.push_back({polygon[0], polygon[1], polygon[2]});
   return mesh;
 }
 
@@ -66,11 +53,20 @@ TEST(CliGenerate, WritesTheLibraryMeshExactly) {
                                "major_segments=12", "-o", output.string()});
   ASSERT_EQ(result.exit_code, 0) << result.err;
   EXPECT_NE(result.out.find("384 faces"), std::string::npos) << result.out;
-  const Mesh written = read_obj(output);
   const Mesh expected = shapes::torus({.minor_radius = 0.2, .major_segments = 12});
-  EXPECT_EQ(written.vertices, expected.vertices);  // %.17g round-trips doubles
-  EXPECT_EQ(written.faces, expected.faces);
-  EXPECT_EQ(entries_in(dir / "sub"), 1) << "a temporary file was left behind";
+  for (const char* format : {"torus.obj", "torus.off", "torus.ply"}) {
+    const fs::path file = dir / "sub" / format;
+    if (file != output) {
+      ASSERT_EQ(run_cli({"generate", "torus", "-p", "minor_radius=0.2", "-p", "major_segments=12",
+                         "-o", file.string()})
+                    .exit_code,
+                0);
+    }
+    const Mesh written = read_back(file);
+    EXPECT_EQ(written.vertices, expected.vertices) << format;  // exact text and binary doubles
+    EXPECT_EQ(written.faces, expected.faces) << format;
+  }
+  EXPECT_EQ(entries_in(dir / "sub"), 3) << "a temporary file was left behind";
 }
 
 // CGAL's default random generator is seeded with the time in seconds: the two runs are made

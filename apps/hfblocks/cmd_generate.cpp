@@ -1,5 +1,4 @@
 // hfblocks generate: writes one of the procedural test shapes (src/hfb/shapes/).
-#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -9,6 +8,7 @@
 
 #include "hfb/core/error.hpp"
 #include "hfb/core/staged_output.hpp"
+#include "hfb/mesh/io.hpp"
 #include "hfb/shapes/registry.hpp"
 
 #include "commands.hpp"
@@ -49,18 +49,6 @@ void print_shapes(std::ostream& out) {
   }
 }
 
-// Wavefront OBJ with round-trip precision. Stands in until the mesh stage's writer lands.
-void write_obj(const Mesh& mesh, const fs::path& path) {
-  std::FILE* file = std::fopen(path.c_str(), "w");
-  if (file == nullptr) throw IoError("cannot open '" + path.string() + "' for writing");
-  for (const Vec3& v : mesh.vertices)
-    std::fprintf(file, "v %.17g %.17g %.17g\n", v.x(), v.y(), v.z());
-  for (const Triangle& f : mesh.faces)
-    std::fprintf(file, "f %d %d %d\n", f[0] + 1, f[1] + 1, f[2] + 1);
-  const bool failed = std::ferror(file) != 0;
-  if (std::fclose(file) != 0 || failed) throw IoError("cannot write '" + path.string() + "'");
-}
-
 void run_generate(const GenerateArguments& args) {
   if (args.list) {
     print_shapes(std::cout);
@@ -69,13 +57,13 @@ void run_generate(const GenerateArguments& args) {
   if (args.shape.empty())
     throw UsageError("generate: name a shape (hfblocks generate --list shows them)");
   if (args.output.empty()) throw UsageError("generate: give the output file with -o FILE.obj");
-  if (args.output.extension() != ".obj") {
+  if (!is_mesh_format(args.output)) {
     throw UsageError("generate: cannot write '" + args.output.string() +
-                     "': the output format follows the extension, and .obj is the one supported");
+                     "': the format follows the extension: .obj, .off, .stl or .ply");
   }
   const Mesh mesh = shapes::generate_shape(args.shape, parse_parameters(args.parameters));
   StagedFile staged(args.output);
-  write_obj(mesh, staged.path());
+  write_mesh(mesh, staged.path());
   staged.commit();
   std::cout << "wrote " << args.output.string() << ": " << args.shape << ", "
             << mesh.vertices.size() << " vertices, " << mesh.faces.size() << " faces\n";
@@ -93,7 +81,7 @@ void add_generate_command(CLI::App& root, int& exit_status) {
       ->add_option("-p,--param", args->parameters,
                    "Shape parameter as key=value (repeat for several); others keep their defaults")
       ->allow_extra_args(false);
-  command->add_option("-o,--output", args->output, "Output mesh file (.obj)");
+  command->add_option("-o,--output", args->output, "Output mesh file (.obj, .off, .stl or .ply)");
   command->callback([args, &exit_status] {
     run_generate(*args);
     exit_status = 0;

@@ -109,10 +109,15 @@ void validate_soup(const PolygonSoup& soup, const std::string& name) {
 
 }  // namespace
 
+bool is_mesh_format(const fs::path& path) {
+  const std::string extension = lower_extension(path);
+  return extension == ".obj" || extension == ".off" || extension == ".stl" || extension == ".ply";
+}
+
 PolygonSoup read_polygon_soup(const fs::path& path) {
   const std::string name = path.string();
   const std::string extension = lower_extension(path);
-  if (extension != ".obj" && extension != ".off" && extension != ".stl" && extension != ".ply") {
+  if (!is_mesh_format(path)) {
     throw InputError(name + ": unknown mesh format '" + extension +
                      "' (supported: " + supported_formats + ")");
   }

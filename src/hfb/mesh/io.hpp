@@ -25,6 +25,9 @@ struct PolygonSoup {
 /// out of range, or a non-finite coordinate.
 PolygonSoup read_polygon_soup(const std::filesystem::path& path);
 
+/// Whether the extension of `path` is one of the mesh formats read and written here.
+bool is_mesh_format(const std::filesystem::path& path);
+
 /// Writes `mesh` to `path` in the format given by its extension: .obj, .off, .ply (binary,
 /// double coordinates) or .stl (binary, float coordinates). OBJ and OFF coordinates are
 /// written in the shortest form that reads back exactly. Writes to `path` directly (use
