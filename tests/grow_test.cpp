@@ -312,3 +312,132 @@ TEST(GrowCandidates, EveryFaceCoveredByValidBoxesWhateverTheThreads) {
 
 }  // namespace
 }  // namespace hfb
+
+#include "hfb/field/field_set.hpp"
+#include "hfb/grow/paper_growth.hpp"
+
+namespace hfb {
+namespace {
+
+FieldSet fine_fields(const Mesh& mesh, double spacing_scale,
+                     std::optional<MaxHeight> max_height = std::nullopt) {
+  FieldOptions options;
+  options.grid.spacing_scale = spacing_scale;
+  options.max_height = max_height;
+  return build_fields(mesh, options);
+}
+
+std::vector<Corners> obstacle_triangles(const Mesh& mesh, Direction d) {
+  std::vector<Corners> obstacles;
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+    if (faces_against(mesh, f, d)) {
+      const Triangle& t = mesh.faces[f];
+      obstacles.push_back({mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]});
+    }
+  }
+  return obstacles;
+}
+
+bool contains_box(const Box& outer, const Box& inner) {
+  return (outer.lo.array() <= inner.lo.array()).all() &&
+         (outer.hi.array() >= inner.hi.array()).all();
+}
+
+TEST(PaperGrowth, GrowsOverACubeFromItsTopWithinTheChamber) {
+  const Mesh cube = box_mesh(Vec3(0, 0, 0), Vec3(2, 1, 1));
+  const FieldSet fields = fine_fields(cube, 0.1);
+  const ObstacleSet set(obstacle_triangles(cube, Direction::pos_z));
+  const Box seed{Vec3(0.5, 0.25, 0.9), Vec3(0.6, 0.5, 1.0)};
+  int iterations = 0;
+  const Box grown = minimise_box_energy(seed, Direction::pos_z, fields,
+                                        SizeLimits{bounding_box(cube), {}}, {}, &iterations);
+  EXPECT_GT(iterations, 1);
+  // The whole top, and down the walls until about two cells above the forbidden bottom.
+  for (int f : {2, 3}) EXPECT_TRUE(covers(cube, f, grown)) << f;
+  EXPECT_LT(grown.lo.z(), 3.0 * fields.grid.spacing());
+  EXPECT_FALSE(set.meets_open_box(grown));
+  // A chamber 0.5 high along the milling axis and 1 x 2 across: the barriers hold the box
+  // inside it (the seed is longer along y, so y gets the tray's 2).
+  const SizeLimits chamber{bounding_box(cube), Vec3(1.0, 2.0, 0.5)};
+  const PaperGrowthResult limited =
+      grow_paper(seed, Direction::pos_z, fields, set, chamber, {}, {GrowthOrder::even, 0.05, 0.25});
+  EXPECT_FALSE(limited.shrunk);
+  EXPECT_TRUE(chamber.admits(limited.box, Direction::pos_z));
+  EXPECT_TRUE(contains_box(limited.box, seed));
+  EXPECT_GT(limited.box.extent().x(), 0.9);
+  EXPECT_LE(limited.box.extent().x(), 1.0);
+  EXPECT_EQ(limited.box.extent().y(), 1.0);
+}
+
+TEST(PaperGrowth, ABoxTheFieldMissesAnObstacleInIsShrunkUntilValid) {
+  // The field knows the cube only; the exact test also knows a small downward-facing triangle
+  // inside it, which the minimiser's box runs into.
+  const Mesh cube = box_mesh(Vec3(0, 0, 0), Vec3(2, 1, 1));
+  const FieldSet fields = fine_fields(cube, 0.1);
+  std::vector<Corners> obstacles = obstacle_triangles(cube, Direction::pos_z);
+  obstacles.push_back({Vec3(1.2, 0.4, 0.5), Vec3(1.3, 0.5, 0.5), Vec3(1.2, 0.5, 0.5)});
+  const ObstacleSet set(obstacles);
+  const Box seed{Vec3(0.5, 0.25, 0.9), Vec3(0.6, 0.5, 1.0)};
+  const SizeLimits limits{bounding_box(cube), {}};
+  const ExactGrowthOptions shrink{GrowthOrder::even, 0.05, 0.25};
+  const PaperGrowthResult result =
+      grow_paper(seed, Direction::pos_z, fields, set, limits, {}, shrink);
+  EXPECT_TRUE(result.shrunk);
+  EXPECT_FALSE(set.meets_open_box(result.box));
+  EXPECT_TRUE(contains_box(result.box, seed));
+  const Box proposed = minimise_box_energy(seed, Direction::pos_z, fields, limits, {});
+  EXPECT_TRUE(set.meets_open_box(proposed));
+  EXPECT_TRUE(contains_box(proposed, result.box));
+}
+
+TEST(PaperGrowth, EveryFaceCoveredByValidBoxesWithinTheLimitsWhateverTheThreads) {
+  const Mesh solid = stepped_solid();
+  // A height limit that leaves deep nodes in the slab and the step, and a chamber.
+  const FieldSet fields = fine_fields(solid, 0.08, MaxHeight{0.26, MaxHeight::Unit::model_units});
+  ASSERT_GT(fields.stats.deep_nodes, 0);
+  GrowOptions options;
+  options.method = GrowthMethod::paper;
+  options.exact.min_step = fields.grid.spacing();
+  options.chamber = Vec3(3.0, 3.0, 1.5);  // every seed fits; binds along the axis
+  const auto run = [&](int threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    return grow_candidates(solid, options, fields.deep_points, &fields);
+  };
+  const Candidates one = run(1);
+  const Candidates two = run(2);
+  ASSERT_EQ(one.boxes.size(), two.boxes.size());
+  for (std::size_t i = 0; i < one.boxes.size(); ++i) {
+    EXPECT_EQ(one.boxes[i].box, two.boxes[i].box);
+    EXPECT_EQ(one.boxes[i].direction, two.boxes[i].direction);
+    EXPECT_EQ(one.boxes[i].shrunk, two.boxes[i].shrunk);
+  }
+  EXPECT_EQ(one.stats.shrunk_boxes, two.stats.shrunk_boxes);
+  // Every deep node, not only those passed as obstacle points, stays out of every box.
+  const DeepNodes depth = find_deep_nodes(solid, fields.grid, 0.26);
+  std::vector<Vec3> deep;
+  for (int k = 0; k < fields.grid.nodes(); ++k) {
+    for (int j = 0; j < fields.grid.nodes(); ++j) {
+      for (int i = 0; i < fields.grid.nodes(); ++i) {
+        if (depth.deep[fields.grid.node_index(i, j, k)])
+          deep.push_back(fields.grid.node_position(i, j, k));
+      }
+    }
+  }
+  ASSERT_GT(deep.size(), fields.deep_points.size());
+  const SizeLimits limits{bounding_box(solid), options.chamber};
+  std::vector<char> covered(one.mesh.faces.size(), 0);
+  for (std::size_t b = 0; b < one.boxes.size(); ++b) {
+    const CandidateBox& c = one.boxes[b];
+    EXPECT_TRUE(limits.admits(c.box, c.direction));
+    for (const Corners& t : obstacle_triangles(one.mesh, c.direction)) {
+      EXPECT_FALSE(triangle_meets_open_box(t, c.box));
+    }
+    for (const Vec3& p : deep) EXPECT_FALSE(triangle_meets_open_box({p, p, p}, c.box));
+    for (int f : one.covered_faces[b]) covered[f] = 1;
+  }
+  EXPECT_TRUE(std::all_of(covered.begin(), covered.end(), [](char c) { return c != 0; }));
+  EXPECT_LE(one.stats.shrunk_boxes, one.stats.seeds);
+}
+
+}  // namespace
+}  // namespace hfb

@@ -196,7 +196,10 @@ void remove_duplicates(Candidates& candidates) {
 }  // namespace
 
 Candidates grow_candidates(const Mesh& input, const GrowOptions& options,
-                           const std::vector<Vec3>& deep_points) {
+                           const std::vector<Vec3>& deep_points, const FieldSet* fields) {
+  const bool paper = options.method == GrowthMethod::paper;
+  assert(!paper ||
+         (fields != nullptr && fields->options.overhang_degrees == options.overhang_degrees));
   Candidates result;
   result.mesh = input;
   ObstacleSets obstacles = build_obstacles(result.mesh, options.overhang_degrees, deep_points);
@@ -210,20 +213,26 @@ Candidates grow_candidates(const Mesh& input, const GrowOptions& options,
   std::vector<char> covered(mesh.faces.size(), 0);
   for (std::size_t cursor = 0; cursor < order.size();) {
     const std::vector<Seed> batch = next_batch(mesh, obstacles, order, cursor, covered, options);
-    const std::size_t variants = options.orders.size();
+    const std::size_t variants = paper ? 1 : options.orders.size();
     std::vector<CandidateBox> grown(batch.size() * variants);
     std::vector<std::vector<int>> grown_covered(grown.size());
     tbb::parallel_for(0, static_cast<int>(grown.size()), [&](int i) {
       const Seed& s = batch[i / variants];
-      ExactGrowthOptions exact = options.exact;
-      exact.order = options.orders[i % variants];
-      const Box box =
-          grow_exact(s.box, s.direction, obstacles[static_cast<int>(s.direction)], limits, exact);
-      assert(covers(mesh, s.face, box));
-      grown[i] = {box, s.direction, s.face, false};
-      grown_covered[i] = coverage.covered_faces(box);
+      const ObstacleSet& set = obstacles[static_cast<int>(s.direction)];
+      if (paper) {
+        const PaperGrowthResult r =
+            grow_paper(s.box, s.direction, *fields, set, limits, options.paper, options.exact);
+        grown[i] = {r.box, s.direction, s.face, r.shrunk};
+      } else {
+        ExactGrowthOptions exact = options.exact;
+        exact.order = options.orders[i % variants];
+        grown[i] = {grow_exact(s.box, s.direction, set, limits, exact), s.direction, s.face, false};
+      }
+      assert(covers(mesh, s.face, grown[i].box));
+      grown_covered[i] = coverage.covered_faces(grown[i].box);
     });
     for (std::size_t i = 0; i < grown.size(); ++i) {
+      result.stats.shrunk_boxes += grown[i].shrunk;
       for (int f : grown_covered[i]) covered[f] = 1;
       result.boxes.push_back(grown[i]);
       result.covered_faces.push_back(std::move(grown_covered[i]));

@@ -7,12 +7,14 @@
 #include <vector>
 
 #include "hfb/grow/exact_growth.hpp"
+#include "hfb/grow/paper_growth.hpp"
 #include "hfb/mesh/mesh.hpp"
 
 namespace hfb {
 
 enum class GrowthMethod {
   exact,  ///< every face pushed to its exact limit (hfblocks' own method)
+  paper,  ///< the paper's energy minimisation on the direction fields, then checked exactly
 };
 
 struct GrowOptions {
@@ -35,7 +37,10 @@ struct GrowOptions {
   /// Growth steps; min_step in model units (> 0).
   ExactGrowthOptions exact;
   /// Every seed grows one box per order listed (non-empty): more orders, more diverse boxes.
+  /// The paper method grows one box per seed and shrinks failed boxes with `exact`'s order.
   std::vector<GrowthOrder> orders = {GrowthOrder::even, GrowthOrder::lateral_first};
+  /// The paper method's minimisation.
+  PaperGrowthOptions paper;
 };
 
 struct CandidateBox {
@@ -60,9 +65,12 @@ struct Candidates {
 };
 
 /// Grows the candidate boxes. `deep_points` are points too deep inside the solid under a
-/// height limit: no box may contain one in its interior. Throws InputError when some triangle
-/// cannot be covered by any valid box even after refinement, naming where.
+/// height limit: no box may contain one in its interior. `fields` (built from `mesh` with the
+/// same overhang angle) are required by GrowthMethod::paper and unused otherwise. Throws
+/// InputError when some triangle cannot be covered by any valid box even after refinement,
+/// naming where.
 Candidates grow_candidates(const Mesh& mesh, const GrowOptions& options,
-                           const std::vector<Vec3>& deep_points = {});
+                           const std::vector<Vec3>& deep_points = {},
+                           const FieldSet* fields = nullptr);
 
 }  // namespace hfb
