@@ -147,7 +147,7 @@ double quadrature(const DirectionField& field, const Vec3& lo, const Vec3& hi, b
   std::array<std::vector<std::pair<double, double>>, 3> points;  // (position, weight) per axis
   for (int axis = 0; axis < 3; ++axis) {
     std::vector<double> cuts = {lo[axis]};
-    for (double c = std::floor(lo[axis]) + 1.0; c < hi[axis]; c += 1.0) cuts.push_back(c);
+    for (int c = static_cast<int>(std::floor(lo[axis])) + 1; c < hi[axis]; ++c) cuts.push_back(c);
     cuts.push_back(hi[axis]);
     for (std::size_t p = 0; p + 1 < cuts.size(); ++p) {
       const double mid = 0.5 * (cuts[p] + cuts[p + 1]), half = 0.5 * (cuts[p + 1] - cuts[p]);
@@ -264,7 +264,8 @@ TEST(Barriers, SeedBarrierIsInfiniteAtTheSeedAndVanishesAtT) {
   EXPECT_NEAR(seed_barrier(t * (1 - 1e-6), t).value, 0.0, 1e-12);
   EXPECT_NEAR(seed_barrier(t * (1 - 1e-6), t).derivative, 0.0, 1e-8);
   double previous = std::numeric_limits<double>::infinity();
-  for (double x = 0.002; x < t; x += 0.002) {
+  for (int step = 1; step < 50; ++step) {
+    const double x = 0.002 * step;
     const BarrierValue b = seed_barrier(x, t);
     EXPECT_LT(b.value, previous);
     previous = b.value;
@@ -282,7 +283,8 @@ TEST(Barriers, LogBarrierIsInfiniteAtTheLimitAndVanishesAtT) {
   EXPECT_EQ(log_barrier(t, t).value, 0.0);
   EXPECT_NEAR(log_barrier(t * (1 - 1e-6), t).value, 0.0, 1e-11);
   EXPECT_NEAR(log_barrier(t * (1 - 1e-6), t).derivative, 0.0, 1e-4);
-  for (double x = 0.002; x < t; x += 0.002) {
+  for (int step = 1; step < 50; ++step) {
+    const double x = 0.002 * step;
     const BarrierValue b = log_barrier(x, t);
     EXPECT_GT(b.value, 0.0);
     EXPECT_LT(b.derivative, 0.0);

@@ -313,6 +313,7 @@ TEST(GrowCandidates, EveryFaceCoveredByValidBoxesWhateverTheThreads) {
 }  // namespace
 }  // namespace hfb
 
+#include "hfb/core/error.hpp"
 #include "hfb/field/field_set.hpp"
 #include "hfb/grow/paper_growth.hpp"
 
@@ -367,6 +368,9 @@ TEST(PaperGrowth, GrowsOverACubeFromItsTopWithinTheChamber) {
   EXPECT_GT(limited.box.extent().x(), 0.9);
   EXPECT_LE(limited.box.extent().x(), 1.0);
   EXPECT_EQ(limited.box.extent().y(), 1.0);
+  PaperGrowthOptions bad;
+  bad.barrier_width = 0.0;
+  EXPECT_THROW(minimise_box_energy(seed, Direction::pos_z, fields, chamber, bad), UsageError);
 }
 
 TEST(PaperGrowth, ABoxTheFieldMissesAnObstacleInIsShrunkUntilValid) {

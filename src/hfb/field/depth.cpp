@@ -270,7 +270,7 @@ DeepNodes find_deep_nodes(const Mesh& mesh, const Grid& grid, double max_height)
 
 MaterialGrid::MaterialGrid(const Mesh& mesh, const Grid& grid) : grid_(grid) {
   const int n = grid.cells();
-  const auto side = static_cast<std::size_t>(n + 1);
+  const auto side = static_cast<std::size_t>(n) + 1;
   const std::vector<char> inside = inside_flags(mesh, grid, Lattice::cell_centres);
   prefix_.assign(side * side * side, 0);
   const auto at = [&](int i, int j, int k) -> std::uint32_t& {
@@ -282,7 +282,7 @@ MaterialGrid::MaterialGrid(const Mesh& mesh, const Grid& grid) : grid_(grid) {
       for (int i = 0; i < n; ++i) {
         at(i + 1, j + 1, k + 1) =
             inside[(static_cast<std::size_t>(k) * n + static_cast<std::size_t>(j)) * n +
-                   static_cast<std::size_t>(i)];
+                   static_cast<std::size_t>(i)] != 0;
       }
     }
   }
@@ -297,7 +297,7 @@ MaterialGrid::MaterialGrid(const Mesh& mesh, const Grid& grid) : grid_(grid) {
 }
 
 double MaterialGrid::count_below(int i, int j, int k) const {
-  const auto side = static_cast<std::size_t>(grid_.cells() + 1);
+  const auto side = static_cast<std::size_t>(grid_.cells()) + 1;
   return prefix_[(static_cast<std::size_t>(k) * side + static_cast<std::size_t>(j)) * side +
                  static_cast<std::size_t>(i)];
 }

@@ -330,11 +330,12 @@ std::array<DirectionField, 6> build_direction_fields(const Mesh& mesh, const Gri
     const int bit = static_cast<int>(d);
     std::vector<NodeLabel> labels(nodes.size());
     tbb::parallel_for(std::size_t{0}, nodes.size(), [&](std::size_t v) {
-      if (!deep_nodes.empty() && deep_nodes[v]) {
-        labels[v] = NodeLabel::forbidden;
-      } else if ((nodes[v] >> bit) & 1u) {
+      const bool deep = !deep_nodes.empty() && deep_nodes[v];
+      const bool allowed = (nodes[v] >> bit) & 1u;
+      const bool forbidden = (nodes[v] >> (bit + 6)) & 1u;
+      if (allowed && !deep) {
         labels[v] = NodeLabel::allowed;
-      } else if ((nodes[v] >> (bit + 6)) & 1u) {
+      } else if (forbidden || deep) {
         labels[v] = NodeLabel::forbidden;
       } else {
         labels[v] = NodeLabel::empty;

@@ -1,9 +1,9 @@
 #include "hfb/grow/paper_growth.hpp"
 
-#include <cassert>
 #include <cmath>
 #include <limits>
 
+#include "hfb/core/error.hpp"
 #include "hfb/field/barrier.hpp"
 
 namespace hfb {
@@ -133,13 +133,27 @@ Minimum minimise(const BoxObjective& objective, Vector6 b, const PaperGrowthOpti
   return result;
 }
 
+void check(const PaperGrowthOptions& options) {
+  if (options.max_iterations < 1 || options.max_iterations > 100000) {
+    throw UsageError("paper growth: max_iterations must be 1..100000, got " +
+                     std::to_string(options.max_iterations));
+  }
+  if (!(options.energy_tolerance > 0.0)) {
+    throw UsageError("paper growth: energy_tolerance must be > 0 (cell volumes), got " +
+                     std::to_string(options.energy_tolerance));
+  }
+  if (!(options.barrier_width > 0.0 && options.barrier_width <= 1.0)) {
+    throw UsageError("paper growth: barrier_width must be in (0, 1] grid cells, got " +
+                     std::to_string(options.barrier_width));
+  }
+}
+
 }  // namespace
 
 Box minimise_box_energy(const Box& seed, Direction d, const FieldSet& fields,
                         const SizeLimits& limits, const PaperGrowthOptions& options,
                         int* iterations) {
-  assert(options.max_iterations >= 1 && options.energy_tolerance > 0.0);
-  assert(options.barrier_width > 0.0 && options.barrier_width <= 1.0);
+  check(options);
   const Grid& grid = fields.grid;
   const double t = options.barrier_width;
   const Vec3 seed_lo = grid.to_grid(seed.lo), seed_hi = grid.to_grid(seed.hi);

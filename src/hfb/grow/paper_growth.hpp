@@ -27,6 +27,7 @@ struct PaperGrowthOptions {
 /// t / 2, and returns the result in model units, clipped to limits.domain, holding the seed.
 /// The lateral chamber sides are assigned by the seed's extents (the longer seed side gets the
 /// longer tray side). Not yet checked for validity. `iterations`: BFGS iterations made.
+/// Throws UsageError for options out of range.
 Box minimise_box_energy(const Box& seed, Direction d, const FieldSet& fields,
                         const SizeLimits& limits, const PaperGrowthOptions& options,
                         int* iterations = nullptr);
