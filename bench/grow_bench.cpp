@@ -116,14 +116,14 @@ double mean_covered_fraction(const hfb::Candidates& candidates) {
 }
 
 void print_row(const ModelRow& row, const char* method, const hfb::Mesh& mesh,
-               const hfb::Grid& grid, double field_seconds, double grow_seconds,
+               const hfb::Grid& grid, int deep_nodes, double field_seconds, double grow_seconds,
                const hfb::Candidates& candidates) {
   const hfb::GrowStats& stats = candidates.stats;
-  std::printf("| %s | %zu | %s | %s | %d | %d | %zu | %.4f | %.2f | %.2f | %.0f | %.3f |\n",
+  std::printf("| %s | %zu | %s | %s | %d | %d | %d | %zu | %.4f | %.2f | %.2f | %.0f | %.3f |\n",
               row.name.c_str(), mesh.faces.size(),
               row.max_height ? std::to_string(*row.max_height).substr(0, 5).c_str() : "-", method,
-              grid.nodes(), stats.seeds, candidates.boxes.size(), mean_covered_fraction(candidates),
-              field_seconds, grow_seconds, peak_memory_mib(),
+              grid.nodes(), deep_nodes, stats.seeds, candidates.boxes.size(),
+              mean_covered_fraction(candidates), field_seconds, grow_seconds, peak_memory_mib(),
               stats.seeds > 0 ? static_cast<double>(stats.shrunk_boxes) / stats.seeds : 0.0);
   std::fflush(stdout);
 }
@@ -137,17 +137,16 @@ void measure(const ModelRow& row, const hfb::Mesh& mesh) {
   // The exact method needs only the grid (its step) and, under a height limit, the deep points.
   auto start = std::chrono::steady_clock::now();
   const hfb::Grid grid = hfb::make_grid(mesh, field_options.grid);
-  std::vector<hfb::Vec3> deep_points;
+  hfb::DeepNodes depth;
   if (row.max_height) {
-    deep_points =
-        hfb::find_deep_nodes(mesh, grid, field_options.max_height->in_model_units(mesh)).points;
+    depth = hfb::find_deep_nodes(mesh, grid, field_options.max_height->in_model_units(mesh));
   }
   const double depth_seconds = seconds_since(start);
   hfb::GrowOptions options;
   options.exact.min_step = grid.spacing();
   start = std::chrono::steady_clock::now();
-  const hfb::Candidates exact = hfb::grow_candidates(mesh, options, deep_points);
-  print_row(row, "exact", mesh, grid, depth_seconds, seconds_since(start), exact);
+  const hfb::Candidates exact = hfb::grow_candidates(mesh, options, depth.points);
+  print_row(row, "exact", mesh, grid, depth.count, depth_seconds, seconds_since(start), exact);
 
   start = std::chrono::steady_clock::now();
   const hfb::FieldSet fields = hfb::build_fields(mesh, field_options);
@@ -155,7 +154,8 @@ void measure(const ModelRow& row, const hfb::Mesh& mesh) {
   options.method = hfb::GrowthMethod::paper;
   start = std::chrono::steady_clock::now();
   const hfb::Candidates paper = hfb::grow_candidates(mesh, options, fields.deep_points, &fields);
-  print_row(row, "paper", mesh, fields.grid, field_seconds, seconds_since(start), paper);
+  print_row(row, "paper", mesh, fields.grid, fields.stats.deep_nodes, field_seconds,
+            seconds_since(start), paper);
 }
 
 }  // namespace
@@ -170,10 +170,11 @@ int main(int argc, char** argv) {
   }
   const std::vector<std::string> wanted(argv + std::min(argc, 2), argv + argc);
   std::printf(
-      "| model | faces | max height (diag) | growth | grid nodes per axis | seeds | boxes | mean "
+      "| model | faces | max height (diag) | growth | grid nodes per axis | deep nodes | seeds | "
+      "boxes | mean "
       "covered area per box (surface fraction) | fields (s) | growth (s) | peak memory (MiB) | "
       "shrunk by the exact check |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const ModelRow& row : read_table(*dir / "paper.csv")) {
     if (!wanted.empty() && std::find(wanted.begin(), wanted.end(), row.name) == wanted.end()) {
       continue;

@@ -160,7 +160,11 @@ TEST(Obstacles, SetQueriesMatchBruteForce) {
 }  // namespace
 }  // namespace hfb
 
+#include <filesystem>
+#include <fstream>
 #include <map>
+#include <optional>
+#include <sstream>
 
 #include <tbb/global_control.h>
 
@@ -317,6 +321,8 @@ TEST(GrowCandidates, EveryFaceCoveredByValidBoxesWhateverTheThreads) {
 #include "hfb/field/field_set.hpp"
 #include "hfb/grow/paper_growth.hpp"
 
+#include "support/support.hpp"
+
 namespace hfb {
 namespace {
 
@@ -441,6 +447,97 @@ TEST(PaperGrowth, EveryFaceCoveredByValidBoxesWithinTheLimitsWhateverTheThreads)
   }
   EXPECT_TRUE(std::all_of(covered.begin(), covered.end(), [](char c) { return c != 0; }));
   EXPECT_LE(one.stats.shrunk_boxes, one.stats.seeds);
+}
+
+// Minimal OBJ reader (vertices and faces, polygons fanned) until the mesh stage has one.
+Mesh read_obj(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  Mesh mesh;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream fields(line);
+    std::string tag;
+    fields >> tag;
+    if (tag == "v") {
+      Vec3 p;
+      fields >> p.x() >> p.y() >> p.z();
+      mesh.vertices.push_back(p);
+    } else if (tag == "f") {
+      std::vector<int> corners;
+      for (std::string corner; fields >> corner;) {
+        corners.push_back(std::stoi(corner.substr(0, corner.find('/'))) - 1);
+      }
+      for (std::size_t k = 2; k < corners.size(); ++k) {
+        mesh.faces.push_back({corners[0], corners[k - 1], corners[k]});
+      }
+    }
+  }
+  return mesh;
+}
+
+// The paper method on shared models (the smallest, and one with a height limit): every box
+// valid by the exact test, no deep node inside any box, every face covered, same boxes on 1
+// and 2 threads.
+TEST(PaperGrowth, SharedModelsGetValidCoveringBoxesWhateverTheThreads) {
+  const std::optional<std::filesystem::path> dir = test::shared_models_dir();
+  if (!dir) GTEST_SKIP() << "shared models folder not found";
+  for (const auto& [file, height] : {std::pair<const char*, double>{"airplane.obj", 0.0},
+                                     std::pair<const char*, double>{"egea-smooth.obj", 0.1}}) {
+    const Mesh mesh = read_obj(*dir / file);
+    ASSERT_GT(mesh.faces.size(), 1000u) << file;
+    FieldOptions field_options;
+    if (height > 0.0) field_options.max_height = MaxHeight{height};
+    const FieldSet fields = build_fields(mesh, field_options);
+    GrowOptions options;
+    options.method = GrowthMethod::paper;
+    options.exact.min_step = fields.grid.spacing();
+    const auto run = [&](int threads) {
+      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+      return grow_candidates(mesh, options, fields.deep_points, &fields);
+    };
+    const Candidates one = run(1);
+    const Candidates two = run(2);
+    ASSERT_EQ(one.boxes.size(), two.boxes.size()) << file;
+    for (std::size_t i = 0; i < one.boxes.size(); ++i) {
+      ASSERT_EQ(one.boxes[i].box, two.boxes[i].box) << file;
+      ASSERT_EQ(one.boxes[i].direction, two.boxes[i].direction) << file;
+    }
+    std::vector<char> deep;
+    if (height > 0.0) {
+      deep = find_deep_nodes(mesh, fields.grid, fields.stats.max_height).deep;
+      ASSERT_GT(fields.stats.deep_nodes, 0) << file;
+    }
+    const Mesh& refined = one.mesh;
+    std::vector<char> covered(refined.faces.size(), 0);
+    for (std::size_t b = 0; b < one.boxes.size(); ++b) {
+      const CandidateBox& c = one.boxes[b];
+      for (int f = 0; f < static_cast<int>(refined.faces.size()); ++f) {
+        if (!face_box(refined, f).overlaps_interior(c.box) ||
+            !faces_against(refined, f, c.direction)) {
+          continue;
+        }
+        const Triangle& t = refined.faces[f];
+        ASSERT_FALSE(triangle_meets_open_box(
+            {refined.vertices[t[0]], refined.vertices[t[1]], refined.vertices[t[2]]}, c.box))
+            << file << ": box " << b << " holds obstacle face " << f;
+      }
+      if (!deep.empty()) {
+        const Vec3 lo = fields.grid.to_grid(c.box.lo), hi = fields.grid.to_grid(c.box.hi);
+        for (int k = static_cast<int>(std::ceil(lo.z())); k <= hi.z(); ++k) {
+          for (int j = static_cast<int>(std::ceil(lo.y())); j <= hi.y(); ++j) {
+            for (int i = static_cast<int>(std::ceil(lo.x())); i <= hi.x(); ++i) {
+              if (!deep[fields.grid.node_index(i, j, k)]) continue;
+              const Vec3 p = fields.grid.node_position(i, j, k);
+              ASSERT_FALSE(triangle_meets_open_box({p, p, p}, c.box))
+                  << file << ": box " << b << " holds a deep node";
+            }
+          }
+        }
+      }
+      for (int f : one.covered_faces[b]) covered[f] = 1;
+    }
+    EXPECT_TRUE(std::all_of(covered.begin(), covered.end(), [](char c) { return c != 0; })) << file;
+  }
 }
 
 }  // namespace
