@@ -47,13 +47,13 @@ void difference_rows(const std::int64_t* in, std::int64_t* out, int width) {
 }  // namespace
 
 // One axis of a box [lo, hi]. Along it, the interpolant's integral weighs node i by
-// K(hi - i) - K(lo - i), K the integral of phi up to its argument: 1 for the nodes between
-// lo + 2 and hi - 2, and the cumulative weights G_q = K(a - (m - 2 + q)) of the four stencil
-// nodes m - 1 .. m + 2 of each end a (m = floor a) otherwise. Written on node sums, the
-// integral is  S(range) - sum_q G_q(lo) S(lo layer q) + sum_q G_q(hi) S(hi layer q),  with
-// S(range) the sum over the nodes in (m_lo - 2, m_hi - 2] and S(layer) a single node: nine
-// integer sums per axis, with weights `u`. Their derivatives with respect to the end are the
-// kernel values phi(a - i).
+// K(hi - i) - K(lo - i), K the integral of phi up to its argument: 1 between lo + 2 and hi - 2,
+// and at the four stencil nodes m - 1 .. m + 2 of an end a (m = floor a) 1 - G_q(lo) or G_q(hi),
+// with the cumulative weights G_q(a) = K(a - (m - 2 + q)). On node sums the integral is
+//   S(range) - sum_q G_q(lo) S(lo layer q) + sum_q G_q(hi) S(hi layer q),
+// S(range) the sum over the nodes in (m_lo - 2, m_hi - 2], S(layer) a single node: nine integer
+// sums per axis with weights `u`. The derivatives of G_q with respect to the end are the kernel
+// values phi(a - i).
 struct DirectionField::Axis {
   /// Prefix-table entries for P(m - 2 .. m + 2) at lo, then at hi (clamped).
   std::array<int, 10> index{};
@@ -64,11 +64,12 @@ struct DirectionField::Axis {
   Axis(double lo, double hi, int nodes) {
     u[0] = 1.0;
     end(lo, nodes, 0, -1.0, d_lo);
-    end(hi, nodes, 5, 1.0, d_hi);
+    end(hi, nodes, 1, 1.0, d_hi);
   }
 
  private:
-  void end(double a, int nodes, int first, double sign, std::array<double, 9>& derivative) {
+  // `slot` 0 is lo (weights -G), 1 is hi (weights +G).
+  void end(double a, int nodes, int slot, double sign, std::array<double, 9>& derivative) {
     // f vanishes below -2 and above nodes + 1, so F is constant beyond: clamping keeps the
     // values exact and the conversion to int safe.
     a = std::clamp(a, -3.0, nodes + 2.0);
@@ -78,11 +79,11 @@ struct DirectionField::Axis {
                                               tail(2.0 - t)};
     const std::array<double, 4> kernel = {phi(1.0 + t), phi(t), phi(1.0 - t), phi(2.0 - t)};
     for (int q = 0; q < 4; ++q) {
-      u[first / 5 * 4 + 1 + q] = sign * cumulative[q];
-      derivative[first / 5 * 4 + 1 + q] = sign * kernel[q];
+      u[1 + 4 * slot + q] = sign * cumulative[q];
+      derivative[1 + 4 * slot + q] = sign * kernel[q];
     }
     for (int q = 0; q < 5; ++q) {
-      index[first + q] = std::clamp(static_cast<int>(m) - 2 + q, -1, nodes - 1) + 1;
+      index[5 * slot + q] = std::clamp(static_cast<int>(m) - 2 + q, -1, nodes - 1) + 1;
     }
   }
 };
@@ -173,8 +174,8 @@ double DirectionField::energy(const Vec3& lo, const Vec3& hi, Gradient& gradient
 // integer node sums over (range or layer) x (range or layer) x (range or layer). M comes from
 // the 10 x 10 x 10 block of prefix entries by differencing along each axis, exactly in
 // integers. Every entry of M is a sum over part of the box's hull, so the only rounding is in
-// the final weighted sum: E has full relative precision, however large the grid and wherever
-// the box lies in it.
+// the final weighted sum: E is accurate relative to the node values near the box, however
+// large the grid and wherever the box lies in it.
 double DirectionField::integrate(const Vec3& lo, const Vec3& hi, Gradient* gradient) const {
   const int n = grid_.nodes();
   const Axis x(lo.x(), hi.x(), n), y(lo.y(), hi.y(), n), z(lo.z(), hi.z(), n);
@@ -204,12 +205,12 @@ double DirectionField::integrate(const Vec3& lo, const Vec3& hi, Gradient* gradi
     for (int q = 0; q < 9; ++q) w.row(q) << axis.u[q], axis.d_lo[q], axis.d_hi[q];
     return w;
   };
-  Eigen::Matrix<double, 81, 9> m;  // row (s, r), column t
+  Eigen::Matrix<double, 81, 9> by_z;  // row (s, r), column t
   for (int t = 0; t < 9; ++t) {
-    for (int sr = 0; sr < 81; ++sr) m(sr, t) = static_cast<double>(sums[t * 81 + sr]);
+    for (int sr = 0; sr < 81; ++sr) by_z(sr, t) = static_cast<double>(sums[t * 81 + sr]);
   }
-  const Eigen::Matrix<double, 81, 3> cz =
-      m.lazyProduct(weights(z));  // columns: E, d/dlo_z, d/dhi_z
+  // Columns: contracted with the z weights, with d/d lo_z, with d/d hi_z.
+  const Eigen::Matrix<double, 81, 3> cz = by_z.lazyProduct(weights(z));
   const Weights wy = weights(y);
   const Weights wx = weights(x);
   // Rows r of the (s, r) block are contiguous in cz's columns: view each as 9 x 9 (r, s).
