@@ -37,7 +37,7 @@ class DirectionField {
 
   DirectionField() = default;
   /// `labels` in Grid::node_index order. Forbidden nodes take `forbidden_value` (1..10^6, an
-  /// integer so that the prefix sums, and with them the bulk of every energy, are exact).
+  /// integer so that the prefix sums, and the node sums every energy is made of, are exact).
   DirectionField(const Grid& grid, const std::vector<NodeLabel>& labels, int forbidden_value);
 
   [[nodiscard]] const Grid& grid() const { return grid_; }
