@@ -21,38 +21,20 @@
 #include "hfb/core/error.hpp"
 #include "hfb/field/field_set.hpp"
 #include "hfb/grow/grow.hpp"
+#include "hfb/mesh/load.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-// Minimal OBJ reader (vertices and faces; polygons fanned into triangles), enough for the
-// shared models until the mesh stage has its own reader.
-std::optional<hfb::Mesh> read_obj(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) return std::nullopt;
-  hfb::Mesh mesh;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream fields(line);
-    std::string tag;
-    fields >> tag;
-    if (tag == "v") {
-      hfb::Vec3 p;
-      fields >> p.x() >> p.y() >> p.z();
-      mesh.vertices.push_back(p);
-    } else if (tag == "f") {
-      std::vector<int> corners;
-      for (std::string corner; fields >> corner;) {
-        const int index = std::stoi(corner.substr(0, corner.find('/')));
-        corners.push_back(index > 0 ? index - 1 : static_cast<int>(mesh.vertices.size()) + index);
-      }
-      for (std::size_t k = 2; k < corners.size(); ++k) {
-        mesh.faces.push_back({corners[0], corners[k - 1], corners[k]});
-      }
-    }
+// The model as hfblocks reads it (harmless defects fixed); nullopt when unusable.
+std::optional<hfb::Mesh> read_model(const fs::path& path) {
+  try {
+    return hfb::load_solid(path).mesh;
+  } catch (const hfb::InputError& error) {
+    std::fprintf(stderr, "%s\n", error.what());
+    return std::nullopt;
   }
-  return mesh;
 }
 
 std::optional<fs::path> models_dir(const char* argument) {
@@ -179,7 +161,7 @@ int main(int argc, char** argv) {
     if (!wanted.empty() && std::find(wanted.begin(), wanted.end(), row.name) == wanted.end()) {
       continue;
     }
-    const std::optional<hfb::Mesh> mesh = read_obj(*dir / row.file);
+    const std::optional<hfb::Mesh> mesh = read_model(*dir / row.file);
     if (!mesh) {
       std::printf("| %s | unreadable: %s |\n", row.name.c_str(), row.file.c_str());
       continue;

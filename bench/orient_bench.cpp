@@ -10,13 +10,13 @@
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
 #include <numbers>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "hfb/core/error.hpp"
+#include "hfb/mesh/load.hpp"
 #include "hfb/orient/orient.hpp"
 #include "hfb/orient/rotation.hpp"
 
@@ -24,33 +24,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Minimal OBJ reader (vertices and faces; polygons fanned into triangles), enough for the
-// shared models until the mesh stage has its own reader.
-std::optional<hfb::Mesh> read_obj(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) return std::nullopt;
-  hfb::Mesh mesh;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream fields(line);
-    std::string tag;
-    fields >> tag;
-    if (tag == "v") {
-      hfb::Vec3 p;
-      fields >> p.x() >> p.y() >> p.z();
-      mesh.vertices.push_back(p);
-    } else if (tag == "f") {
-      std::vector<int> corners;
-      for (std::string corner; fields >> corner;) {
-        const int index = std::stoi(corner.substr(0, corner.find('/')));
-        corners.push_back(index > 0 ? index - 1 : static_cast<int>(mesh.vertices.size()) + index);
-      }
-      for (std::size_t k = 2; k < corners.size(); ++k) {
-        mesh.faces.push_back({corners[0], corners[k - 1], corners[k]});
-      }
-    }
+// The model as hfblocks reads it (harmless defects fixed); nullopt when unusable.
+std::optional<hfb::Mesh> read_model(const fs::path& path) {
+  try {
+    return hfb::load_solid(path).mesh;
+  } catch (const hfb::InputError& error) {
+    std::fprintf(stderr, "%s\n", error.what());
+    return std::nullopt;
   }
-  return mesh;
 }
 
 // Latitude-longitude sphere with about 2 * rings * segments faces.
@@ -140,7 +121,7 @@ int main(int argc, char** argv) {
   }
   std::sort(files.begin(), files.end());
   for (const fs::path& file : files) {
-    const std::optional<hfb::Mesh> mesh = read_obj(file);
+    const std::optional<hfb::Mesh> mesh = read_model(file);
     if (!mesh) {
       std::printf("| %s | unreadable | | | | | | | | |\n", file.filename().c_str());
       continue;

@@ -172,6 +172,7 @@ TEST(Obstacles, SetQueriesMatchBruteForce) {
 #include "hfb/grow/grow.hpp"
 #include "hfb/grow/refine.hpp"
 #include "hfb/mesh/facing.hpp"
+#include "hfb/mesh/load.hpp"
 
 namespace hfb {
 namespace {
@@ -449,32 +450,6 @@ TEST(PaperGrowth, EveryFaceCoveredByValidBoxesWithinTheLimitsWhateverTheThreads)
   EXPECT_LE(one.stats.shrunk_boxes, one.stats.seeds);
 }
 
-// Minimal OBJ reader (vertices and faces, polygons fanned) until the mesh stage has one.
-Mesh read_obj(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  Mesh mesh;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream fields(line);
-    std::string tag;
-    fields >> tag;
-    if (tag == "v") {
-      Vec3 p;
-      fields >> p.x() >> p.y() >> p.z();
-      mesh.vertices.push_back(p);
-    } else if (tag == "f") {
-      std::vector<int> corners;
-      for (std::string corner; fields >> corner;) {
-        corners.push_back(std::stoi(corner.substr(0, corner.find('/'))) - 1);
-      }
-      for (std::size_t k = 2; k < corners.size(); ++k) {
-        mesh.faces.push_back({corners[0], corners[k - 1], corners[k]});
-      }
-    }
-  }
-  return mesh;
-}
-
 // The paper method on shared models (the smallest, and one with a height limit): every box
 // valid by the exact test, no deep node inside any box, every face covered, same boxes on 1
 // and 2 threads.
@@ -483,7 +458,7 @@ TEST(PaperGrowth, SharedModelsGetValidCoveringBoxesWhateverTheThreads) {
   if (!dir) GTEST_SKIP() << "shared models folder not found";
   for (const auto& [file, height] : {std::pair<const char*, double>{"airplane.obj", 0.0},
                                      std::pair<const char*, double>{"egea-smooth.obj", 0.1}}) {
-    const Mesh mesh = read_obj(*dir / file);
+    const Mesh mesh = load_solid(*dir / file).mesh;
     ASSERT_GT(mesh.faces.size(), 1000u) << file;
     FieldOptions field_options;
     if (height > 0.0) field_options.max_height = MaxHeight{height};
