@@ -1,0 +1,519 @@
+#include <random>
+
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/intersections.h>
+#include <gtest/gtest.h>
+
+#include "hfb/grow/obstacles.hpp"
+
+namespace hfb {
+namespace {
+
+using K = CGAL::Exact_predicates_exact_constructions_kernel;
+
+// Independent oracle: with small integer coordinates every feature is at least 1/100 apart,
+// so meeting the open box is meeting the closed box shrunk by a tiny margin.
+bool oracle_meets_open_box(const Corners& t, const Box& box) {
+  if ((box.hi - box.lo).minCoeff() <= 0.0) return false;
+  const double eps = 1e-7;
+  const K::Iso_cuboid_3 shrunk(K::Point_3(box.lo.x() + eps, box.lo.y() + eps, box.lo.z() + eps),
+                               K::Point_3(box.hi.x() - eps, box.hi.y() - eps, box.hi.z() - eps));
+  const auto p = [](const Vec3& v) { return K::Point_3(v.x(), v.y(), v.z()); };
+  const K::Point_3 a = p(t[0]), b = p(t[1]), c = p(t[2]);
+  if (!CGAL::collinear(a, b, c)) return CGAL::do_intersect(K::Triangle_3(a, b, c), shrunk);
+  // Degenerate triangles are segments or points, which CGAL's triangle test does not take.
+  K::Segment_3 longest(a, b);
+  for (const K::Segment_3& s : {K::Segment_3(b, c), K::Segment_3(a, c)}) {
+    if (s.squared_length() > longest.squared_length()) longest = s;
+  }
+  if (longest.is_degenerate()) return !shrunk.has_on_unbounded_side(a);
+  return CGAL::do_intersect(longest, shrunk);
+}
+
+Corners random_triangle(std::mt19937_64& rng, bool allow_point) {
+  std::uniform_int_distribution<int> coordinate(0, 4);
+  Corners c;
+  for (Vec3& v : c) v = Vec3(coordinate(rng), coordinate(rng), coordinate(rng));
+  if (allow_point && rng() % 8 == 0) c[1] = c[2] = c[0];
+  return c;
+}
+
+Box random_box(std::mt19937_64& rng) {
+  std::uniform_int_distribution<int> coordinate(0, 4);
+  Box box;
+  for (int k = 0; k < 3; ++k) {
+    int a = coordinate(rng), b = coordinate(rng);
+    if (a > b) std::swap(a, b);
+    box.lo[k] = a;
+    box.hi[k] = b;
+  }
+  return box;
+}
+
+TEST(Obstacles, TouchingTheBoundaryIsAllowed) {
+  const Box box{Vec3(0, 0, 0), Vec3(2, 2, 2)};
+  // In the base plane, on a side face, touching along an edge, touching at a corner.
+  EXPECT_FALSE(triangle_meets_open_box({Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(0, 2, 0)}, box));
+  EXPECT_FALSE(triangle_meets_open_box({Vec3(2, 0, 0), Vec3(2, 2, 0), Vec3(2, 0, 2)}, box));
+  EXPECT_FALSE(triangle_meets_open_box({Vec3(0, 0, 2), Vec3(2, 0, 2), Vec3(1, -1, 3)}, box));
+  EXPECT_FALSE(triangle_meets_open_box({Vec3(2, 2, 2), Vec3(3, 3, 2), Vec3(3, 2, 3)}, box));
+  // Crossing the interior: through a face, an edge through the interior, a big triangle
+  // slicing the whole box with no vertex inside.
+  EXPECT_TRUE(triangle_meets_open_box({Vec3(1, 1, 1), Vec3(5, 1, 1), Vec3(5, 5, 1)}, box));
+  EXPECT_TRUE(triangle_meets_open_box({Vec3(-1, 1, 1), Vec3(3, 1, 1), Vec3(3, 1, 5)}, box));
+  EXPECT_TRUE(triangle_meets_open_box({Vec3(-10, -10, 1), Vec3(10, -10, 1), Vec3(0, 10, 1)}, box));
+  // A flat box has no interior.
+  EXPECT_FALSE(triangle_meets_open_box({Vec3(-10, -10, 1), Vec3(10, -10, 1), Vec3(0, 10, 1)},
+                                       Box{Vec3(0, 0, 1), Vec3(2, 2, 1)}));
+}
+
+TEST(Obstacles, OpenBoxTestAgreesWithAnIndependentOracle) {
+  std::mt19937_64 rng(7);
+  int meets = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Corners t = random_triangle(rng, true);
+    const Box box = random_box(rng);
+    const bool expected = oracle_meets_open_box(t, box);
+    ASSERT_EQ(triangle_meets_open_box(t, box), expected) << "case " << i;
+    meets += expected;
+  }
+  EXPECT_GT(meets, 2000);  // the sample exercises both answers
+}
+
+TEST(Obstacles, AdvanceLimitIsTheExactMaximalExtension) {
+  std::mt19937_64 rng(11);
+  int limited = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Corners t = random_triangle(rng, true);
+    Box box = random_box(rng);
+    if (oracle_meets_open_box(t, box)) continue;  // start from a valid box
+    const int axis = static_cast<int>(rng() % 3);
+    const int side = rng() % 2 ? 1 : -1;
+    const double bound = side > 0 ? 6.0 : -2.0;
+    const auto limit = advance_limit(t, box, axis, side, bound);
+    Box grown = box;
+    (side > 0 ? grown.hi : grown.lo)[axis] = limit ? *limit : bound;
+    ASSERT_FALSE(oracle_meets_open_box(t, grown))
+        << "case " << i << ": limit lets the box in " << t[0].transpose() << " | "
+        << t[1].transpose() << " | " << t[2].transpose() << " box " << box.lo.transpose() << " / "
+        << box.hi.transpose() << " axis " << axis << " side " << side << " limit "
+        << (limit ? *limit : -99);
+    if (limit) {
+      ++limited;
+      (side > 0 ? grown.hi : grown.lo)[axis] += side * 1e-5;
+      ASSERT_TRUE(oracle_meets_open_box(t, grown)) << "case " << i << ": limit is not maximal";
+    }
+  }
+  EXPECT_GT(limited, 1000);
+}
+
+TEST(Obstacles, AdvanceLimitWithRealCoordinatesIsTight) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> coordinate(0.0, 4.0);
+  int limited = 0;
+  for (int i = 0; i < 10000; ++i) {
+    Corners t;
+    for (Vec3& v : t) v = Vec3(coordinate(rng), coordinate(rng), coordinate(rng));
+    Box box;
+    box.extend(Vec3(coordinate(rng), coordinate(rng), coordinate(rng)));
+    box.extend(Vec3(coordinate(rng), coordinate(rng), coordinate(rng)));
+    if (triangle_meets_open_box(t, box)) continue;
+    const int axis = static_cast<int>(rng() % 3);
+    const int side = rng() % 2 ? 1 : -1;
+    const auto limit = advance_limit(t, box, axis, side, side > 0 ? 6.0 : -2.0);
+    if (!limit) continue;
+    ++limited;
+    Box grown = box;
+    (side > 0 ? grown.hi : grown.lo)[axis] = *limit;
+    ASSERT_FALSE(triangle_meets_open_box(t, grown)) << "case " << i;
+    // A few units in the last place further and the triangle is inside.
+    (side > 0 ? grown.hi : grown.lo)[axis] += side * 1e-12;
+    ASSERT_TRUE(triangle_meets_open_box(t, grown)) << "case " << i;
+  }
+  EXPECT_GT(limited, 800);
+}
+
+TEST(Obstacles, SetQueriesMatchBruteForce) {
+  std::mt19937_64 rng(3);
+  std::vector<Corners> triangles;
+  for (int i = 0; i < 60; ++i) triangles.push_back(random_triangle(rng, true));
+  const ObstacleSet set(triangles);
+  for (int i = 0; i < 2000; ++i) {
+    Box box = random_box(rng);
+    bool any = false;
+    for (const Corners& t : triangles) any = any || triangle_meets_open_box(t, box);
+    ASSERT_EQ(set.meets_open_box(box), any);
+    if (any) continue;
+    const int axis = static_cast<int>(rng() % 3);
+    const int side = rng() % 2 ? 1 : -1;
+    const double bound = side > 0 ? 6.0 : -2.0;
+    double expected = bound;
+    for (const Corners& t : triangles) {
+      if (auto limit = advance_limit(t, box, axis, side, bound)) {
+        expected = side > 0 ? std::min(expected, *limit) : std::max(expected, *limit);
+      }
+    }
+    ASSERT_EQ(set.advance_limit(box, axis, side, bound), expected) << "case " << i;
+  }
+}
+
+}  // namespace
+}  // namespace hfb
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <sstream>
+
+#include <tbb/global_control.h>
+
+#include "hfb/grow/coverage.hpp"
+#include "hfb/grow/grow.hpp"
+#include "hfb/grow/refine.hpp"
+#include "hfb/mesh/facing.hpp"
+#include "hfb/mesh/load.hpp"
+
+namespace hfb {
+namespace {
+
+// An axis-aligned box as 12 outward triangles.
+Mesh box_mesh(const Vec3& lo, const Vec3& hi) {
+  Mesh m;
+  for (int i = 0; i < 8; ++i) {
+    m.vertices.emplace_back(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(),
+                            i & 4 ? hi.z() : lo.z());
+  }
+  m.faces = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+             {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  return m;
+}
+
+// Every edge is used exactly twice, once in each orientation.
+bool is_closed_and_oriented(const Mesh& m) {
+  std::map<std::pair<int, int>, int> count;
+  for (const Triangle& t : m.faces) {
+    for (int i = 0; i < 3; ++i) ++count[{t[i], t[(i + 1) % 3]}];
+  }
+  for (const auto& [edge, n] : count) {
+    if (n != 1 || count.find({edge.second, edge.first}) == count.end()) return false;
+  }
+  return true;
+}
+
+TEST(Refine, SplitsSelectedFacesAndStaysClosed) {
+  const Mesh cube = box_mesh(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  ASSERT_TRUE(is_closed_and_oriented(cube));
+  const RefineResult refined = refine_faces(cube, {0});
+  EXPECT_TRUE(is_closed_and_oriented(refined.mesh));
+  EXPECT_EQ(refined.split_faces, 1);
+  EXPECT_GE(refined.bisected_faces, 2);  // the neighbours across its edges
+  EXPECT_NEAR(surface_area(refined.mesh), 6.0, 1e-12);
+  EXPECT_NEAR(signed_volume(refined.mesh), 1.0, 1e-12);
+  for (int f = 0; f < static_cast<int>(refined.mesh.faces.size()); ++f) {
+    EXPECT_GT(face_area(refined.mesh, f), 0.0);
+  }
+}
+
+TEST(Coverage, FacesInABoxPlaneCountOnlyWhenTheirMaterialIsInside) {
+  const Mesh cube = box_mesh(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  const Box whole{Vec3(0, 0, 0), Vec3(1, 1, 1)};
+  for (int f = 0; f < 12; ++f) EXPECT_TRUE(covers(cube, f, whole)) << f;
+  // The box above the cube touches its top face from outside: the material is not in it.
+  const Box above{Vec3(0, 0, 1), Vec3(1, 1, 2)};
+  for (int f = 0; f < 12; ++f) EXPECT_FALSE(covers(cube, f, above)) << f;
+  EXPECT_EQ(CoverageIndex(cube).covered_faces(whole).size(), 12u);
+}
+
+TEST(ExactGrowth, ACubeIsOneBlockFromItsTop) {
+  const Mesh cube = box_mesh(Vec3(0, 0, 0), Vec3(2, 1, 1));
+  std::vector<Corners> obstacles;
+  for (int f = 0; f < 12; ++f) {
+    if (faces_against(cube, f, Direction::pos_z)) {
+      const Triangle& t = cube.faces[f];
+      obstacles.push_back({cube.vertices[t[0]], cube.vertices[t[1]], cube.vertices[t[2]]});
+    }
+  }
+  const ObstacleSet set(obstacles);
+  const Box seed{Vec3(0.5, 0.25, 0.9), Vec3(0.6, 0.5, 1.0)};
+  for (GrowthOrder order : {GrowthOrder::even, GrowthOrder::lateral_first}) {
+    const Box grown = grow_exact(seed, Direction::pos_z, set, SizeLimits{bounding_box(cube), {}},
+                                 {order, 0.05, 0.25});
+    EXPECT_EQ(grown, bounding_box(cube));
+  }
+  // A chamber 0.5 high along the milling axis and 1 x 2 across keeps the box inside it.
+  const SizeLimits chamber{bounding_box(cube), Vec3(1.0, 2.0, 0.5)};
+  const Box limited =
+      grow_exact(seed, Direction::pos_z, set, chamber, {GrowthOrder::even, 0.05, 0.25});
+  EXPECT_TRUE(chamber.admits(limited, Direction::pos_z));
+  EXPECT_DOUBLE_EQ(limited.extent().z(), 0.5);
+  EXPECT_DOUBLE_EQ(limited.extent().x(), 2.0);
+}
+
+// An upside-down T: a wide slab with a narrower slab on top. Every box must be valid and
+// every face covered; the result must not depend on the number of threads.
+Mesh stepped_solid() {
+  // Profile in x-z, extruded along y, built by hand (and turned outward if need be).
+  Mesh m;
+  const std::vector<std::pair<double, double>> profile = {{0, 0}, {3, 0}, {3, 1}, {2, 1},
+                                                          {2, 2}, {1, 2}, {1, 1}, {0, 1}};
+  const int n = static_cast<int>(profile.size());
+  for (double y : {0.0, 1.0}) {
+    for (const auto& [x, z] : profile) m.vertices.emplace_back(x, y, z);
+  }
+  for (int i = 0; i < n; ++i) {  // side walls
+    const int j = (i + 1) % n;
+    m.faces.push_back({i, j, n + j});
+    m.faces.push_back({i, n + j, n + i});
+  }
+  // Caps: the profile split into three rectangles, fanned by hand to stay conforming.
+  const std::vector<Triangle> front = {{0, 1, 2}, {0, 2, 3}, {0, 3, 6},
+                                       {0, 6, 7}, {6, 3, 4}, {6, 4, 5}};
+  for (const Triangle& t : front) {
+    m.faces.push_back({t[0], t[2], t[1]});
+    m.faces.push_back({n + t[0], n + t[1], n + t[2]});
+  }
+  if (signed_volume(m) < 0.0) {
+    for (Triangle& t : m.faces) std::swap(t[1], t[2]);
+  }
+  return m;
+}
+
+TEST(GrowCandidates, EveryFaceCoveredByValidBoxesWhateverTheThreads) {
+  const Mesh solid = stepped_solid();
+  ASSERT_TRUE(is_closed_and_oriented(solid));
+  ASSERT_GT(signed_volume(solid), 0.0);
+  GrowOptions options;
+  options.exact.min_step = 0.1;
+  const auto run = [&](int threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    return grow_candidates(solid, options);
+  };
+  const Candidates one = run(1);
+  const Candidates two = run(2);
+  ASSERT_EQ(one.boxes.size(), two.boxes.size());
+  for (std::size_t i = 0; i < one.boxes.size(); ++i) {
+    EXPECT_EQ(one.boxes[i].box, two.boxes[i].box);
+    EXPECT_EQ(one.boxes[i].direction, two.boxes[i].direction);
+  }
+  std::vector<char> covered(one.mesh.faces.size(), 0);
+  for (std::size_t i = 0; i < one.boxes.size(); ++i) {
+    const CandidateBox& c = one.boxes[i];
+    for (int f = 0; f < static_cast<int>(one.mesh.faces.size()); ++f) {
+      const Triangle& t = one.mesh.faces[f];
+      if (faces_against(one.mesh, f, c.direction)) {
+        EXPECT_FALSE(triangle_meets_open_box(
+            {one.mesh.vertices[t[0]], one.mesh.vertices[t[1]], one.mesh.vertices[t[2]]}, c.box));
+      }
+    }
+    for (int f : one.covered_faces[i]) covered[f] = 1;
+  }
+  EXPECT_TRUE(std::all_of(covered.begin(), covered.end(), [](char c) { return c != 0; }));
+  // The +z box from the top of the step reaches the bottom only within the step's footprint,
+  // so the solid needs more than one +z box; it needs none milled along y (the caps are
+  // covered by the boxes whose side planes they lie in).
+  EXPECT_GE(one.boxes.size(), 2u);
+}
+
+}  // namespace
+}  // namespace hfb
+
+#include "hfb/core/error.hpp"
+#include "hfb/field/field_set.hpp"
+#include "hfb/grow/paper_growth.hpp"
+
+#include "support/support.hpp"
+
+namespace hfb {
+namespace {
+
+FieldSet fine_fields(const Mesh& mesh, double spacing_scale,
+                     std::optional<MaxHeight> max_height = std::nullopt) {
+  FieldOptions options;
+  options.grid.spacing_scale = spacing_scale;
+  options.max_height = max_height;
+  return build_fields(mesh, options);
+}
+
+std::vector<Corners> obstacle_triangles(const Mesh& mesh, Direction d) {
+  std::vector<Corners> obstacles;
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+    if (faces_against(mesh, f, d)) {
+      const Triangle& t = mesh.faces[f];
+      obstacles.push_back({mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]});
+    }
+  }
+  return obstacles;
+}
+
+bool contains_box(const Box& outer, const Box& inner) {
+  return (outer.lo.array() <= inner.lo.array()).all() &&
+         (outer.hi.array() >= inner.hi.array()).all();
+}
+
+TEST(PaperGrowth, GrowsOverACubeFromItsTopWithinTheChamber) {
+  const Mesh cube = box_mesh(Vec3(0, 0, 0), Vec3(2, 1, 1));
+  const FieldSet fields = fine_fields(cube, 0.1);
+  const ObstacleSet set(obstacle_triangles(cube, Direction::pos_z));
+  const Box seed{Vec3(0.5, 0.25, 0.9), Vec3(0.6, 0.5, 1.0)};
+  int iterations = 0;
+  const Box grown = minimise_box_energy(seed, Direction::pos_z, fields,
+                                        SizeLimits{bounding_box(cube), {}}, {}, &iterations);
+  EXPECT_GT(iterations, 1);
+  // The whole top, and down the walls until about two cells above the forbidden bottom.
+  for (int f : {2, 3}) EXPECT_TRUE(covers(cube, f, grown)) << f;
+  EXPECT_LT(grown.lo.z(), 3.0 * fields.grid.spacing());
+  EXPECT_FALSE(set.meets_open_box(grown));
+  // A chamber 0.5 high along the milling axis and 1 x 2 across: the barriers hold the box
+  // inside it (the seed is longer along y, so y gets the tray's 2).
+  const SizeLimits chamber{bounding_box(cube), Vec3(1.0, 2.0, 0.5)};
+  const PaperGrowthResult limited =
+      grow_paper(seed, Direction::pos_z, fields, set, chamber, {}, {GrowthOrder::even, 0.05, 0.25});
+  EXPECT_FALSE(limited.shrunk);
+  EXPECT_TRUE(chamber.admits(limited.box, Direction::pos_z));
+  EXPECT_TRUE(contains_box(limited.box, seed));
+  EXPECT_GT(limited.box.extent().x(), 0.9);
+  EXPECT_LE(limited.box.extent().x(), 1.0);
+  EXPECT_EQ(limited.box.extent().y(), 1.0);
+  PaperGrowthOptions bad;
+  bad.barrier_width = 0.0;
+  EXPECT_THROW(minimise_box_energy(seed, Direction::pos_z, fields, chamber, bad), UsageError);
+}
+
+TEST(PaperGrowth, ABoxTheFieldMissesAnObstacleInIsShrunkUntilValid) {
+  // The field knows the cube only; the exact test also knows a small downward-facing triangle
+  // inside it, which the minimiser's box runs into.
+  const Mesh cube = box_mesh(Vec3(0, 0, 0), Vec3(2, 1, 1));
+  const FieldSet fields = fine_fields(cube, 0.1);
+  std::vector<Corners> obstacles = obstacle_triangles(cube, Direction::pos_z);
+  obstacles.push_back({Vec3(1.2, 0.4, 0.5), Vec3(1.3, 0.5, 0.5), Vec3(1.2, 0.5, 0.5)});
+  const ObstacleSet set(obstacles);
+  const Box seed{Vec3(0.5, 0.25, 0.9), Vec3(0.6, 0.5, 1.0)};
+  const SizeLimits limits{bounding_box(cube), {}};
+  const ExactGrowthOptions shrink{GrowthOrder::even, 0.05, 0.25};
+  const PaperGrowthResult result =
+      grow_paper(seed, Direction::pos_z, fields, set, limits, {}, shrink);
+  EXPECT_TRUE(result.shrunk);
+  EXPECT_FALSE(set.meets_open_box(result.box));
+  EXPECT_TRUE(contains_box(result.box, seed));
+  const Box proposed = minimise_box_energy(seed, Direction::pos_z, fields, limits, {});
+  EXPECT_TRUE(set.meets_open_box(proposed));
+  EXPECT_TRUE(contains_box(proposed, result.box));
+}
+
+TEST(PaperGrowth, EveryFaceCoveredByValidBoxesWithinTheLimitsWhateverTheThreads) {
+  const Mesh solid = stepped_solid();
+  // A height limit that leaves deep nodes in the slab and the step, and a chamber.
+  const FieldSet fields = fine_fields(solid, 0.08, MaxHeight{0.26, MaxHeight::Unit::model_units});
+  ASSERT_GT(fields.stats.deep_nodes, 0);
+  GrowOptions options;
+  options.method = GrowthMethod::paper;
+  options.exact.min_step = fields.grid.spacing();
+  options.chamber = Vec3(3.0, 3.0, 1.5);  // every seed fits; binds along the axis
+  const auto run = [&](int threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    return grow_candidates(solid, options, fields.deep_points, &fields);
+  };
+  const Candidates one = run(1);
+  const Candidates two = run(2);
+  ASSERT_EQ(one.boxes.size(), two.boxes.size());
+  for (std::size_t i = 0; i < one.boxes.size(); ++i) {
+    EXPECT_EQ(one.boxes[i].box, two.boxes[i].box);
+    EXPECT_EQ(one.boxes[i].direction, two.boxes[i].direction);
+    EXPECT_EQ(one.boxes[i].shrunk, two.boxes[i].shrunk);
+  }
+  EXPECT_EQ(one.stats.shrunk_boxes, two.stats.shrunk_boxes);
+  // Every deep node, not only those passed as obstacle points, stays out of every box.
+  const DeepNodes depth = find_deep_nodes(solid, fields.grid, 0.26);
+  std::vector<Vec3> deep;
+  for (int k = 0; k < fields.grid.nodes(); ++k) {
+    for (int j = 0; j < fields.grid.nodes(); ++j) {
+      for (int i = 0; i < fields.grid.nodes(); ++i) {
+        if (depth.deep[fields.grid.node_index(i, j, k)])
+          deep.push_back(fields.grid.node_position(i, j, k));
+      }
+    }
+  }
+  ASSERT_GT(deep.size(), fields.deep_points.size());
+  const SizeLimits limits{bounding_box(solid), options.chamber};
+  std::vector<char> covered(one.mesh.faces.size(), 0);
+  for (std::size_t b = 0; b < one.boxes.size(); ++b) {
+    const CandidateBox& c = one.boxes[b];
+    EXPECT_TRUE(limits.admits(c.box, c.direction));
+    for (const Corners& t : obstacle_triangles(one.mesh, c.direction)) {
+      EXPECT_FALSE(triangle_meets_open_box(t, c.box));
+    }
+    for (const Vec3& p : deep) EXPECT_FALSE(triangle_meets_open_box({p, p, p}, c.box));
+    for (int f : one.covered_faces[b]) covered[f] = 1;
+  }
+  EXPECT_TRUE(std::all_of(covered.begin(), covered.end(), [](char c) { return c != 0; }));
+  EXPECT_LE(one.stats.shrunk_boxes, one.stats.seeds);
+}
+
+// The paper method on shared models (the smallest, and one with a height limit): every box
+// valid by the exact test, no deep node inside any box, every face covered, same boxes on 1
+// and 2 threads.
+TEST(PaperGrowth, SharedModelsGetValidCoveringBoxesWhateverTheThreads) {
+  const std::optional<std::filesystem::path> dir = test::shared_models_dir();
+  if (!dir) GTEST_SKIP() << "shared models folder not found";
+  for (const auto& [file, height] : {std::pair<const char*, double>{"airplane.obj", 0.0},
+                                     std::pair<const char*, double>{"egea-smooth.obj", 0.1}}) {
+    const Mesh mesh = load_solid(*dir / file).mesh;
+    ASSERT_GT(mesh.faces.size(), 1000u) << file;
+    FieldOptions field_options;
+    if (height > 0.0) field_options.max_height = MaxHeight{height};
+    const FieldSet fields = build_fields(mesh, field_options);
+    GrowOptions options;
+    options.method = GrowthMethod::paper;
+    options.exact.min_step = fields.grid.spacing();
+    const auto run = [&](int threads) {
+      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+      return grow_candidates(mesh, options, fields.deep_points, &fields);
+    };
+    const Candidates one = run(1);
+    const Candidates two = run(2);
+    ASSERT_EQ(one.boxes.size(), two.boxes.size()) << file;
+    for (std::size_t i = 0; i < one.boxes.size(); ++i) {
+      ASSERT_EQ(one.boxes[i].box, two.boxes[i].box) << file;
+      ASSERT_EQ(one.boxes[i].direction, two.boxes[i].direction) << file;
+    }
+    std::vector<char> deep;
+    if (height > 0.0) {
+      deep = find_deep_nodes(mesh, fields.grid, fields.stats.max_height).deep;
+      ASSERT_GT(fields.stats.deep_nodes, 0) << file;
+    }
+    const Mesh& refined = one.mesh;
+    std::vector<char> covered(refined.faces.size(), 0);
+    for (std::size_t b = 0; b < one.boxes.size(); ++b) {
+      const CandidateBox& c = one.boxes[b];
+      for (int f = 0; f < static_cast<int>(refined.faces.size()); ++f) {
+        if (!face_box(refined, f).overlaps_interior(c.box) ||
+            !faces_against(refined, f, c.direction)) {
+          continue;
+        }
+        const Triangle& t = refined.faces[f];
+        ASSERT_FALSE(triangle_meets_open_box(
+            {refined.vertices[t[0]], refined.vertices[t[1]], refined.vertices[t[2]]}, c.box))
+            << file << ": box " << b << " holds obstacle face " << f;
+      }
+      if (!deep.empty()) {
+        const Vec3 lo = fields.grid.to_grid(c.box.lo), hi = fields.grid.to_grid(c.box.hi);
+        for (int k = static_cast<int>(std::ceil(lo.z())); k <= hi.z(); ++k) {
+          for (int j = static_cast<int>(std::ceil(lo.y())); j <= hi.y(); ++j) {
+            for (int i = static_cast<int>(std::ceil(lo.x())); i <= hi.x(); ++i) {
+              if (!deep[fields.grid.node_index(i, j, k)]) continue;
+              const Vec3 p = fields.grid.node_position(i, j, k);
+              ASSERT_FALSE(triangle_meets_open_box({p, p, p}, c.box))
+                  << file << ": box " << b << " holds a deep node";
+            }
+          }
+        }
+      }
+      for (int f : one.covered_faces[b]) covered[f] = 1;
+    }
+    EXPECT_TRUE(std::all_of(covered.begin(), covered.end(), [](char c) { return c != 0; })) << file;
+  }
+}
+
+}  // namespace
+}  // namespace hfb
