@@ -129,7 +129,9 @@ std::vector<Mesh> snap_coordinates(const std::vector<Mesh>& blocks, double toler
     }
   }
   tbb::parallel_for(std::size_t{0}, blocks.size(), [&](std::size_t b) {
-    if (!check_topology(snapped[b]).ok()) snapped[b] = blocks[b];
+    if (snapped[b].vertices != blocks[b].vertices && !check_topology(snapped[b]).ok()) {
+      snapped[b] = blocks[b];
+    }
   });
   return snapped;
 }

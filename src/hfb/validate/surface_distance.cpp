@@ -126,26 +126,42 @@ Triangles triangles_of(const std::vector<Mesh>& meshes) {
   return triangles;
 }
 
-/// Distance from every point to the nearest of `triangles`, in parallel.
-std::vector<double> distances_to(const Triangles& triangles, const std::vector<Vec3>& points) {
-  std::vector<double> distance(points.size(), std::numeric_limits<double>::infinity());
-  if (triangles.empty()) return distance;
-  Tree tree(triangles.begin(), triangles.end());
-  // Built now, so that the parallel queries only read the tree.
-  tree.build();
-  tree.accelerate_distance_queries();
-  tbb::parallel_for(std::size_t{0}, points.size(), [&](std::size_t i) {
-    distance[i] = std::sqrt(CGAL::to_double(tree.squared_distance(to_point(points[i]))));
-  });
-  return distance;
-}
+/// Distances to a fixed set of triangles.
+class DistanceField {
+ public:
+  explicit DistanceField(Triangles triangles)
+      : triangles_(std::move(triangles)), tree_(triangles_.begin(), triangles_.end()) {
+    if (triangles_.empty()) return;
+    // Built now, so that the parallel queries only read the tree.
+    tree_.build();
+    tree_.accelerate_distance_queries();
+  }
+  DistanceField(const DistanceField&) = delete;
+  DistanceField& operator=(const DistanceField&) = delete;
+
+  /// Distance from every point to the nearest triangle (infinite without triangles), in
+  /// parallel.
+  [[nodiscard]] std::vector<double> distances(const std::vector<Vec3>& points) const {
+    std::vector<double> distance(points.size(), std::numeric_limits<double>::infinity());
+    if (triangles_.empty()) return distance;
+    tbb::parallel_for(std::size_t{0}, points.size(), [&](std::size_t i) {
+      distance[i] = std::sqrt(tree_.squared_distance(to_point(points[i])));
+    });
+    return distance;
+  }
+
+ private:
+  Triangles triangles_;
+  Tree tree_;
+};
 
 }  // namespace
 
 CoverageReport check_coverage(const Mesh& solid, const std::vector<Mesh>& blocks, double tolerance,
                               const SurfaceSampling& sampling) {
   const SurfaceSamples samples = validate_detail::sample_surface(solid, sampling);
-  const std::vector<double> distance = distances_to(triangles_of(blocks), samples.points);
+  const std::vector<double> distance =
+      DistanceField(triangles_of(blocks)).distances(samples.points);
   std::vector<char> uncovered(distance.size());
   for (std::size_t i = 0; i < distance.size(); ++i) uncovered[i] = distance[i] > tolerance;
   const SampleSummary summary = validate_detail::summarise(solid, samples, distance, uncovered);
@@ -165,7 +181,7 @@ CoverageReport check_coverage(const Mesh& solid, const std::vector<Mesh>& blocks
 
 ContainmentReport check_containment(const Mesh& solid, const std::vector<Mesh>& blocks,
                                     double tolerance, const SurfaceSampling& sampling) {
-  const Triangles solid_triangles = triangles_of({solid});
+  const DistanceField to_solid(triangles_of({solid}));
   // Exact ray casting, only for the samples not within the tolerance of the surface; it
   // builds its own tree when first needed.
   const auto solid_mesh = cgal::to_surface_mesh<cgal::InexactMesh>(solid);
@@ -184,7 +200,7 @@ ContainmentReport check_containment(const Mesh& solid, const std::vector<Mesh>& 
                          : 0;
     own.seed = sampling.seed + b;
     const SurfaceSamples samples = validate_detail::sample_surface(blocks[b], own);
-    std::vector<double> distance = distances_to(solid_triangles, samples.points);
+    std::vector<double> distance = to_solid.distances(samples.points);
     std::vector<char> outside(distance.size(), 0);
     tbb::parallel_for(std::size_t{0}, distance.size(), [&](std::size_t i) {
       // Points near the surface count as inside whatever side they are on.
