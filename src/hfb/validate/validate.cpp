@@ -9,7 +9,9 @@
 #include <tbb/parallel_for.h>
 
 #include "hfb/core/error.hpp"
+#include "hfb/mesh/check.hpp"
 #include "hfb/validate/printf_string.hpp"
+#include "hfb/validate/rotation_check.hpp"
 
 namespace hfb {
 namespace {
@@ -30,35 +32,15 @@ Mesh rotated(const Mesh& mesh, const Eigen::Matrix3d& rotation) {
 }
 
 void require_rotation(const Eigen::Matrix3d& rotation) {
-  const double orthogonality =
-      (rotation.transpose() * rotation - Eigen::Matrix3d::Identity()).norm();
-  if (!rotation.allFinite() || orthogonality > 1e-9 || rotation.determinant() < 0.0) {
-    throw InputError(printf_string(
-        "the rotation to the milling frame is not a rotation (|R^T R - I| = %.3g, det = %.6g): "
-        "give an orthonormal matrix with determinant +1",
-        orthogonality, rotation.determinant()));
+  if (const auto problem = validate_detail::rotation_problem(rotation)) {
+    throw InputError("the rotation to the milling frame " + *problem);
   }
 }
 
-/// Throws InputError when the solid cannot serve as the reference of a decomposition.
-void require_usable_solid(const TopologyReport& t) {
-  if (t.ok()) return;
-  std::string what;
-  const auto add = [&what](const std::string& item) { what += (what.empty() ? "" : ", ") + item; };
-  if (t.faces == 0) add("no faces");
-  if (!t.closed()) add(printf_string("%d boundary edges", t.boundary_edges));
-  if (t.non_manifold_edges > 0) add(printf_string("%d non-manifold edges", t.non_manifold_edges));
-  if (t.non_manifold_vertices > 0)
-    add(printf_string("%d non-manifold vertices", t.non_manifold_vertices));
-  if (t.misoriented_edges > 0)
-    add(printf_string("%d inconsistently oriented edges", t.misoriented_edges));
-  if (t.degenerate_faces > 0) add(printf_string("%d degenerate faces", t.degenerate_faces));
-  if (t.self_intersecting_pairs > 0)
-    add(printf_string("%d self-intersecting face pairs", t.self_intersecting_pairs));
-  if (t.consistently_oriented() && t.closed() && !t.outward()) add("inward orientation");
-  if (what.empty()) add("its self-intersection could not be checked");
-  throw InputError("the solid is not a closed, outward, self-intersection-free 2-manifold: " +
-                   what);
+/// Throws InputError when the solid is not what every stage requires (mesh/check.hpp).
+void require_usable_solid(const Mesh& solid) {
+  const SolidCheck check = check_solid(solid);
+  if (!check.usable()) throw InputError("the solid is not usable: " + describe_problems(check));
 }
 
 struct Component {
@@ -248,7 +230,7 @@ ValidationReport validate_decomposition(const Mesh& input_solid,
   check_options(options);
   require_rotation(rotation);
   const Mesh solid = merge_coincident_vertices(rotated(input_solid, rotation));
-  require_usable_solid(check_topology(solid));
+  require_usable_solid(solid);
 
   ValidationReport report;
   report.options = options;
