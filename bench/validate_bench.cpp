@@ -1,30 +1,35 @@
 // Time of validate_decomposition and of its checks on a realistic case: a shared model cut
-// into 8 blocks. Its bounding box is split into 4 columns (x and y through the middle);
-// each column into a block S n C (C: the column's upper, inner half) and the L-shaped
-// block S n (column \ C), so that the two blocks of a column touch along C's faces with
-// overlapping bounding boxes, as blocks made by boxes and subtraction do.
+// into blocks by planes. Its bounding box is split into n x n columns; each column into the
+// block S n C (C: the column's upper half on one side of its middle) and the L-shaped block
+// S n (column \ C), so that the two blocks of a column touch along C's faces with
+// overlapping bounding boxes, as blocks made by boxes and subtraction do. n = 2 gives 8
+// blocks, n = 3 gives 18. The blocks are not height fields (only the time matters here).
+// "Rotated" stores the solid and the blocks in a frame rotated away from the milling frame
+// and validates them with the rotation, as decompose writes them after orienting.
 //
-// Usage: validate_bench [--benchmark_...] (model: $HFB_BENCH_MODEL, default
-// ../shared/models/moai.obj next to the repository).
+// Usage: validate_bench [--benchmark_...]; the model is $HFB_BENCH_MODEL, default moai.obj
+// in $HFB_MODELS_DIR or ../shared/models next to the repository.
 // GCC 12 reports a false -Wmaybe-uninitialized inside CGAL's corefinement with Epeck.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include <CGAL/IO/polygon_soup_io.h>
 #include <CGAL/Polygon_mesh_processing/clip.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
-#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
-#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
 #include <CGAL/boost/graph/generators.h>
 #pragma GCC diagnostic pop
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
+#include <map>
 #include <stdexcept>
 
 #include <benchmark/benchmark.h>
 
 #include "hfb/mesh/cgal_mesh.hpp"
+#include "hfb/mesh/load.hpp"
 #include "hfb/validate/validate.hpp"
+
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -37,23 +42,16 @@ struct Case {
   std::vector<hfb::BlockInput> blocks;
 };
 
-std::string model_path() {
-  if (const char* env = std::getenv("HFB_BENCH_MODEL")) return env;
-  return std::string(HFB_SOURCE_DIR) + "/../shared/models/moai.obj";
+fs::path model_path() {
+  if (const char* model = std::getenv("HFB_BENCH_MODEL")) return model;
+  const char* models = std::getenv("HFB_MODELS_DIR");
+  return (models ? fs::path(models)
+                 : fs::path(HFB_SOURCE_DIR).parent_path() / "shared" / "models") /
+         "moai.obj";
 }
 
-ExactMesh read_exact(const std::string& path) {
-  std::vector<Epeck::Point_3> points;
-  std::vector<std::vector<std::size_t>> polygons;
-  if (!CGAL::IO::read_polygon_soup(path, points, polygons) || polygons.empty()) {
-    throw std::runtime_error("cannot read " + path);
-  }
-  PMP::orient_polygon_soup(points, polygons);
-  ExactMesh mesh;
-  PMP::polygon_soup_to_polygon_mesh(points, polygons, mesh);
-  PMP::triangulate_faces(mesh);
-  if (PMP::volume(mesh) < 0) PMP::reverse_face_orientations(mesh);
-  return mesh;
+Epeck::Iso_cuboid_3 cuboid(const hfb::Vec3& lo, const hfb::Vec3& hi) {
+  return {lo.x(), lo.y(), lo.z(), hi.x(), hi.y(), hi.z()};
 }
 
 ExactMesh box_mesh(const Epeck::Iso_cuboid_3& box) {
@@ -70,34 +68,32 @@ ExactMesh clipped(ExactMesh mesh, const Epeck::Iso_cuboid_3& box) {
   return mesh;
 }
 
-Case make_case() {
-  const ExactMesh solid = read_exact(model_path());
-  const hfb::Mesh solid_doubles = hfb::cgal::from_surface_mesh(solid);
-  const hfb::Box b = hfb::bounding_box(solid_doubles);
-  const hfb::Vec3 lo = b.lo - 0.01 * b.extent();
-  const hfb::Vec3 hi = b.hi + 0.01 * b.extent();
+Case cut_into_columns(const hfb::Mesh& model, int n) {
+  const ExactMesh solid = hfb::cgal::to_surface_mesh<ExactMesh>(model);
+  const hfb::Box b = hfb::bounding_box(model);
   // Cut planes at generic positions, away from the model's vertex coordinates.
-  const hfb::Vec3 mid = b.lo + hfb::Vec3(0.5037, 0.4961, 0.5123).cwiseProduct(b.extent());
-  Case c{solid_doubles, {}};
-  for (int i = 0; i < 2; ++i) {
-    for (int j = 0; j < 2; ++j) {
-      const hfb::Vec3 column_lo(i == 0 ? lo.x() : mid.x(), j == 0 ? lo.y() : mid.y(), lo.z());
-      const hfb::Vec3 column_hi(i == 0 ? mid.x() : hi.x(), j == 0 ? mid.y() : hi.y(), hi.z());
-      // C: the upper half of the column, the half of its width next to the middle in x.
-      const double inner_x = 0.5 * (column_lo.x() + column_hi.x()) + 0.0131 * b.extent().x();
-      const hfb::Vec3 c_lo(i == 0 ? inner_x : column_lo.x(), column_lo.y(), mid.z());
-      const hfb::Vec3 c_hi(i == 0 ? column_hi.x() : inner_x, column_hi.y(), column_hi.z());
-      const Epeck::Iso_cuboid_3 column(column_lo.x(), column_lo.y(), column_lo.z(), column_hi.x(),
-                                       column_hi.y(), column_hi.z());
-      const Epeck::Iso_cuboid_3 corner(c_lo.x(), c_lo.y(), c_lo.z(), c_hi.x(), c_hi.y(), c_hi.z());
-      const ExactMesh in_column = clipped(solid, column);
-      ExactMesh rest;
+  const auto cut = [&](int axis, int k) {
+    if (k == 0) return b.lo[axis] - 0.01 * b.extent()[axis];
+    if (k == n) return b.hi[axis] + 0.01 * b.extent()[axis];
+    return b.lo[axis] + (k + 0.0137 * k) / n * b.extent()[axis];
+  };
+  const double middle_z = b.lo.z() + 0.5123 * b.extent().z();
+  Case c{model, {}};
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const hfb::Vec3 lo(cut(0, i), cut(1, j), cut(2, 0));
+      const hfb::Vec3 hi(cut(0, i + 1), cut(1, j + 1), cut(2, n));
+      const double inner_x = 0.5 * (lo.x() + hi.x()) + 0.0131 * b.extent().x();
+      const Epeck::Iso_cuboid_3 corner =
+          cuboid(hfb::Vec3(inner_x, lo.y(), middle_z), hfb::Vec3(hi.x(), hi.y(), hi.z()));
+      const ExactMesh in_column = clipped(solid, cuboid(lo, hi));
       ExactMesh column_copy = in_column;
       ExactMesh corner_mesh = box_mesh(corner);
+      ExactMesh rest;
       if (!PMP::corefine_and_compute_difference(column_copy, corner_mesh, rest)) {
         throw std::runtime_error("cannot subtract a box from a column");
       }
-      const std::string name = "column-" + std::to_string(2 * i + j);
+      const std::string name = "column-" + std::to_string(n * i + j);
       c.blocks.push_back({hfb::cgal::from_surface_mesh(clipped(in_column, corner)),
                           std::nullopt,
                           name + "-corner",
@@ -108,64 +104,95 @@ Case make_case() {
   return c;
 }
 
-const Case& bench_case() {
-  static const Case c = [] {
-    Case made = make_case();
-    const hfb::ValidationReport report = hfb::validate_decomposition(made.solid, made.blocks);
-    std::cerr << model_path() << ": " << made.solid.faces.size() << " faces, " << report.block_count
-              << " blocks (not height fields: the timing is what matters)\n"
-              << hfb::to_text(report);
-    return made;
-  }();
-  return c;
+const Eigen::Matrix3d& to_milling() {
+  static const Eigen::Matrix3d r =
+      Eigen::AngleAxisd(0.61, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  return r;
 }
 
-std::vector<hfb::Mesh> block_meshes() {
+hfb::Mesh to_input_frame(hfb::Mesh mesh) {
+  for (hfb::Vec3& p : mesh.vertices) p = to_milling().transpose() * p;
+  return mesh;
+}
+
+/// The case for n x n columns, made once; printed with its validation report.
+const Case& bench_case(int n, bool rotated) {
+  static std::map<std::pair<int, bool>, Case> cases;
+  const auto key = std::make_pair(n, rotated);
+  if (!cases.count(key)) {
+    Case c = cut_into_columns(hfb::load_solid(model_path()).mesh, n);
+    if (rotated) {
+      c.solid = to_input_frame(c.solid);
+      for (hfb::BlockInput& block : c.blocks) block.mesh = to_input_frame(block.mesh);
+    }
+    const auto report = hfb::validate_decomposition(
+        c.solid, c.blocks, {}, rotated ? to_milling() : Eigen::Matrix3d::Identity());
+    std::cerr << model_path().string() << ": " << c.solid.faces.size() << " faces, "
+              << report.block_count << " blocks" << (rotated ? ", rotated" : "") << "\n"
+              << hfb::to_text(report);
+    cases.emplace(key, std::move(c));
+  }
+  return cases.at(key);
+}
+
+std::vector<hfb::Mesh> block_meshes(int n) {
   std::vector<hfb::Mesh> meshes;
-  for (const hfb::BlockInput& b : bench_case().blocks) {
+  for (const hfb::BlockInput& b : bench_case(n, false).blocks) {
     for (hfb::Mesh& m : hfb::split_components(b.mesh)) meshes.push_back(std::move(m));
   }
   return meshes;
 }
 
-void BM_ValidateDecomposition(benchmark::State& state) {
-  const Case& c = bench_case();
+void BM_Validate(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const Case& c = bench_case(n, false);
   for (auto _ : state) benchmark::DoNotOptimize(hfb::validate_decomposition(c.solid, c.blocks));
 }
-BENCHMARK(BM_ValidateDecomposition)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Validate)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
+
+void BM_ValidateRotated(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const Case& c = bench_case(n, true);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(hfb::validate_decomposition(c.solid, c.blocks, {}, to_milling()));
+}
+BENCHMARK(BM_ValidateRotated)
+    ->Arg(2)
+    ->Arg(3)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3)
+    ->UseRealTime();
 
 void BM_Topology(benchmark::State& state) {
-  const std::vector<hfb::Mesh> blocks = block_meshes();
+  const std::vector<hfb::Mesh> blocks = block_meshes(static_cast<int>(state.range(0)));
   for (auto _ : state) {
     for (const hfb::Mesh& b : blocks) benchmark::DoNotOptimize(hfb::check_topology(b));
   }
 }
-BENCHMARK(BM_Topology)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Topology)->Arg(3)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 
 void BM_Overlaps(benchmark::State& state) {
-  const std::vector<hfb::Mesh> blocks = block_meshes();
-  for (auto _ : state) {
-    const hfb::OverlapReport report = hfb::check_overlaps(blocks);
-    state.counters["pairs"] = report.pairs_tested;
-  }
+  const std::vector<hfb::Mesh> blocks = block_meshes(static_cast<int>(state.range(0)));
+  const double snap = 1e-9 * hfb::bounding_box_diagonal(bench_case(3, false).solid);
+  for (auto _ : state) state.counters["pairs"] = hfb::check_overlaps(blocks, snap).pairs_tested;
 }
-BENCHMARK(BM_Overlaps)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Overlaps)->Arg(3)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 
 void BM_Coverage(benchmark::State& state) {
-  const std::vector<hfb::Mesh> blocks = block_meshes();
-  const double tolerance = 1e-6 * hfb::bounding_box_diagonal(bench_case().solid);
-  for (auto _ : state)
-    benchmark::DoNotOptimize(hfb::check_coverage(bench_case().solid, blocks, tolerance));
+  const std::vector<hfb::Mesh> blocks = block_meshes(static_cast<int>(state.range(0)));
+  const hfb::Mesh& solid = bench_case(3, false).solid;
+  const double tolerance = 1e-6 * hfb::bounding_box_diagonal(solid);
+  for (auto _ : state) benchmark::DoNotOptimize(hfb::check_coverage(solid, blocks, tolerance));
 }
-BENCHMARK(BM_Coverage)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Coverage)->Arg(3)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 
 void BM_Containment(benchmark::State& state) {
-  const std::vector<hfb::Mesh> blocks = block_meshes();
-  const double tolerance = 1e-6 * hfb::bounding_box_diagonal(bench_case().solid);
-  for (auto _ : state)
-    benchmark::DoNotOptimize(hfb::check_containment(bench_case().solid, blocks, tolerance));
+  const std::vector<hfb::Mesh> blocks = block_meshes(static_cast<int>(state.range(0)));
+  const hfb::Mesh& solid = bench_case(3, false).solid;
+  const double tolerance = 1e-6 * hfb::bounding_box_diagonal(solid);
+  for (auto _ : state) benchmark::DoNotOptimize(hfb::check_containment(solid, blocks, tolerance));
 }
-BENCHMARK(BM_Containment)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Containment)->Arg(3)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 
 }  // namespace
 

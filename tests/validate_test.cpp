@@ -414,6 +414,16 @@ TEST(Validate, SelfIntersectingAndInwardBlocksAreReported) {
   EXPECT_GE(check_topology(sliver).degenerate_faces, 1);
 
   const Mesh solid = union_of_boxes({box(0, 0, 0, 1, 1, 1)});
+  // Through the validator, each defect is a failure of its own kind for that block.
+  for (const auto& [defective, kind] : {std::pair{folded, FailureKind::self_intersecting},
+                                        std::pair{flipped_one, FailureKind::misoriented},
+                                        std::pair{sliver, FailureKind::degenerate_faces}}) {
+    const ValidationReport r =
+        validate_decomposition(solid, {{defective, Direction::pos_z, "bad", std::nullopt}});
+    EXPECT_FALSE(r.valid);
+    EXPECT_TRUE(distinct_kinds(r).count(kind)) << to_string(kind) << "\n" << explain(r);
+    EXPECT_EQ(r.overlap_skipped_blocks, 1);
+  }
   const ValidationReport report =
       validate_decomposition(solid, {{inward, Direction::pos_z, "inward", std::nullopt}});
   // Its top now faces down, so it is not a height field either.
@@ -634,6 +644,23 @@ TEST(Validate, NoBlocksIsInvalid) {
   const Decomposition d = cube_in_two();
   const ValidationReport report = validate_decomposition(d.solid, {});
   EXPECT_EQ(distinct_kinds(report), (std::set{FailureKind::no_blocks, FailureKind::uncovered}));
+  Decomposition with_empty = cube_in_two();
+  with_empty.blocks.push_back({Mesh{}, Direction::pos_z, "empty.obj", std::nullopt});
+  const ValidationReport empty = validate_decomposition(with_empty.solid, with_empty.blocks);
+  ASSERT_EQ(kinds(empty), std::multiset{FailureKind::empty_input});
+  EXPECT_NE(empty.failures[0].message.find("empty.obj"), std::string::npos);
+}
+
+TEST(Validate, MalformedMeshesAreInputErrors) {
+  Decomposition d = cube_in_two();
+  d.blocks[0].mesh.vertices[0].x() = std::nan("");
+  EXPECT_THROW(validate_decomposition(d.solid, d.blocks), InputError);
+  d = cube_in_two();
+  d.blocks[1].mesh.faces[0][2] = 99;
+  EXPECT_THROW(validate_decomposition(d.solid, d.blocks), InputError);
+  d = cube_in_two();
+  d.solid.vertices[3].z() = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(validate_decomposition(d.solid, d.blocks), InputError);
 }
 
 }  // namespace

@@ -249,11 +249,13 @@ TopologyReport check_topology(const Mesh& input) {
   count_edges_and_vertices(mesh, report);
   report.degenerate_faces = count_degenerate_faces(mesh);
   report.volume = signed_volume(mesh);
-  const bool repeated_vertices =
-      std::any_of(mesh.faces.begin(), mesh.faces.end(), has_repeated_vertex);
+  // Faces with a repeated vertex take no part in the edges counted above; they are left out
+  // of the self-intersection test too (they are reported as degenerate).
+  Mesh proper = mesh;
+  std::erase_if(proper.faces, has_repeated_vertex);
   if (report.closed() && report.manifold() && report.consistently_oriented() &&
-      !repeated_vertices && !mesh.faces.empty()) {
-    const std::optional<int> pairs = count_self_intersecting_pairs(mesh);
+      !proper.faces.empty()) {
+    const std::optional<int> pairs = count_self_intersecting_pairs(proper);
     report.self_intersection_checked = pairs.has_value();
     report.self_intersecting_pairs = pairs.value_or(0);
   }

@@ -43,6 +43,24 @@ void require_usable_solid(const Mesh& solid) {
   if (!check.usable()) throw InputError("the solid is not usable: " + describe_problems(check));
 }
 
+/// Throws InputError when a face names a missing vertex or uses a non-finite coordinate:
+/// nothing below can work on such a mesh.
+void require_well_formed(const Mesh& mesh, const std::string& what) {
+  const int vertex_count = static_cast<int>(mesh.vertices.size());
+  for (const Triangle& t : mesh.faces) {
+    for (int v : t) {
+      if (v < 0 || v >= vertex_count) {
+        throw InputError(
+            printf_string("%s: a face uses vertex %d of %d", what.c_str(), v, vertex_count));
+      }
+      if (!mesh.vertices[v].allFinite()) {
+        throw InputError(
+            printf_string("%s: vertex %d has a non-finite coordinate", what.c_str(), v));
+      }
+    }
+  }
+}
+
 struct Component {
   Mesh mesh;
   int input;
@@ -197,19 +215,12 @@ void fill_volume_figures(ValidationReport& report) {
 }  // namespace
 
 std::string_view to_string(FailureKind kind) {
-  static constexpr std::array<std::string_view, 13> names = {"no_blocks",
-                                                             "open",
-                                                             "non_manifold",
-                                                             "misoriented",
-                                                             "inward",
-                                                             "degenerate_faces",
-                                                             "self_intersecting",
-                                                             "not_height_field",
-                                                             "below_base",
-                                                             "overlap",
-                                                             "overlap_not_computed",
-                                                             "uncovered",
-                                                             "outside_solid"};
+  static constexpr std::array<std::string_view, 14> names = {
+      "no_blocks",        "empty_input",       "open",
+      "non_manifold",     "misoriented",       "inward",
+      "degenerate_faces", "self_intersecting", "not_height_field",
+      "below_base",       "overlap",           "overlap_not_computed",
+      "uncovered",        "outside_solid"};
   return names[static_cast<int>(kind)];
 }
 
@@ -229,6 +240,8 @@ ValidationReport validate_decomposition(const Mesh& input_solid,
                                         const Eigen::Matrix3d& rotation) {
   check_options(options);
   require_rotation(rotation);
+  require_well_formed(input_solid, "the solid");
+  for (const BlockInput& input : inputs) require_well_formed(input.mesh, "block " + input.name);
   const Mesh solid = merge_coincident_vertices(rotated(input_solid, rotation));
   require_usable_solid(solid);
 
@@ -268,6 +281,12 @@ ValidationReport validate_decomposition(const Mesh& input_solid,
   for (int i = 0; i < static_cast<int>(report.blocks.size()); ++i) {
     add_topology_failures(report.blocks[i], i, report.failures);
     add_height_field_failures(report.blocks[i], i, report.failures);
+  }
+  for (const BlockInput& input : inputs) {
+    if (input.mesh.faces.empty()) {
+      report.failures.push_back(
+          {FailureKind::empty_input, -1, "block input " + input.name + " has no faces"});
+    }
   }
   add_global_failures(report);
   report.valid = report.failures.empty();

@@ -61,6 +61,7 @@ struct BlockInput {
 /// What is wrong, for the verdict.
 enum class FailureKind {
   no_blocks,
+  empty_input,       ///< a block input without faces
   open,              ///< boundary edges
   non_manifold,      ///< non-manifold edges or vertices
   misoriented,       ///< inconsistent face orientation
