@@ -7,13 +7,22 @@
 #include <numbers>
 #include <set>
 
+// GCC 12 reports a false -Wmaybe-uninitialized inside CGAL's corefinement with Epeck.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <CGAL/Polygon_mesh_processing/clip.h>
+#include <CGAL/Polygon_mesh_processing/corefinement.h>
+#pragma GCC diagnostic pop
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <tbb/global_control.h>
 
 #include "hfb/core/error.hpp"
+#include "hfb/mesh/cgal_mesh.hpp"
+#include "hfb/mesh/load.hpp"
 
 #include "support/box_union.hpp"
+#include "support/support.hpp"
 
 namespace hfb {
 namespace {
@@ -590,6 +599,54 @@ TEST(Containment, OutsideShareAndDistance) {
   EXPECT_NEAR(poking.max_distance, 1.0, 1e-12);
   // Upper half of the sides and the top lie outside: 5 of 10 unit squares.
   EXPECT_NEAR(poking.outside_fraction, 0.5, 0.02);
+}
+
+/// `model` cut exactly into the part inside `corner` and the rest (each possibly several
+/// components), rounded exactly to doubles. The rest's bounding box contains the corner's:
+/// the overlap check has a pair to measure.
+std::vector<BlockInput> corner_and_rest(const Mesh& model, const Box& corner) {
+  namespace PMP = CGAL::Polygon_mesh_processing;
+  const cgal::ExactMesh solid = cgal::to_surface_mesh<cgal::ExactMesh>(model);
+  cgal::ExactMesh inside = solid;
+  PMP::clip(inside,
+            cgal::Epeck::Iso_cuboid_3(corner.lo.x(), corner.lo.y(), corner.lo.z(), corner.hi.x(),
+                                      corner.hi.y(), corner.hi.z()),
+            CGAL::parameters::clip_volume(true));
+  cgal::ExactMesh copy = solid;
+  cgal::ExactMesh corner_mesh = cgal::to_surface_mesh<cgal::ExactMesh>(union_of_boxes({corner}));
+  cgal::ExactMesh rest;
+  EXPECT_TRUE(PMP::corefine_and_compute_difference(copy, corner_mesh, rest));
+  return {{cgal::from_surface_mesh(inside), std::nullopt, "corner", std::nullopt},
+          {cgal::from_surface_mesh(rest), std::nullopt, "rest", std::nullopt}};
+}
+
+TEST(Validate, SharedModelCutInTwo) {
+  const auto models = test::shared_models_dir();
+  if (!models) GTEST_SKIP() << "shared models folder not found (set HFB_MODELS_DIR)";
+  const Mesh model = load_solid(*models / "moai.obj").mesh;
+  const Box b = bounding_box(model);
+  const Box corner{b.lo + Vec3(0.4731, -0.1, 0.5123).cwiseProduct(b.extent()),
+                   b.hi + 0.1 * b.extent()};
+  std::vector<BlockInput> blocks = corner_and_rest(model, corner);
+  const ValidationReport report = validate_decomposition(model, blocks);
+  // The pieces are no height fields, but they touch without overlap, cover the surface
+  // exactly and stay inside.
+  EXPECT_EQ(distinct_kinds(report), std::set{FailureKind::not_height_field}) << explain(report);
+  EXPECT_GE(report.overlap.pairs_tested, 1);
+  EXPECT_EQ(report.overlap.total_volume, 0.0);
+  EXPECT_EQ(report.coverage.uncovered_samples, 0);
+  EXPECT_EQ(report.containment.outside_samples, 0);
+  EXPECT_NEAR(report.total_block_relative, 1.0, 1e-9);
+
+  // The same stored in a rotated frame and validated with the rotation.
+  const Eigen::Matrix3d to_milling = rotation(Vec3(2, -1, 3), 23.0);
+  for (BlockInput& block : blocks)
+    block.mesh = test::transformed(block.mesh, to_milling.transpose());
+  const ValidationReport rotated = validate_decomposition(
+      test::transformed(model, to_milling.transpose()), blocks, {}, to_milling);
+  EXPECT_EQ(distinct_kinds(rotated), std::set{FailureKind::not_height_field}) << explain(rotated);
+  EXPECT_EQ(rotated.overlap.total_volume, 0.0);
+  EXPECT_EQ(rotated.coverage.uncovered_samples, 0);
 }
 
 TEST(Validate, ResultDoesNotDependOnTheThreadCount) {

@@ -113,7 +113,9 @@ struct OverlapVolume {
 /// meshes, by exact corefinement (Epeck). Touching along faces, edges or vertices gives 0.
 /// When the intersection itself is not a manifold (two pieces touching along an edge), it
 /// is obtained from a manifold difference or union instead: vol(A) - vol(A \ B),
-/// vol(B) - vol(B \ A), or vol(A) + vol(B) - vol(A u B).
+/// vol(B) - vol(B \ A), or vol(A) + vol(B) - vol(A u B). Each mesh is first clipped (exactly)
+/// to the common bounding box. Contact faces a few ulps from coplanar make CGAL's
+/// corefinement very slow (seconds to minutes): check_overlaps snaps them together first.
 OverlapVolume intersection_volume(const Mesh& a, const Mesh& b);
 
 struct OverlapPair {
