@@ -106,10 +106,19 @@ Eigen::Matrix3d rotation(const Vec3& axis, double degrees) {
       .toRotationMatrix();
 }
 
-class HandBuilt : public ::testing::TestWithParam<Decomposition (*)()> {};
+/// A hand-built decomposition by name (the name also labels the test).
+struct Example {
+  const char* name;
+  Decomposition (*make)();
+};
+void PrintTo(const Example& example, std::ostream* out) {
+  *out << example.name;
+}
+
+class HandBuilt : public ::testing::TestWithParam<Example> {};
 
 TEST_P(HandBuilt, ValidDecompositionPasses) {
-  const Decomposition d = GetParam()();
+  const Decomposition d = GetParam().make();
   const ValidationReport report = validate_decomposition(d.solid, d.blocks);
   EXPECT_TRUE(report.valid) << d.name << "\n" << explain(report);
   EXPECT_EQ(report.block_count, static_cast<int>(d.blocks.size()));
@@ -126,7 +135,7 @@ TEST_P(HandBuilt, ValidDecompositionPasses) {
 }
 
 TEST_P(HandBuilt, InferredDirectionsAlsoPass) {
-  Decomposition d = GetParam()();
+  Decomposition d = GetParam().make();
   for (BlockInput& b : d.blocks) b.direction.reset();
   const ValidationReport report = validate_decomposition(d.solid, d.blocks);
   EXPECT_TRUE(report.valid) << explain(report);
@@ -134,7 +143,7 @@ TEST_P(HandBuilt, InferredDirectionsAlsoPass) {
 }
 
 TEST_P(HandBuilt, OverlapFailsForThatReasonOnly) {
-  Decomposition d = GetParam()();
+  Decomposition d = GetParam().make();
   // Grow the last block (a box) by 0.25 into the solid along -z or sideways: it then
   // overlaps a neighbour but stays inside the solid and keeps covering it.
   Mesh& last = d.blocks.back().mesh;
@@ -153,7 +162,7 @@ TEST_P(HandBuilt, OverlapFailsForThatReasonOnly) {
 }
 
 TEST_P(HandBuilt, GapFailsAsUncoveredOnly) {
-  Decomposition d = GetParam()();
+  Decomposition d = GetParam().make();
   Mesh& last = d.blocks.back().mesh;
   const Box b = bounding_box(last);
   last = union_of_boxes({box(b.lo.x(), b.lo.y(), b.lo.z() + 0.1, b.hi.x(), b.hi.y(), b.hi.z())});
@@ -169,7 +178,7 @@ TEST_P(HandBuilt, GapFailsAsUncoveredOnly) {
 }
 
 TEST_P(HandBuilt, BlockPokingOutsideFailsForThatBlock) {
-  Decomposition d = GetParam()();
+  Decomposition d = GetParam().make();
   Mesh& last = d.blocks.back().mesh;
   const Box b = bounding_box(last);
   last = union_of_boxes({box(b.lo.x(), b.lo.y(), b.lo.z(), b.hi.x(), b.hi.y(), b.hi.z() + 0.3)});
@@ -187,7 +196,7 @@ TEST_P(HandBuilt, BlockPokingOutsideFailsForThatBlock) {
 }
 
 TEST_P(HandBuilt, StrayBlockOutsideFailsForThatReasonOnly) {
-  Decomposition d = GetParam()();
+  Decomposition d = GetParam().make();
   d.blocks.push_back(block({box(10, 10, 10, 11, 11, 11)}, Direction::pos_z, "stray"));
   const ValidationReport report = validate_decomposition(d.solid, d.blocks);
   ASSERT_EQ(kinds(report), std::multiset{FailureKind::outside_solid}) << explain(report);
@@ -196,7 +205,7 @@ TEST_P(HandBuilt, StrayBlockOutsideFailsForThatReasonOnly) {
 }
 
 TEST_P(HandBuilt, RotatedInputWithItsRotationPasses) {
-  Decomposition d = GetParam()();
+  Decomposition d = GetParam().make();
   const Eigen::Matrix3d to_milling = rotation(Vec3(1, 2, 3), 37.0);
   // Stored in the input frame: p_input = R^T p_milling, rounded to doubles.
   const Mesh solid = test::transformed(d.solid, to_milling.transpose());
@@ -209,7 +218,7 @@ TEST_P(HandBuilt, RotatedInputWithItsRotationPasses) {
 }
 
 TEST_P(HandBuilt, BlocksRotatedAwayFromTheAxesFail) {
-  Decomposition d = GetParam()();
+  Decomposition d = GetParam().make();
   const Eigen::Matrix3d tilt = rotation(Vec3(1, 0, 0), 5.0);
   for (BlockInput& b : d.blocks) b.mesh = test::transformed(b.mesh, tilt);
   const Mesh solid = test::transformed(d.solid, tilt);
@@ -221,11 +230,11 @@ TEST_P(HandBuilt, BlocksRotatedAwayFromTheAxesFail) {
     EXPECT_NEAR(b.height_field.worst_overhang_deg, 85.0, 1e-6);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Validate, HandBuilt, ::testing::Values(&cube_in_two, &l_shape_in_two, &mushroom_in_three),
-    [](const auto& info) {
-      return std::string(info.index == 0 ? "Cube" : info.index == 1 ? "LShape" : "Mushroom");
-    });
+INSTANTIATE_TEST_SUITE_P(Validate, HandBuilt,
+                         ::testing::Values(Example{"Cube", &cube_in_two},
+                                           Example{"LShape", &l_shape_in_two},
+                                           Example{"Mushroom", &mushroom_in_three}),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 TEST(Validate, UpsideDownBlockFailsAsNotHeightFieldOnly) {
   for (auto make : {&l_shape_in_two, &mushroom_in_three}) {

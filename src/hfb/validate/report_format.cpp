@@ -1,4 +1,6 @@
 // The validation report as a readable table and as JSON.
+#include <algorithm>
+
 #include <nlohmann/json.hpp>
 
 #include "hfb/validate/printf_string.hpp"
@@ -144,7 +146,10 @@ std::string to_text(const ValidationReport& r) {
                           topology_cell(b.topology).c_str(),
                           height_field_cell(b.height_field).c_str(), outside.c_str());
   }
-  text += "(? = direction inferred)\n";
+  if (std::any_of(r.blocks.begin(), r.blocks.end(),
+                  [](const BlockReport& b) { return b.direction_inferred; })) {
+    text += "(? = direction inferred)\n";
+  }
   text += printf_string(
       "blocks:      %d, smallest %.6g %s^3 (%.4g %% of the solid), all together %.6g %% of the "
       "solid\n",
@@ -172,7 +177,8 @@ std::string to_text(const ValidationReport& r) {
     text += printf_string("FAIL %s: %s\n", block_label(r, f.block).c_str(), f.message.c_str());
   }
   text += r.valid ? "verdict: VALID\n"
-                  : printf_string("verdict: INVALID (%zu failures)\n", r.failures.size());
+                  : printf_string("verdict: INVALID (%zu failure%s)\n", r.failures.size(),
+                                  r.failures.size() == 1 ? "" : "s");
   return text;
 }
 
