@@ -76,6 +76,21 @@ bool meets_open_box(const Corners& triangle, const Box& box) {
   return true;
 }
 
+template <class FT>
+bool meets_open_rectangle(const Corners& triangle, int axis, double value, const Box& rect) {
+  Box slab = rect;
+  slab.lo[axis] = slab.hi[axis] = value;
+  const Polygon<FT> polygon = clip_to_box(to_polygon<FT>(triangle), slab);
+  if (polygon.empty()) return false;
+  for (int other = 0; other < 3; ++other) {
+    if (other == axis) continue;
+    if (lies_in_plane(polygon, other, rect.lo[other]) || lies_in_plane(polygon, other, rect.hi[other])) {
+      return false;
+    }
+  }
+  return true;
+}
+
 double lower_bound(const CGAL::Interval_nt<false>& x) {
   return x.inf();
 }
@@ -151,6 +166,13 @@ bool overlaps_open_sides(const Box& b, const Box& box, int axis) {
 
 bool triangle_meets_open_box(const Corners& triangle, const Box& box) {
   return filtered<bool>([&](auto ft) { return meets_open_box<decltype(ft)>(triangle, box); });
+}
+
+bool triangle_meets_open_rectangle(const Corners& triangle, int axis, double value,
+                                   const Box& rect) {
+  return filtered<bool>([&](auto ft) {
+    return meets_open_rectangle<decltype(ft)>(triangle, axis, value, rect);
+  });
 }
 
 std::optional<double> advance_limit(const Corners& triangle, const Box& box, int axis, int side,

@@ -27,6 +27,11 @@ bool triangle_meets_open_box(const Corners& triangle, const Box& box);
 std::optional<double> advance_limit(const Corners& triangle, const Box& box, int axis, int side,
                                     double bound);
 
+/// Exact: does the closed triangle meet the open rectangle {p : p[axis] = value, p[u] in
+/// (rect.lo[u], rect.hi[u]) for the other two axes u}? `rect`'s extent along `axis` is ignored.
+bool triangle_meets_open_rectangle(const Corners& triangle, int axis, double value,
+                                   const Box& rect);
+
 /// The obstacles for one direction, with a tree for fast queries.
 class ObstacleSet {
  public:

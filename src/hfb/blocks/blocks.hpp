@@ -1,0 +1,38 @@
+// Stage 6 of the pipeline (paper 4.3, "CSG operations"): the block meshes. Block i is the
+// solid inside box i minus the boxes processed before it, computed with CGAL's corefinement
+// in exact arithmetic; every connected piece that carries input surface is a block.
+#pragma once
+
+#include <vector>
+
+#include "hfb/mesh/mesh.hpp"
+#include "hfb/resolve/resolve.hpp"
+
+namespace hfb {
+
+struct Block {
+  Mesh mesh;  ///< closed, outward, in the frame of the solid given
+  Direction direction = Direction::pos_z;
+  double base = 0.0;  ///< coordinate of the base plane along the direction's axis, model units
+  Box box;            ///< the region's box it was cut from
+  int order = -1;     ///< position of its box in the processing order
+  int source = -1;    ///< index of the chosen box it comes from (ResolvedBox::source)
+  double volume = 0.0;  ///< model units cubed
+};
+
+struct BlocksStats {
+  int empty_regions = 0;        ///< regions with no material
+  int inner_pieces = 0;         ///< pieces that carry no input surface (not blocks, Fig. 2)
+  double inner_volume = 0.0;    ///< their volume, model units cubed
+  int partitioned_regions = 0;  ///< regions cut into boxes because they were no valid block
+};
+
+struct BlocksResult {
+  std::vector<Block> blocks;  ///< in processing order, then by piece
+  BlocksStats stats;
+};
+
+/// Cuts the blocks; regions are processed in parallel, the result is deterministic.
+BlocksResult build_blocks(const Mesh& solid, const std::vector<ResolvedBox>& order);
+
+}  // namespace hfb

@@ -1,0 +1,37 @@
+// Questions about the solid's material that overlap resolution asks: is there material on a
+// given open rectangle (exact), and how much material lies in a box (an estimate).
+#pragma once
+
+#include <functional>
+#include <memory>
+
+#include "hfb/core/geometry.hpp"
+#include "hfb/mesh/mesh.hpp"
+
+namespace hfb {
+
+/// Estimated volume of the solid inside a box, model units cubed.
+using MaterialVolume = std::function<double(const Box&)>;
+
+class MaterialProbe {
+ public:
+  explicit MaterialProbe(const Mesh& solid);
+  ~MaterialProbe();
+  MaterialProbe(const MaterialProbe&) = delete;
+  MaterialProbe& operator=(const MaterialProbe&) = delete;
+
+  /// Exact up to degenerate touching: does the open rectangle {p[axis] = value, other axes
+  /// strictly inside `rect`} meet the solid's interior? A surface triangle crossing or
+  /// touching the rectangle counts (conservatively) as meeting it; triangles lying in its
+  /// plane do not.
+  [[nodiscard]] bool rectangle_meets_interior(int axis, double value, const Box& rect) const;
+
+  /// Exact: is the point strictly inside the solid?
+  [[nodiscard]] bool strictly_inside(const Vec3& p) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace hfb
