@@ -1,0 +1,180 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <functional>
+#include <random>
+#include <set>
+
+#include "hfb/resolve/graph.hpp"
+#include "hfb/resolve/split.hpp"
+
+namespace hfb {
+namespace {
+
+Digraph random_graph(std::mt19937_64& rng, int n, double density) {
+  std::bernoulli_distribution edge(density);
+  Digraph g(n);
+  for (int u = 0; u < n; ++u) {
+    for (int v = 0; v < n; ++v) {
+      if (u != v && edge(rng)) g[u].push_back(v);
+    }
+  }
+  return g;
+}
+
+// Every elementary cycle by brute force: simple paths from each start to itself through
+// larger vertices only, so each cycle is found once, from its smallest vertex.
+std::set<std::vector<int>> brute_force_cycles(const Digraph& g) {
+  std::set<std::vector<int>> cycles;
+  std::vector<int> path;
+  std::vector<char> on_path(g.size(), 0);
+  std::function<void(int, int)> walk = [&](int start, int u) {
+    for (int v : g[u]) {
+      if (v == start) cycles.insert(path);
+      if (v > start && !on_path[v]) {
+        on_path[v] = 1;
+        path.push_back(v);
+        walk(start, v);
+        path.pop_back();
+        on_path[v] = 0;
+      }
+    }
+  };
+  for (int s = 0; s < static_cast<int>(g.size()); ++s) {
+    path = {s};
+    on_path[s] = 1;
+    walk(s, s);
+    on_path[s] = 0;
+  }
+  return cycles;
+}
+
+// A cycle rotated to start at its smallest vertex.
+std::vector<int> canonical(std::vector<int> cycle) {
+  std::rotate(cycle.begin(), std::min_element(cycle.begin(), cycle.end()), cycle.end());
+  return cycle;
+}
+
+TEST(Cycles, EnumerationMatchesBruteForceOnRandomGraphs) {
+  std::mt19937_64 rng(1);
+  int total = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const Digraph g = random_graph(rng, 2 + trial % 7, 0.15 + 0.05 * (trial % 6));
+    const auto expected = brute_force_cycles(g);
+    std::set<std::vector<int>> found;
+    for (const auto& c : elementary_cycles(g, 1000000)) {
+      EXPECT_TRUE(found.insert(canonical(c)).second) << "cycle reported twice";
+    }
+    EXPECT_EQ(found, expected) << "trial " << trial;
+    total += static_cast<int>(expected.size());
+  }
+  EXPECT_GT(total, 200);  // the sample has plenty of cycles
+}
+
+TEST(Cycles, EnumerationStopsAtTheCap) {
+  Digraph complete(6);
+  for (int u = 0; u < 6; ++u) {
+    for (int v = 0; v < 6; ++v) {
+      if (u != v) complete[u].push_back(v);
+    }
+  }
+  EXPECT_EQ(elementary_cycles(complete, 10).size(), 10u);
+  EXPECT_EQ(elementary_cycles(complete, 1000000).size(), brute_force_cycles(complete).size());
+}
+
+TEST(Cycles, EdgesOnCyclesAreTheEdgesOfElementaryCycles) {
+  std::mt19937_64 rng(2);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Digraph g = random_graph(rng, 3 + trial % 6, 0.2);
+    std::set<std::pair<int, int>> expected;
+    for (const auto& c : brute_force_cycles(g)) {
+      for (std::size_t i = 0; i < c.size(); ++i) expected.emplace(c[i], c[(i + 1) % c.size()]);
+    }
+    const auto edges = edges_on_cycles(g);
+    const std::set<std::pair<int, int>> found(edges.begin(), edges.end());
+    EXPECT_EQ(found, expected);
+  }
+}
+
+TEST(Order, ReverseTopologicalOrderRespectsEdgesAndPrefersSmallVertices) {
+  // 0 -> 1 means 1 must come before 0.
+  const Digraph g = {{1, 2}, {3}, {3}, {}};
+  const std::vector<double> size = {1, 5, 2, 9};
+  const auto order =
+      reverse_topological_order(g, [&](int v, const std::vector<int>&) { return size[v]; });
+  ASSERT_EQ(order, (std::vector<int>{3, 2, 1, 0}));
+  // The size may depend on what is ordered: here vertex 2 grows once 3 is placed.
+  const auto dynamic = reverse_topological_order(g, [&](int v, const std::vector<int>& done) {
+    return v == 2 && !done.empty() ? 100.0 : size[v];
+  });
+  ASSERT_EQ(dynamic, (std::vector<int>{3, 1, 2, 0}));
+  EXPECT_TRUE(reverse_topological_order({{1}, {0}}, [](int, const std::vector<int>&) { return 0.0; })
+                  .empty());
+}
+
+TEST(Order, RandomDagsGiveValidOrders) {
+  std::mt19937_64 rng(3);
+  for (int trial = 0; trial < 100; ++trial) {
+    const int n = 2 + trial % 10;
+    Digraph g(n);
+    for (int u = 0; u < n; ++u) {
+      for (int v = u + 1; v < n; ++v) {
+        if (rng() % 3 == 0) g[u].push_back(v);
+      }
+    }
+    const auto order =
+        reverse_topological_order(g, [](int v, const std::vector<int>&) { return -v; });
+    ASSERT_EQ(static_cast<int>(order.size()), n);
+    std::vector<int> position(n);
+    for (int i = 0; i < n; ++i) position[order[i]] = i;
+    for (int u = 0; u < n; ++u) {
+      for (int v : g[u]) EXPECT_LT(position[v], position[u]);
+    }
+  }
+}
+
+double total_volume(const std::vector<Box>& boxes) {
+  double v = 0.0;
+  for (const Box& b : boxes) v += b.volume();
+  return v;
+}
+
+TEST(Split, PiecesTileB2MinusB1AndAvoidB1) {
+  std::mt19937_64 rng(4);
+  std::uniform_int_distribution<int> coordinate(0, 6);
+  int split_cases = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    Box b1, b2;
+    for (int k = 0; k < 3; ++k) {
+      int a = coordinate(rng), b = coordinate(rng), c = coordinate(rng), d = coordinate(rng);
+      if (a == b || c == d) {
+        b = a + 1;
+        d = c + 1;
+      }
+      b1.lo[k] = std::min(a, b), b1.hi[k] = std::max(a, b);
+      b2.lo[k] = std::min(c, d), b2.hi[k] = std::max(c, d);
+    }
+    if (!b1.overlaps_interior(b2)) continue;
+    ++split_cases;
+    const Direction d = all_directions[trial % 6];
+    for (int first = 0; first < 3; ++first) {
+      if (first == axis_of(d)) continue;
+      const auto pieces = split_around(b2, b1, d, first);
+      // Disjoint, inside b2, away from b1, and together b2 minus b1.
+      for (std::size_t i = 0; i < pieces.size(); ++i) {
+        EXPECT_FALSE(pieces[i].empty());
+        EXPECT_FALSE(pieces[i].overlaps_interior(b1));
+        EXPECT_EQ(pieces[i].intersection(b2), pieces[i]);
+        for (std::size_t j = i + 1; j < pieces.size(); ++j) {
+          EXPECT_FALSE(pieces[i].overlaps_interior(pieces[j]));
+        }
+      }
+      EXPECT_DOUBLE_EQ(total_volume(pieces), b2.volume() - b2.intersection(b1).volume());
+      EXPECT_LE(pieces.size(), 6u);
+    }
+  }
+  EXPECT_GT(split_cases, 200);
+}
+
+}  // namespace
+}  // namespace hfb
