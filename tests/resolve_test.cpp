@@ -178,3 +178,87 @@ TEST(Split, PiecesTileB2MinusB1AndAvoidB1) {
 
 }  // namespace
 }  // namespace hfb
+
+#include "hfb/resolve/conflict.hpp"
+#include "hfb/resolve/resolve.hpp"
+#include "hfb/shapes/shapes.hpp"
+
+namespace hfb {
+namespace {
+
+// A box from fractions of the solid's bounding box.
+Box part(const Box& whole, Vec3 from, Vec3 to) {
+  const Vec3 e = whole.extent();
+  return {whole.lo + from.cwiseProduct(e), whole.lo + to.cwiseProduct(e)};
+}
+
+TEST(Conflicts, BoxesWhoseTopsAreLevelDoNotConflict) {  // Fig. 7a
+  const Mesh solid = shapes::box({.size_x = 3, .size_y = 1, .size_z = 1});
+  const Box bb = bounding_box(solid);
+  const MaterialProbe material(solid);
+  const PlacedBox a{part(bb, {0, 0, 0}, {2.0 / 3, 1, 1}), Direction::pos_z};
+  const PlacedBox b{part(bb, {1.0 / 3, 0, 0}, {1, 1, 1}), Direction::pos_z};
+  EXPECT_FALSE(conflicts(a, b, material));
+  EXPECT_FALSE(conflicts(b, a, material));
+}
+
+TEST(Conflicts, AShelfWithMaterialAboveConflictsOneWay) {  // Fig. 7b
+  // An L standing up: a foot along x and an upright on its left.
+  const Mesh solid = shapes::l_shape({.width = 2, .height = 2, .depth = 1, .thickness = 0.5});
+  const Box bb = bounding_box(solid);
+  const MaterialProbe material(solid);
+  // b1, milled along +x, holds the lower half of the upright; b2, milled along +z, the whole L.
+  const PlacedBox b1{part(bb, {0, 0, 0}, {0.25, 1, 0.5}), Direction::pos_x};
+  const PlacedBox b2{bb, Direction::pos_z};
+  // b1's top face (z = half height) is inside b2 with the upright's material above it.
+  EXPECT_TRUE(conflicts(b1, b2, material));
+  // b2 spans b1 completely across x: subtracting b2 from b1 leaves nothing to conflict with.
+  EXPECT_FALSE(conflicts(b2, b1, material));
+  // Without material above (b1 reaching only to the foot's top), no conflict.
+  const PlacedBox low{part(bb, {0.25, 0, 0}, {0.75, 1, 0.25}), Direction::pos_x};
+  EXPECT_FALSE(conflicts(low, b2, material));
+}
+
+TEST(Conflicts, CrossingBoxesConflictBothWaysAndResolutionSplitsOne) {  // Fig. 7c
+  const Mesh solid = shapes::box({.size_x = 2, .size_y = 2, .size_z = 2});
+  const Box bb = bounding_box(solid);
+  const MaterialProbe material(solid);
+  const PlacedBox up{part(bb, {0, 0, 0}, {0.5, 0.5, 1}), Direction::pos_z};
+  const PlacedBox side{part(bb, {0, 0.25, 0}, {1, 1, 0.5}), Direction::pos_x};
+  EXPECT_TRUE(conflicts(up, side, material));
+  EXPECT_TRUE(conflicts(side, up, material));
+  const MaterialVolume volume = [&](const Box& b) { return b.intersection(bb).volume(); };
+  const ResolveResult result = resolve_overlaps({up, side}, material, volume);
+  EXPECT_EQ(result.stats.cycles, 1u);
+  EXPECT_EQ(result.stats.splits, 1);
+  EXPECT_GT(result.order.size(), 2u);
+  // In the order found, no box conflicts with a box before it.
+  for (std::size_t j = 0; j < result.order.size(); ++j) {
+    for (std::size_t i = 0; i < j; ++i) {
+      const PlacedBox earlier{result.order[i].box, result.order[i].direction};
+      const PlacedBox later{result.order[j].box, result.order[j].direction};
+      EXPECT_FALSE(conflicts(earlier, later, material)) << i << " before " << j;
+    }
+  }
+}
+
+TEST(Resolve, OrderTakesTheSmallestAvailableBlockFirst) {  // Fig. 9
+  const Mesh solid = shapes::box({.size_x = 4, .size_y = 1, .size_z = 1});
+  const Box bb = bounding_box(solid);
+  const MaterialProbe material(solid);
+  const MaterialVolume volume = [&](const Box& b) { return b.intersection(bb).volume(); };
+  // Three level boxes along x, no conflicts: the smallest remaining block goes first.
+  const std::vector<PlacedBox> boxes = {{part(bb, {0, 0, 0}, {0.6, 1, 1}), Direction::pos_z},
+                                        {part(bb, {0.5, 0, 0}, {0.7, 1, 1}), Direction::pos_z},
+                                        {part(bb, {0.4, 0, 0}, {1, 1, 1}), Direction::pos_z}};
+  const ResolveResult result = resolve_overlaps(boxes, material, volume);
+  ASSERT_EQ(result.order.size(), 3u);
+  // Box 1 is the smallest (0.8); then box 2 keeps 1.6 of its 2.4 and box 0 keeps 2.0.
+  EXPECT_EQ(result.order[0].source, 1);
+  EXPECT_EQ(result.order[1].source, 2);
+  EXPECT_EQ(result.order[2].source, 0);
+  EXPECT_EQ(result.stats.conflict_edges, 0);
+}
+
+}  // namespace
+}  // namespace hfb
