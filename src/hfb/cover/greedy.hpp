@@ -1,0 +1,26 @@
+// The classic ratio greedy for set cover with a redundancy-removal pass: CBC's starting
+// incumbent, and the answer when CBC fails.
+#pragma once
+
+#include <vector>
+
+namespace hfb {
+
+/// Greedy cover of rows 0..row_count-1 by columns (column_rows[c] = rows of column c,
+/// increasing): repeatedly the column covering the most uncovered rows, ties to the higher
+/// quality, then the lower index; then remove_redundant. Every row must lie in some column.
+/// Returns column indices, increasing.
+std::vector<int> greedy_cover(const std::vector<std::vector<int>>& column_rows, int row_count,
+                              const std::vector<int>& quality);
+
+/// Drops chosen columns whose rows are all covered by other chosen columns, trying the lowest
+/// quality first, then the smaller column, then the higher index. `chosen` must cover every
+/// row; it stays a cover and comes back increasing.
+void remove_redundant(std::vector<int>& chosen, const std::vector<std::vector<int>>& column_rows,
+                      int row_count, const std::vector<int>& quality);
+
+/// True when the chosen columns cover rows 0..row_count-1.
+bool covers_all(const std::vector<int>& chosen, const std::vector<std::vector<int>>& column_rows,
+                int row_count);
+
+}  // namespace hfb
