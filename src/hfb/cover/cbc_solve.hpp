@@ -1,0 +1,41 @@
+// The 0/1 covering program handed to COIN-OR CBC (headers stay in the .cpp).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "hfb/cover/set_cover.hpp"
+
+namespace hfb {
+
+struct CoveringProgram {
+  /// min sum cost[c] x[c]  s.t.  for every row r: sum of x[c] over columns c covering r >= 1.
+  std::vector<std::vector<int>> column_rows;  ///< per column, its rows, increasing
+  int row_count = 0;
+  std::vector<double> cost;  ///< per column, > 0
+  /// Every two covers whose objectives differ, differ by at least this much (> 0): CBC only
+  /// looks for covers better than its incumbent by half of it.
+  double objective_step = 1.0;
+  std::vector<int> start;  ///< a feasible cover (column indices), the first incumbent
+};
+
+struct CbcSettings {
+  double seconds = 30.0;  ///< wall-clock limit, > 0
+  int log_level = 0;
+  int random_seed = 1;
+  CbcDriver driver = CbcDriver::standard;
+};
+
+struct CbcOutcome {
+  bool has_solution = false;
+  std::vector<int> chosen;  ///< column indices, increasing (when has_solution)
+  double best_bound = 0.0;  ///< proven lower bound on the objective
+  bool proven_optimal = false;
+  std::string message;  ///< what went wrong, when there is no solution
+};
+
+/// Solves the program with CBC. Never throws for solver trouble: reports it in the outcome.
+/// Calls are serialised (CBC's driver keeps some global state).
+CbcOutcome solve_with_cbc(const CoveringProgram& program, const CbcSettings& settings);
+
+}  // namespace hfb
