@@ -75,28 +75,26 @@ CbcOutcome run_standard(const OsiClpSolverInterface& solver, const CoveringProgr
   data.noPrinting_ = settings.log_level == 0;
   data.useSignalHandler_ = false;
   std::vector<std::pair<std::string, double>> start;
+  start.reserve(column_count);
   const std::vector<double> x = indicator(program.start, column_count);
   for (int c = 0; c < column_count; ++c) start.emplace_back(model.solver()->getColName(c), x[c]);
   model.setMIPStart(start);
-  const std::vector<std::string> arguments = {"hfblocks",
-                                              "-log",
-                                              std::to_string(settings.log_level),
-                                              "-timeMode",
-                                              "elapsed",
-                                              "-seconds",
-                                              number(settings.seconds),
-                                              "-threads",
-                                              "0",
-                                              "-randomSeed",
-                                              std::to_string(settings.random_seed),
-                                              "-randomCbcSeed",
-                                              std::to_string(settings.random_seed),
-                                              "-increment",
-                                              number(program.objective_step / 2),
-                                              "-solve",
-                                              "-quit"};
-  std::vector<const char*> argv;
-  for (const std::string& a : arguments) argv.push_back(a.c_str());
+  // Elapsed rather than CPU time: the limit is the user's wait. One thread (deterministic).
+  const std::vector<std::pair<std::string, std::string>> parameters = {
+      {"-log", std::to_string(settings.log_level)},
+      {"-timeMode", "elapsed"},
+      {"-seconds", number(settings.seconds)},
+      {"-threads", "0"},
+      {"-randomSeed", std::to_string(settings.random_seed)},
+      {"-randomCbcSeed", std::to_string(settings.random_seed)},
+      {"-increment", number(program.objective_step / 2)}};
+  std::vector<const char*> argv = {"hfblocks"};
+  for (const auto& [name, value] : parameters) {
+    argv.push_back(name.c_str());
+    argv.push_back(value.c_str());
+  }
+  argv.push_back("-solve");
+  argv.push_back("-quit");
   CbcMain1(
       static_cast<int>(argv.size()), argv.data(), model, [](CbcModel*, int) { return 0; }, data);
   return read_outcome(model, column_count);
