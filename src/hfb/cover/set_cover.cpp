@@ -66,14 +66,16 @@ std::vector<int> quantised_preferences(const SetCoverProblem& problem,
 }
 
 // Costs 1 - quality / (2 (U + 1) steps), U = the size of a known cover: any cover of at most
-// U + 1 columns then loses less than 1/2 to the tie-break, so a cover with fewer columns always
+// U + 1 columns then loses at most 1/2 to the tie-break, so a cover with fewer columns always
 // costs less, and every cover of more than U + 1 columns costs more than the known one. Within
 // a count, the larger quality sum wins. Objectives are multiples of 1 / (2 (U + 1) steps).
-CoveringProgram covering_program(const ReducedProblem& reduced, const std::vector<int>& quality,
-                                 std::vector<int> start, int steps) {
+CoveringProgram covering_program(const ReducedProblem& reduced,
+                                 std::vector<std::vector<int>> column_rows,
+                                 const std::vector<int>& quality, std::vector<int> start,
+                                 int steps) {
   CoveringProgram program;
   program.row_count = static_cast<int>(reduced.rows.size());
-  program.column_rows = transpose(reduced.rows, static_cast<int>(reduced.columns.size()));
+  program.column_rows = std::move(column_rows);
   const bool any_quality = std::any_of(reduced.columns.begin(), reduced.columns.end(),
                                        [&](int s) { return quality[s] > 0; });
   const double denominator = 2.0 * (static_cast<double>(start.size()) + 1.0) * steps;
@@ -108,6 +110,53 @@ void finish(CoverResult& result, const SetCoverProblem& problem) {
   }
 }
 
+// Greedy start, CBC, and what its outcome means; fills chosen, status and the bound.
+void solve_reduced(const SetCoverProblem& problem, const CoverOptions& options,
+                   const ReducedProblem& reduced, const std::vector<int>& quality,
+                   Clock::time_point start, CoverResult& result) {
+  const auto greedy_start = Clock::now();
+  const int row_count = static_cast<int>(reduced.rows.size());
+  std::vector<std::vector<int>> column_rows =
+      transpose(reduced.rows, static_cast<int>(reduced.columns.size()));
+  std::vector<int> column_quality;
+  for (int s : reduced.columns) column_quality.push_back(quality[s]);
+  std::vector<int> greedy = greedy_cover(column_rows, row_count, column_quality);
+  result.greedy_seconds = seconds_since(greedy_start);
+  result.greedy_size = static_cast<int>(reduced.forced.size() + greedy.size());
+  const std::vector<int> greedy_sets = original_sets(greedy, reduced);
+
+  const auto solver_start = Clock::now();
+  CbcSettings settings;
+  settings.seconds = std::max(options.time_limit_seconds - seconds_since(start), 0.01);
+  settings.log_level = options.solver_log_level;
+  settings.random_seed = options.random_seed;
+  settings.driver = options.driver;
+  const CoveringProgram program = covering_program(reduced, std::move(column_rows), quality,
+                                                   std::move(greedy), options.preference_steps);
+  const CbcOutcome outcome = solve_with_cbc(program, settings);
+  result.solver_ran = true;
+  result.solver_seconds = seconds_since(solver_start);
+
+  const int forced = static_cast<int>(reduced.forced.size());
+  if (!outcome.has_solution || !covers_all(outcome.chosen, program.column_rows, row_count)) {
+    result.chosen = greedy_sets;
+    result.lower_bound = forced + 1;
+    result.status = CoverStatus::greedy_fallback;
+    result.solver_message = outcome.has_solution
+                                ? "CBC returned a selection that does not cover every row"
+                                : outcome.message;
+    return;
+  }
+  result.chosen = original_sets(outcome.chosen, reduced);
+  // Only a search cut short by the time limit can leave a set to spare.
+  remove_redundant(result.chosen, problem.sets, problem.element_count, quality);
+  result.lower_bound = forced + count_bound(outcome.best_bound, row_count);
+  const int count = static_cast<int>(result.chosen.size());
+  result.status = outcome.proven_optimal        ? CoverStatus::optimal
+                  : result.lower_bound >= count ? CoverStatus::optimal_count
+                                                : CoverStatus::feasible;
+}
+
 }  // namespace
 
 std::string to_string(CoverStatus status) {
@@ -127,11 +176,9 @@ std::string to_string(CoverStatus status) {
 CoverResult choose_cover(const SetCoverProblem& problem, const CoverOptions& options) {
   const auto start = Clock::now();
   check_problem(problem, options);
-  const std::vector<std::vector<int>> element_sets = element_sets_of(problem);
   const std::vector<int> quality = quantised_preferences(problem, options);
-  const int set_count = static_cast<int>(problem.sets.size());
-  const ReducedProblem reduced = reduce_cover(element_sets, set_count, quality, options.reduce);
-
+  const ReducedProblem reduced = reduce_cover(
+      element_sets_of(problem), static_cast<int>(problem.sets.size()), quality, options.reduce);
   CoverResult result;
   result.reduction = reduced.stats;
   if (reduced.rows.empty()) {
@@ -139,51 +186,8 @@ CoverResult choose_cover(const SetCoverProblem& problem, const CoverOptions& opt
     result.greedy_size = static_cast<int>(result.chosen.size());
     result.lower_bound = result.greedy_size;
     result.status = CoverStatus::optimal;
-    result.total_seconds = seconds_since(start);
-    finish(result, problem);
-    return result;
-  }
-
-  const auto greedy_start = Clock::now();
-  std::vector<int> column_quality;
-  for (int s : reduced.columns) column_quality.push_back(quality[s]);
-  const int row_count = static_cast<int>(reduced.rows.size());
-  const std::vector<std::vector<int>> column_rows =
-      transpose(reduced.rows, static_cast<int>(reduced.columns.size()));
-  std::vector<int> greedy = greedy_cover(column_rows, row_count, column_quality);
-  result.greedy_seconds = seconds_since(greedy_start);
-  result.greedy_size = static_cast<int>(reduced.forced.size() + greedy.size());
-  const std::vector<int> greedy_sets = original_sets(greedy, reduced);
-
-  const auto solver_start = Clock::now();
-  CbcSettings settings;
-  settings.seconds = std::max(options.time_limit_seconds - seconds_since(start), 0.01);
-  settings.log_level = options.solver_log_level;
-  settings.random_seed = options.random_seed;
-  settings.driver = options.driver;
-  const CbcOutcome outcome = solve_with_cbc(
-      covering_program(reduced, quality, greedy, options.preference_steps), settings);
-  result.solver_ran = true;
-  result.solver_seconds = seconds_since(solver_start);
-
-  const bool usable = outcome.has_solution && covers_all(outcome.chosen, column_rows, row_count);
-  if (usable) {
-    result.chosen = original_sets(outcome.chosen, reduced);
-    const int forced = static_cast<int>(reduced.forced.size());
-    result.lower_bound = forced + count_bound(outcome.best_bound, row_count);
-    // Only a cover stopped by the time limit can have a set to spare.
-    remove_redundant(result.chosen, problem.sets, problem.element_count, quality);
-    const int count = static_cast<int>(result.chosen.size());
-    result.status = outcome.proven_optimal        ? CoverStatus::optimal
-                    : result.lower_bound >= count ? CoverStatus::optimal_count
-                                                  : CoverStatus::feasible;
   } else {
-    result.chosen = greedy_sets;
-    result.lower_bound = static_cast<int>(reduced.forced.size()) + 1;
-    result.status = CoverStatus::greedy_fallback;
-    result.solver_message = outcome.has_solution
-                                ? "CBC returned a selection that does not cover every row"
-                                : outcome.message;
+    solve_reduced(problem, options, reduced, quality, start, result);
   }
   assert(covers_all(result.chosen, problem.sets, problem.element_count));
   result.total_seconds = seconds_since(start);
