@@ -417,5 +417,18 @@ TEST(CoverCandidates, ChoosesTheFewestBoxesWithTheMostArea) {
   EXPECT_EQ(result.status, CoverStatus::optimal);
 }
 
+TEST(CoverCandidates, UncoveredFaceIsReported) {
+  Candidates c = four_face_candidates();
+  c.covered_faces = {{0, 1}, {1}, {0}, {1}};
+  try {
+    cover_candidates(c);
+    FAIL() << "expected a SolverError";
+  } catch (const SolverError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("face 2 (of 4)"), std::string::npos) << message;
+    EXPECT_NE(message.find("1 more faces"), std::string::npos) << message;
+  }
+}
+
 }  // namespace
 }  // namespace hfb

@@ -17,19 +17,25 @@ std::mutex cbc_mutex;  // CbcMain1 is not reentrant
 
 OsiClpSolverInterface build_solver(const CoveringProgram& program, int log_level) {
   const int column_count = static_cast<int>(program.column_rows.size());
+  const bool limited = program.max_columns >= 0;
+  const int row_count = program.row_count + (limited ? 1 : 0);
   std::vector<CoinBigIndex> starts = {0};  // compressed columns
   std::vector<int> rows;
   for (const std::vector<int>& column : program.column_rows) {
     rows.insert(rows.end(), column.begin(), column.end());
+    if (limited) rows.push_back(program.row_count);  // the cardinality row comes last
     starts.push_back(static_cast<CoinBigIndex>(rows.size()));
   }
   const std::vector<double> ones(rows.size(), 1.0);
   const std::vector<double> column_lower(column_count, 0.0), column_upper(column_count, 1.0);
-  const std::vector<double> row_lower(program.row_count, 1.0);
-  const std::vector<double> row_upper(program.row_count, COIN_DBL_MAX);
+  std::vector<double> row_lower(row_count, 1.0), row_upper(row_count, COIN_DBL_MAX);
+  if (limited) {
+    row_lower.back() = -COIN_DBL_MAX;
+    row_upper.back() = program.max_columns;
+  }
   OsiClpSolverInterface solver;
   solver.messageHandler()->setLogLevel(log_level);
-  solver.loadProblem(column_count, program.row_count, starts.data(), rows.data(), ones.data(),
+  solver.loadProblem(column_count, row_count, starts.data(), rows.data(), ones.data(),
                      column_lower.data(), column_upper.data(), program.cost.data(),
                      row_lower.data(), row_upper.data());
   for (int c = 0; c < column_count; ++c) solver.setInteger(c);
@@ -87,7 +93,7 @@ CbcOutcome run_standard(const OsiClpSolverInterface& solver, const CoveringProgr
       {"-threads", "0"},
       {"-randomSeed", std::to_string(settings.random_seed)},
       {"-randomCbcSeed", std::to_string(settings.random_seed)},
-      {"-increment", number(program.objective_step / 2)}};
+      {"-increment", "0.5"}};  // objectives are integers: look only for better ones
   std::vector<const char*> argv = {"hfblocks"};
   for (const auto& [name, value] : parameters) {
     argv.push_back(name.c_str());
@@ -110,7 +116,7 @@ CbcOutcome run_branch_and_bound(const OsiClpSolverInterface& solver, const Cover
   model.setMaximumSeconds(settings.seconds);
   model.setRandomSeed(settings.random_seed);
   model.setNumberThreads(0);
-  model.setDblParam(CbcModel::CbcCutoffIncrement, program.objective_step / 2);
+  model.setDblParam(CbcModel::CbcCutoffIncrement, 0.5);  // integral objectives
   const std::vector<double> x = indicator(program.start, column_count);
   double start_objective = 0.0;
   for (int c : program.start) start_objective += program.cost[c];

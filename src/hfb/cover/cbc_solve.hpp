@@ -9,13 +9,12 @@
 namespace hfb {
 
 struct CoveringProgram {
-  /// min sum cost[c] x[c]  s.t.  for every row r: sum of x[c] over columns c covering r >= 1.
+  /// min sum cost[c] x[c]  s.t.  for every row r: sum of x[c] over columns c covering r >= 1,
+  /// and sum of all x[c] <= max_columns when max_columns >= 0.
   std::vector<std::vector<int>> column_rows;  ///< per column, its rows, increasing
   int row_count = 0;
-  std::vector<double> cost;  ///< per column, > 0
-  /// Every two covers whose objectives differ, differ by at least this much (> 0): CBC only
-  /// looks for covers better than its incumbent by half of it.
-  double objective_step = 1.0;
+  std::vector<double> cost;  ///< per column, integral and >= 0
+  int max_columns = -1;
   std::vector<int> start;  ///< a feasible cover (column indices), the first incumbent
 };
 

@@ -1,8 +1,31 @@
 #include "hfb/cover/cover.hpp"
 
 #include <algorithm>
+#include <sstream>
+
+#include "hfb/core/error.hpp"
 
 namespace hfb {
+namespace {
+
+// The growth stage guarantees coverage; say so in terms of faces when it did not.
+void check_every_face_covered(const Candidates& candidates) {
+  std::vector<char> covered(candidates.mesh.faces.size(), 0);
+  for (const std::vector<int>& faces : candidates.covered_faces) {
+    for (int f : faces) covered[f] = 1;
+  }
+  const auto first = std::find(covered.begin(), covered.end(), 0);
+  if (first == covered.end()) return;
+  std::ostringstream message;
+  message << "minimal covering: face " << (first - covered.begin()) << " (of " << covered.size()
+          << ") lies in none of the " << candidates.boxes.size() << " candidate boxes, and "
+          << std::count(first + 1, covered.end(), 0)
+          << " more faces are uncovered; the growth stage must cover every face (this is a "
+             "bug there, please report it)";
+  throw SolverError(message.str());
+}
+
+}  // namespace
 
 SetCoverProblem covering_problem(const Candidates& candidates) {
   const Mesh& mesh = candidates.mesh;
@@ -24,6 +47,7 @@ SetCoverProblem covering_problem(const Candidates& candidates) {
 }
 
 CoverResult cover_candidates(const Candidates& candidates, const CoverOptions& options) {
+  check_every_face_covered(candidates);
   return choose_cover(covering_problem(candidates), options);
 }
 

@@ -65,26 +65,6 @@ std::vector<int> quantised_preferences(const SetCoverProblem& problem,
   return quality;
 }
 
-// Costs 1 - quality / (2 (U + 1) steps), U = the size of a known cover: any cover of at most
-// U + 1 columns then loses at most 1/2 to the tie-break, so a cover with fewer columns always
-// costs less, and every cover of more than U + 1 columns costs more than the known one. Within
-// a count, the larger quality sum wins. Objectives are multiples of 1 / (2 (U + 1) steps).
-CoveringProgram covering_program(const ReducedProblem& reduced,
-                                 std::vector<std::vector<int>> column_rows,
-                                 const std::vector<int>& quality, std::vector<int> start,
-                                 int steps) {
-  CoveringProgram program;
-  program.row_count = static_cast<int>(reduced.rows.size());
-  program.column_rows = std::move(column_rows);
-  const bool any_quality = std::any_of(reduced.columns.begin(), reduced.columns.end(),
-                                       [&](int s) { return quality[s] > 0; });
-  const double denominator = 2.0 * (static_cast<double>(start.size()) + 1.0) * steps;
-  program.objective_step = any_quality ? 1.0 / denominator : 1.0;
-  for (int s : reduced.columns) program.cost.push_back(1.0 - quality[s] / denominator);
-  program.start = std::move(start);
-  return program;
-}
-
 std::vector<int> original_sets(const std::vector<int>& columns, const ReducedProblem& reduced) {
   std::vector<int> sets = reduced.forced;
   for (int c : columns) sets.push_back(reduced.columns[c]);
@@ -110,51 +90,92 @@ void finish(CoverResult& result, const SetCoverProblem& problem) {
   }
 }
 
-// Greedy start, CBC, and what its outcome means; fills chosen, status and the bound.
-void solve_reduced(const SetCoverProblem& problem, const CoverOptions& options,
-                   const ReducedProblem& reduced, const std::vector<int>& quality,
-                   Clock::time_point start, CoverResult& result) {
-  const auto greedy_start = Clock::now();
-  const int row_count = static_cast<int>(reduced.rows.size());
-  std::vector<std::vector<int>> column_rows =
-      transpose(reduced.rows, static_cast<int>(reduced.columns.size()));
-  std::vector<int> column_quality;
-  for (int s : reduced.columns) column_quality.push_back(quality[s]);
-  std::vector<int> greedy = greedy_cover(column_rows, row_count, column_quality);
-  result.greedy_seconds = seconds_since(greedy_start);
-  result.greedy_size = static_cast<int>(reduced.forced.size() + greedy.size());
-  const std::vector<int> greedy_sets = original_sets(greedy, reduced);
+struct Budget {
+  Clock::time_point start;
+  double seconds;
+  [[nodiscard]] double left() const { return seconds - seconds_since(start); }
+};
 
-  const auto solver_start = Clock::now();
+CbcSettings cbc_settings(const CoverOptions& options, double seconds) {
   CbcSettings settings;
-  settings.seconds = std::max(options.time_limit_seconds - seconds_since(start), 0.01);
+  settings.seconds = std::max(seconds, 0.01);
   settings.log_level = options.solver_log_level;
   settings.random_seed = options.random_seed;
   settings.driver = options.driver;
-  const CoveringProgram program = covering_program(reduced, std::move(column_rows), quality,
-                                                   std::move(greedy), options.preference_steps);
-  const CbcOutcome outcome = solve_with_cbc(program, settings);
-  result.solver_ran = true;
-  result.solver_seconds = seconds_since(solver_start);
+  return settings;
+}
 
+bool usable(const CbcOutcome& outcome, const CoveringProgram& program) {
+  return outcome.has_solution &&
+         covers_all(outcome.chosen, program.column_rows, program.row_count) &&
+         (program.max_columns < 0 ||
+          static_cast<int>(outcome.chosen.size()) <= program.max_columns);
+}
+
+// Phase 2: among the covers with `fewest` columns, the largest quality sum, from `best`:
+// min sum (steps - quality) x with sum x <= fewest. Returns whether that was proven.
+bool break_ties(std::vector<int>& best, int fewest, CoveringProgram program,
+                const std::vector<int>& column_quality, const CoverOptions& options,
+                const Budget& budget) {
+  if (budget.left() <= 0.0) return false;
+  program.cost.clear();
+  for (int q : column_quality) program.cost.push_back(options.preference_steps - q);
+  program.max_columns = fewest;
+  program.start = best;
+  const CbcOutcome outcome = solve_with_cbc(program, cbc_settings(options, budget.left()));
+  if (!usable(outcome, program)) return false;
+  best = outcome.chosen;
+  return outcome.proven_optimal;
+}
+
+// Greedy start, then CBC: phase 1 the fewest columns (unit costs: CBC prunes on the integral
+// count), phase 2 the tie-break among covers of that count. Fills chosen, status and bound.
+void solve_reduced(const SetCoverProblem& problem, const CoverOptions& options,
+                   const ReducedProblem& reduced, const std::vector<int>& quality,
+                   const Budget& budget, CoverResult& result) {
+  const auto greedy_start = Clock::now();
+  CoveringProgram program;
+  program.row_count = static_cast<int>(reduced.rows.size());
+  program.column_rows = transpose(reduced.rows, static_cast<int>(reduced.columns.size()));
+  std::vector<int> column_quality;
+  for (int s : reduced.columns) column_quality.push_back(quality[s]);
+  program.start = greedy_cover(program.column_rows, program.row_count, column_quality);
+  program.cost.assign(reduced.columns.size(), 1.0);
+  result.greedy_seconds = seconds_since(greedy_start);
   const int forced = static_cast<int>(reduced.forced.size());
-  if (!outcome.has_solution || !covers_all(outcome.chosen, program.column_rows, row_count)) {
-    result.chosen = greedy_sets;
+  result.greedy_size = forced + static_cast<int>(program.start.size());
+
+  const auto solver_start = Clock::now();
+  result.solver_ran = true;
+  const CbcOutcome outcome = solve_with_cbc(program, cbc_settings(options, budget.left()));
+  if (!usable(outcome, program)) {
+    result.chosen = original_sets(program.start, reduced);
     result.lower_bound = forced + 1;
     result.status = CoverStatus::greedy_fallback;
     result.solver_message = outcome.has_solution
                                 ? "CBC returned a selection that does not cover every row"
                                 : outcome.message;
+    result.solver_seconds = seconds_since(solver_start);
     return;
   }
-  result.chosen = original_sets(outcome.chosen, reduced);
+  std::vector<int> best = outcome.chosen;
+  const int fewest = static_cast<int>(best.size());
+  result.lower_bound = forced + count_bound(outcome.best_bound, program.row_count);
+  const bool ties_matter = std::any_of(column_quality.begin(), column_quality.end(),
+                                       [&](int q) { return q != column_quality.front(); });
+  if (!outcome.proven_optimal) {
+    result.status =
+        result.lower_bound >= forced + fewest ? CoverStatus::optimal_count : CoverStatus::feasible;
+  } else if (!ties_matter) {
+    result.status = CoverStatus::optimal;
+  } else {
+    const bool proven = break_ties(best, fewest, program, column_quality, options, budget);
+    result.status = proven ? CoverStatus::optimal : CoverStatus::optimal_count;
+  }
+  result.solver_seconds = seconds_since(solver_start);
+  result.chosen = original_sets(best, reduced);
   // Only a search cut short by the time limit can leave a set to spare.
   remove_redundant(result.chosen, problem.sets, problem.element_count, quality);
-  result.lower_bound = forced + count_bound(outcome.best_bound, row_count);
-  const int count = static_cast<int>(result.chosen.size());
-  result.status = outcome.proven_optimal        ? CoverStatus::optimal
-                  : result.lower_bound >= count ? CoverStatus::optimal_count
-                                                : CoverStatus::feasible;
 }
 
 }  // namespace
@@ -187,7 +208,8 @@ CoverResult choose_cover(const SetCoverProblem& problem, const CoverOptions& opt
     result.lower_bound = result.greedy_size;
     result.status = CoverStatus::optimal;
   } else {
-    solve_reduced(problem, options, reduced, quality, start, result);
+    solve_reduced(problem, options, reduced, quality, Budget{start, options.time_limit_seconds},
+                  result);
   }
   assert(covers_all(result.chosen, problem.sets, problem.element_count));
   result.total_seconds = seconds_since(start);

@@ -42,7 +42,7 @@ struct CoverOptions {
   /// (default true). false: any cover with the fewest sets.
   bool tie_break = true;
   /// Resolution of the preferences: each is rounded to a multiple of 1 / preference_steps
-  /// (1..1000000; default 1000). Finer steps make CBC's search for the best tie-break longer.
+  /// (1..1000000; default 1000): preferences closer than that may count as equal.
   int preference_steps = 1000;
   /// See CbcDriver (default standard: measured fastest, see docs/cover.md).
   CbcDriver driver = CbcDriver::standard;
@@ -68,7 +68,8 @@ struct ReductionStats {
 
 enum class CoverStatus {
   optimal,          ///< proven fewest sets and, with tie_break, the best tie-break among them
-  optimal_count,    ///< proven fewest sets; the tie-break search was stopped by the time limit
+  optimal_count,    ///< proven fewest sets; the time limit stopped (or left no time for) the
+                    ///< tie-break search: the best tie-break found so far
   feasible,         ///< stopped by the time limit: a cover, with a gap to the lower bound
   greedy_fallback,  ///< CBC failed or found nothing: the greedy cover (see solver_message)
 };
@@ -91,7 +92,8 @@ struct CoverResult {
   double total_seconds = 0.0;   ///< wall-clock time of the whole call
 };
 
-/// Solves the instance: reductions, greedy start, CBC, final redundancy check. Throws
+/// Solves the instance: reductions, greedy start, CBC for the fewest sets, then CBC for the
+/// best tie-break among covers of that size, final redundancy check. Throws
 /// SolverError when some element lies in no set (naming it). The sets' element lists must be
 /// strictly increasing and in range (asserted).
 CoverResult choose_cover(const SetCoverProblem& problem, const CoverOptions& options = {});
