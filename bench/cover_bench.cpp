@@ -6,10 +6,11 @@
 // Usage: cover_bench [--seconds S] [--seeds N] [--elements E] [--sets B] [--log L] [--compare]
 //   --log sets CBC's log level (default 0).
 //        [--model FILE.obj]...
-//   --compare also runs CbcModel::branchAndBound alone, without tie-break, and without the
-//   reductions (the raw program), for each instance.
+//   --compare also runs, for each instance: without tie-break (the fewest sets only), the same
+//   with CbcModel::branchAndBound alone, and without the reductions (the raw program).
 //   --model grows the candidate boxes of a model (default growth options, no height limit, as
 //   oriented in the file) and covers those instead of the random instances.
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -158,9 +159,9 @@ struct Configuration {
 };
 
 void print_header() {
-  std::printf("%-19s %-4s %-14s %6s %5s %8s %8s %11s %6s %6s %4s %5s %-13s %6s %6s %7s\n",
+  std::printf("%-19s %-4s %-14s %6s %5s %8s %8s %11s %6s %6s %4s %5s %-13s %6s %6s %6s %7s\n",
               "instance", "seed", "configuration", "elems", "sets", "nnz", "reduce_s", "reduced",
-              "forced", "greedy", "cbc", "lower", "status", "gap%", "cbc_s", "total_s");
+              "forced", "greedy", "cbc", "lower", "status", "gap%", "cbc_s", "tie_s", "total_s");
 }
 
 void print_row(const char* instance, int seed, const char* configuration,
@@ -168,10 +169,11 @@ void print_row(const char* instance, int seed, const char* configuration,
   const hfb::ReductionStats& s = r.reduction;
   const std::string reduced = std::to_string(s.rows) + "x" + std::to_string(s.columns);
   std::printf(
-      "%-19s %-4d %-14s %6d %5d %8lld %8.3f %11s %6d %6d %4zu %5d %-13s %6.1f %6.2f %7.2f\n",
+      "%-19s %-4d %-14s %6d %5d %8lld %8.3f %11s %6d %6d %4zu %5d %-13s %6.1f %6.2f %6.2f %7.2f\n",
       instance, seed, configuration, s.elements, s.sets, s.nonzeros, s.seconds, reduced.c_str(),
       s.forced_columns, r.greedy_size, r.chosen.size(), r.lower_bound,
-      hfb::to_string(r.status).c_str(), 100 * r.gap, r.solver_seconds, r.total_seconds);
+      hfb::to_string(r.status).c_str(), 100 * r.gap, r.solver_seconds, r.tie_break_seconds,
+      r.total_seconds);
   std::fflush(stdout);
 }
 
@@ -207,63 +209,79 @@ bool run_model(const std::string& path, const std::vector<Configuration>& config
   return true;
 }
 
-int main(int argc, char** argv) {
+struct Arguments {
   double seconds = 60.0;
-  int seeds = 3, elements = 40000, sets = 2000;
-  int log_level = 0;
+  int seeds = 3, elements = 40000, sets = 2000, log_level = 0;
   bool compare = false;
   std::vector<std::string> models;
+};
+
+std::optional<Arguments> parse_arguments(int argc, char** argv) {
+  Arguments a;
   for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const bool has_value = i + 1 < argc;
-    if (a == "--seconds" && has_value)
-      seconds = std::atof(argv[++i]);
-    else if (a == "--seeds" && has_value)
-      seeds = std::atoi(argv[++i]);
-    else if (a == "--elements" && has_value)
-      elements = std::atoi(argv[++i]);
-    else if (a == "--sets" && has_value)
-      sets = std::atoi(argv[++i]);
-    else if (a == "--log" && has_value)
-      log_level = std::atoi(argv[++i]);
-    else if (a == "--model" && has_value)
-      models.emplace_back(argv[++i]);
-    else if (a == "--compare")
-      compare = true;
-    else {
-      std::fprintf(stderr,
-                   "usage: %s [--seconds S] [--seeds N] [--elements E] [--sets B] [--log L] "
-                   "[--compare] [--model FILE.obj]...\n",
-                   argv[0]);
-      return 2;
+    const std::string name = argv[i];
+    if (name == "--compare") {
+      a.compare = true;
+      continue;
+    }
+    if (i + 1 >= argc) return std::nullopt;
+    const char* value = argv[++i];
+    if (name == "--seconds") {
+      a.seconds = std::atof(value);
+    } else if (name == "--seeds") {
+      a.seeds = std::atoi(value);
+    } else if (name == "--elements") {
+      a.elements = std::atoi(value);
+    } else if (name == "--sets") {
+      a.sets = std::atoi(value);
+    } else if (name == "--log") {
+      a.log_level = std::atoi(value);
+    } else if (name == "--model") {
+      a.models.emplace_back(value);
+    } else {
+      return std::nullopt;
     }
   }
+  return a;
+}
+
+int main(int argc, char** argv) {
+  const std::optional<Arguments> arguments = parse_arguments(argc, argv);
+  if (!arguments) {
+    std::fprintf(stderr,
+                 "usage: %s [--seconds S] [--seeds N] [--elements E] [--sets B] [--log L] "
+                 "[--compare] [--model FILE.obj]...\n",
+                 argv[0]);
+    return 2;
+  }
+  const Arguments& a = *arguments;
   hfb::CoverOptions standard;
-  standard.time_limit_seconds = seconds;
-  standard.solver_log_level = log_level;
+  standard.time_limit_seconds = a.seconds;
+  standard.solver_log_level = a.log_level;
   std::vector<Configuration> configurations = {{"standard", standard}};
-  if (compare) {
-    hfb::CoverOptions bare = standard, count_only = standard, raw = standard;
-    bare.driver = hfb::CbcDriver::branch_and_bound;
+  if (a.compare) {
+    hfb::CoverOptions count_only = standard, bare = standard, raw = standard;
     count_only.tie_break = false;
+    bare.tie_break = false;
+    bare.driver = hfb::CbcDriver::branch_and_bound;
     raw.reduce = false;
-    configurations.push_back({"branch_bound", bare});
     configurations.push_back({"no_tie_break", count_only});
+    configurations.push_back({"branch_bound", bare});
     configurations.push_back({"no_reduction", raw});
   }
   print_header();
-  if (!models.empty()) {
-    for (const std::string& path : models) {
+  if (!a.models.empty()) {
+    for (const std::string& path : a.models) {
       if (!run_model(path, configurations)) return 1;
     }
     return 0;
   }
-  for (int seed = 1; seed <= seeds; ++seed) {
+  for (int seed = 1; seed <= a.seeds; ++seed) {
     for (const bool by_normal : {false, true}) {
       hfb::SplitMix64 rng(static_cast<std::uint64_t>(seed));
-      const Surface surface = lumpy_sphere(elements, rng);
+      const Surface surface = lumpy_sphere(a.elements, rng);
       run_configurations(by_normal ? "normal" : "region", seed,
-                         box_instance(surface, sets, by_normal, rng), configurations);
+                         box_instance(surface, a.sets, by_normal, rng), configurations);
     }
   }
   return 0;

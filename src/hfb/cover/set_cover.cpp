@@ -24,6 +24,7 @@ void check_problem(const SetCoverProblem& problem, const CoverOptions& options) 
   assert(problem.element_count >= 0);
   assert(problem.preference.empty() || problem.preference.size() == problem.sets.size());
   assert(options.time_limit_seconds > 0.0);
+  assert(options.tie_break_seconds > 0.0);
   assert(options.preference_steps >= 1 && options.preference_steps <= 1000000);
   for (const std::vector<int>& set : problem.sets) {
     assert(std::adjacent_find(set.begin(), set.end(), [](int a, int b) { return a >= b; }) ==
@@ -117,12 +118,13 @@ bool usable(const CbcOutcome& outcome, const CoveringProgram& program) {
 bool break_ties(std::vector<int>& best, int fewest, CoveringProgram program,
                 const std::vector<int>& column_quality, const CoverOptions& options,
                 const Budget& budget) {
-  if (budget.left() <= 0.0) return false;
+  const double seconds = std::min(budget.left(), options.tie_break_seconds);
+  if (seconds <= 0.0) return false;
   program.cost.clear();
   for (int q : column_quality) program.cost.push_back(options.preference_steps - q);
   program.max_columns = fewest;
   program.start = best;
-  const CbcOutcome outcome = solve_with_cbc(program, cbc_settings(options, budget.left()));
+  const CbcOutcome outcome = solve_with_cbc(program, cbc_settings(options, seconds));
   if (!usable(outcome, program)) return false;
   best = outcome.chosen;
   return outcome.proven_optimal;
@@ -169,8 +171,10 @@ void solve_reduced(const SetCoverProblem& problem, const CoverOptions& options,
   } else if (!ties_matter) {
     result.status = CoverStatus::optimal;
   } else {
+    const auto tie_break_start = Clock::now();
     const bool proven = break_ties(best, fewest, program, column_quality, options, budget);
     result.status = proven ? CoverStatus::optimal : CoverStatus::optimal_count;
+    result.tie_break_seconds = seconds_since(tie_break_start);
   }
   result.solver_seconds = seconds_since(solver_start);
   result.chosen = original_sets(best, reduced);

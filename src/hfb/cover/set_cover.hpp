@@ -41,6 +41,10 @@ struct CoverOptions {
   /// Prefer, among covers with the fewest sets, the largest sum of SetCoverProblem::preference
   /// (default true). false: any cover with the fewest sets.
   bool tie_break = true;
+  /// Wall-clock budget of the tie-break search, seconds (> 0; default 10), within
+  /// time_limit_seconds. It starts once the fewest sets are proven; when it runs out the
+  /// result is the best tie-break found (CoverStatus::optimal_count).
+  double tie_break_seconds = 10.0;
   /// Resolution of the preferences: each is rounded to a multiple of 1 / preference_steps
   /// (1..1000000; default 1000): preferences closer than that may count as equal.
   int preference_steps = 1000;
@@ -87,9 +91,10 @@ struct CoverResult {
   bool solver_ran = false;      ///< false when the reductions alone decided everything
   std::string solver_message;   ///< why the greedy cover was used, for greedy_fallback
   ReductionStats reduction;
-  double greedy_seconds = 0.0;  ///< wall-clock time of the greedy start
-  double solver_seconds = 0.0;  ///< wall-clock time of CBC
-  double total_seconds = 0.0;   ///< wall-clock time of the whole call
+  double greedy_seconds = 0.0;     ///< wall-clock time of the greedy start
+  double solver_seconds = 0.0;     ///< wall-clock time of CBC, both phases
+  double tie_break_seconds = 0.0;  ///< of which the tie-break phase
+  double total_seconds = 0.0;      ///< wall-clock time of the whole call
 };
 
 /// Solves the instance: reductions, greedy start, CBC for the fewest sets, then CBC for the
