@@ -1,0 +1,224 @@
+#include "hfb/cover/set_cover.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "hfb/core/error.hpp"
+#include "hfb/cover/cbc_solve.hpp"
+#include "hfb/cover/greedy.hpp"
+#include "hfb/cover/reduce.hpp"
+
+namespace hfb {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+void check_problem(const SetCoverProblem& problem, const CoverOptions& options) {
+  assert(problem.element_count >= 0);
+  assert(problem.preference.empty() || problem.preference.size() == problem.sets.size());
+  assert(options.time_limit_seconds > 0.0);
+  assert(options.tie_break_seconds > 0.0);
+  assert(options.preference_steps >= 1 && options.preference_steps <= 1000000);
+  for (const std::vector<int>& set : problem.sets) {
+    assert(std::adjacent_find(set.begin(), set.end(), [](int a, int b) { return a >= b; }) ==
+           set.end());
+    assert(set.empty() || (set.front() >= 0 && set.back() < problem.element_count));
+  }
+  for (double p : problem.preference) assert(p >= 0.0 && p <= 1.0);
+  (void)problem;
+  (void)options;
+}
+
+// element -> the sets covering it; throws when one lies in no set.
+std::vector<std::vector<int>> element_sets_of(const SetCoverProblem& problem) {
+  std::vector<std::vector<int>> element_sets = transpose(problem.sets, problem.element_count);
+  const auto uncovered = std::find_if(element_sets.begin(), element_sets.end(),
+                                      [](const std::vector<int>& sets) { return sets.empty(); });
+  if (uncovered != element_sets.end()) {
+    const auto count = std::count_if(element_sets.begin(), element_sets.end(),
+                                     [](const std::vector<int>& sets) { return sets.empty(); });
+    std::ostringstream message;
+    message << "minimal covering: element " << (uncovered - element_sets.begin()) << " (of "
+            << problem.element_count << ") lies in none of the " << problem.sets.size()
+            << " sets, and " << count - 1
+            << " more elements are uncovered; the stage that built the sets must cover every "
+               "element (this is a bug there, please report it)";
+    throw SolverError(message.str());
+  }
+  return element_sets;
+}
+
+// Preferences rounded to integers 0..steps (all 0 without tie-break).
+std::vector<int> quantised_preferences(const SetCoverProblem& problem,
+                                       const CoverOptions& options) {
+  std::vector<int> quality(problem.sets.size(), 0);
+  if (!options.tie_break) return quality;
+  for (std::size_t s = 0; s < problem.preference.size(); ++s) {
+    quality[s] = static_cast<int>(std::lround(problem.preference[s] * options.preference_steps));
+  }
+  return quality;
+}
+
+std::vector<int> original_sets(const std::vector<int>& columns, const ReducedProblem& reduced) {
+  std::vector<int> sets = reduced.forced;
+  for (int c : columns) sets.push_back(reduced.columns[c]);
+  std::sort(sets.begin(), sets.end());
+  return sets;
+}
+
+// Lower bound on the number of columns from a bound on the objective: a cover of k columns
+// costs at most k. The tolerance absorbs CBC's rounding.
+int count_bound(double objective_bound, int row_count) {
+  const int from_bound =
+      std::isfinite(objective_bound) ? static_cast<int>(std::ceil(objective_bound - 1e-6)) : 0;
+  return std::max(from_bound, row_count > 0 ? 1 : 0);
+}
+
+void finish(CoverResult& result, const SetCoverProblem& problem) {
+  const int count = static_cast<int>(result.chosen.size());
+  result.lower_bound = std::min(result.lower_bound, count);
+  result.gap = count > 0 ? static_cast<double>(count - result.lower_bound) / count : 0.0;
+  result.preference_sum = 0.0;
+  if (!problem.preference.empty()) {
+    for (int s : result.chosen) result.preference_sum += problem.preference[s];
+  }
+}
+
+struct Budget {
+  Clock::time_point start;
+  double seconds;
+  [[nodiscard]] double left() const { return seconds - seconds_since(start); }
+};
+
+CbcSettings cbc_settings(const CoverOptions& options, double seconds) {
+  CbcSettings settings;
+  settings.seconds = std::max(seconds, 0.01);
+  settings.log_level = options.solver_log_level;
+  settings.random_seed = options.random_seed;
+  settings.driver = options.driver;
+  return settings;
+}
+
+bool usable(const CbcOutcome& outcome, const CoveringProgram& program) {
+  return outcome.has_solution &&
+         covers_all(outcome.chosen, program.column_rows, program.row_count) &&
+         (program.max_columns < 0 ||
+          static_cast<int>(outcome.chosen.size()) <= program.max_columns);
+}
+
+// Phase 2: among the covers with `fewest` columns, the largest quality sum, from `best`:
+// min sum (steps - quality) x with sum x <= fewest. Returns whether that was proven.
+bool break_ties(std::vector<int>& best, int fewest, CoveringProgram program,
+                const std::vector<int>& column_quality, const CoverOptions& options,
+                const Budget& budget) {
+  const double seconds = std::min(budget.left(), options.tie_break_seconds);
+  if (seconds <= 0.0) return false;
+  program.cost.clear();
+  for (int q : column_quality) program.cost.push_back(options.preference_steps - q);
+  program.max_columns = fewest;
+  program.start = best;
+  const CbcOutcome outcome = solve_with_cbc(program, cbc_settings(options, seconds));
+  if (!usable(outcome, program)) return false;
+  best = outcome.chosen;
+  return outcome.proven_optimal;
+}
+
+// Greedy start, then CBC: phase 1 the fewest columns (unit costs: CBC prunes on the integral
+// count), phase 2 the tie-break among covers of that count. Fills chosen, status and bound.
+void solve_reduced(const SetCoverProblem& problem, const CoverOptions& options,
+                   const ReducedProblem& reduced, const std::vector<int>& quality,
+                   const Budget& budget, CoverResult& result) {
+  const auto greedy_start = Clock::now();
+  CoveringProgram program;
+  program.row_count = static_cast<int>(reduced.rows.size());
+  program.column_rows = transpose(reduced.rows, static_cast<int>(reduced.columns.size()));
+  std::vector<int> column_quality;
+  for (int s : reduced.columns) column_quality.push_back(quality[s]);
+  program.start = greedy_cover(program.column_rows, program.row_count, column_quality);
+  program.cost.assign(reduced.columns.size(), 1.0);
+  result.greedy_seconds = seconds_since(greedy_start);
+  const int forced = static_cast<int>(reduced.forced.size());
+  result.greedy_size = forced + static_cast<int>(program.start.size());
+
+  const auto solver_start = Clock::now();
+  result.solver_ran = true;
+  const CbcOutcome outcome = solve_with_cbc(program, cbc_settings(options, budget.left()));
+  if (!usable(outcome, program)) {
+    result.chosen = original_sets(program.start, reduced);
+    result.lower_bound = forced + 1;
+    result.status = CoverStatus::greedy_fallback;
+    result.solver_message = outcome.has_solution
+                                ? "CBC returned a selection that does not cover every row"
+                                : outcome.message;
+    result.solver_seconds = seconds_since(solver_start);
+    return;
+  }
+  std::vector<int> best = outcome.chosen;
+  const int fewest = static_cast<int>(best.size());
+  result.lower_bound = forced + count_bound(outcome.best_bound, program.row_count);
+  const bool ties_matter = std::any_of(column_quality.begin(), column_quality.end(),
+                                       [&](int q) { return q != column_quality.front(); });
+  if (!outcome.proven_optimal) {
+    result.status =
+        result.lower_bound >= forced + fewest ? CoverStatus::optimal_count : CoverStatus::feasible;
+  } else if (!ties_matter) {
+    result.status = CoverStatus::optimal;
+  } else {
+    const auto tie_break_start = Clock::now();
+    const bool proven = break_ties(best, fewest, program, column_quality, options, budget);
+    result.status = proven ? CoverStatus::optimal : CoverStatus::optimal_count;
+    result.tie_break_seconds = seconds_since(tie_break_start);
+  }
+  result.solver_seconds = seconds_since(solver_start);
+  result.chosen = original_sets(best, reduced);
+  // Only a search cut short by the time limit can leave a set to spare.
+  remove_redundant(result.chosen, problem.sets, problem.element_count, quality);
+}
+
+}  // namespace
+
+std::string to_string(CoverStatus status) {
+  switch (status) {
+    case CoverStatus::optimal:
+      return "optimal";
+    case CoverStatus::optimal_count:
+      return "optimal count";
+    case CoverStatus::feasible:
+      return "feasible";
+    case CoverStatus::greedy_fallback:
+      return "greedy fallback";
+  }
+  return "unknown";
+}
+
+CoverResult choose_cover(const SetCoverProblem& problem, const CoverOptions& options) {
+  const auto start = Clock::now();
+  check_problem(problem, options);
+  const std::vector<int> quality = quantised_preferences(problem, options);
+  const ReducedProblem reduced = reduce_cover(
+      element_sets_of(problem), static_cast<int>(problem.sets.size()), quality, options.reduce);
+  CoverResult result;
+  result.reduction = reduced.stats;
+  if (reduced.rows.empty()) {
+    result.chosen = reduced.forced;
+    result.greedy_size = static_cast<int>(result.chosen.size());
+    result.lower_bound = result.greedy_size;
+    result.status = CoverStatus::optimal;
+  } else {
+    solve_reduced(problem, options, reduced, quality, Budget{start, options.time_limit_seconds},
+                  result);
+  }
+  assert(covers_all(result.chosen, problem.sets, problem.element_count));
+  result.total_seconds = seconds_since(start);
+  finish(result, problem);
+  return result;
+}
+
+}  // namespace hfb
