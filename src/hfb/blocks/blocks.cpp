@@ -3,14 +3,14 @@
 // GCC flags CGAL's corefinement internals (not our code) as maybe-uninitialized at -O2.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 
+#include <algorithm>
+#include <memory>
+
 #include <CGAL/Polygon_mesh_processing/connected_components.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <tbb/parallel_for.h>
-
-#include <algorithm>
-#include <memory>
 
 #include "hfb/blocks/region.hpp"
 #include "hfb/core/error.hpp"
@@ -47,8 +47,9 @@ bool is_height_field(const ExactMesh& mesh, Direction d) {
       const auto& p = mesh.point(x);
       return cgal::Epeck::Point_2(p[u], p[v]);
     };
-    const int facing = static_cast<int>(CGAL::orientation(project(c[0]), project(c[1]), project(c[2]))) *
-                       sign_of(d);
+    const int facing =
+        static_cast<int>(CGAL::orientation(project(c[0]), project(c[1]), project(c[2]))) *
+        sign_of(d);
     if (facing >= 0) continue;
     for (auto x : c) {
       if (height(x) != base) return false;
@@ -70,7 +71,8 @@ struct Solid {
 // stays in the plane when rounded) is on the surface.
 bool on_surface(const ExactMesh& mesh, ExactMesh::Face_index f, const Solid& solid) {
   cgal::Epeck::Vector_3 sum(0, 0, 0);
-  for (auto x : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) sum = sum + (mesh.point(x) - CGAL::ORIGIN);
+  for (auto x : CGAL::vertices_around_face(mesh.halfedge(f), mesh))
+    sum = sum + (mesh.point(x) - CGAL::ORIGIN);
   const auto c = CGAL::ORIGIN + sum / 3;
   const cgal::Epick::Point_3 p(cgal::rounded(c.x()), cgal::rounded(c.y()), cgal::rounded(c.z()));
   return (*solid.side)(p) == CGAL::ON_BOUNDARY;
@@ -98,21 +100,12 @@ bool carries_surface(const ExactMesh& mesh, const Region& region, const Solid& s
   return false;
 }
 
-std::vector<Piece> split_components(ExactMesh& mesh, const Region& region, const Solid& solid) {
-  auto component = mesh.add_property_map<ExactMesh::Face_index, std::size_t>("f:component").first;
-  const std::size_t count = PMP::connected_components(mesh, component);
-  std::vector<Piece> pieces(count);
-  if (count == 1) {
-    mesh.remove_property_map(component);
-    pieces[0].mesh = mesh;
-  } else {
-    for (std::size_t c = 0; c < count; ++c) {
-      ExactMesh part = mesh;
-      PMP::keep_connected_components(part, std::vector<std::size_t>{c}, component);
-      part.collect_garbage();
-      pieces[c].mesh = std::move(part);
-    }
-  }
+std::vector<Piece> split_components(const ExactMesh& mesh, const Region& region,
+                                    const Solid& solid) {
+  std::vector<ExactMesh> parts;
+  PMP::split_connected_components(mesh, parts);
+  std::vector<Piece> pieces(parts.size());
+  for (std::size_t c = 0; c < parts.size(); ++c) pieces[c].mesh = std::move(parts[c]);
   for (Piece& p : pieces) p.carries_surface = carries_surface(p.mesh, region, solid);
   return pieces;
 }
@@ -151,8 +144,10 @@ void add_pieces(std::vector<Piece>& pieces, const ResolvedBox& box, int order, R
     block.source = box.source;
     block.volume = volume;
     const int axis = axis_of(box.direction);
-    double base = sign_of(box.direction) > 0 ? block.mesh.vertices[0][axis] : -block.mesh.vertices[0][axis];
-    for (const Vec3& v : block.mesh.vertices) base = std::min(base, sign_of(box.direction) * v[axis]);
+    double base =
+        sign_of(box.direction) > 0 ? block.mesh.vertices[0][axis] : -block.mesh.vertices[0][axis];
+    for (const Vec3& v : block.mesh.vertices)
+      base = std::min(base, sign_of(box.direction) * v[axis]);
     block.base = sign_of(box.direction) * base;
     out.blocks.push_back(std::move(block));
   }

@@ -13,10 +13,10 @@ namespace hfb {
 struct Block {
   Mesh mesh;  ///< closed, outward, in the frame of the solid given
   Direction direction = Direction::pos_z;
-  double base = 0.0;  ///< coordinate of the base plane along the direction's axis, model units
-  Box box;            ///< the region's box it was cut from
-  int order = -1;     ///< position of its box in the processing order
-  int source = -1;    ///< index of the chosen box it comes from (ResolvedBox::source)
+  double base = 0.0;    ///< coordinate of the base plane along the direction's axis, model units
+  Box box;              ///< the region's box it was cut from
+  int order = -1;       ///< position of its box in the processing order
+  int source = -1;      ///< index of the chosen box it comes from (ResolvedBox::source)
   double volume = 0.0;  ///< model units cubed
 };
 

@@ -40,7 +40,9 @@ bool Region::inside(int i, int j, int k) const {
   return in_[(static_cast<std::size_t>(k) * ny + j) * nx + i] != 0;
 }
 
-bool Region::empty() const { return std::none_of(in_.begin(), in_.end(), [](char c) { return c; }); }
+bool Region::empty() const {
+  return std::none_of(in_.begin(), in_.end(), [](char c) { return c; });
+}
 
 bool Region::is_box() const {
   return std::all_of(in_.begin(), in_.end(), [](char c) { return c; });
@@ -90,9 +92,11 @@ Mesh Region::boundary(bool& manifold) const {
   // along an edge) and no vertex joins two cell groups that touch only there.
   std::map<std::pair<int, int>, int> edge_use;
   for (const Triangle& t : mesh.faces) {
-    for (int q = 0; q < 3; ++q) ++edge_use[{std::min(t[q], t[(q + 1) % 3]), std::max(t[q], t[(q + 1) % 3])}];
+    for (int q = 0; q < 3; ++q)
+      ++edge_use[{std::min(t[q], t[(q + 1) % 3]), std::max(t[q], t[(q + 1) % 3])}];
   }
-  manifold = std::all_of(edge_use.begin(), edge_use.end(), [](const auto& e) { return e.second == 2; });
+  manifold =
+      std::all_of(edge_use.begin(), edge_use.end(), [](const auto& e) { return e.second == 2; });
   if (manifold) {
     // A vertex is manifold when its faces form one fan.
     std::vector<std::vector<int>> faces_at(mesh.vertices.size());
@@ -156,7 +160,8 @@ std::vector<Box> Region::box_partition() const {
         while (k1 < nz && slab_free(k1)) ++k1;
         for (int kk = k; kk < k1; ++kk) {
           for (int jj = j; jj < j1; ++jj) {
-            for (int ii = i; ii < i1; ++ii) taken[(static_cast<std::size_t>(kk) * ny + jj) * nx + ii] = 1;
+            for (int ii = i; ii < i1; ++ii)
+              taken[(static_cast<std::size_t>(kk) * ny + jj) * nx + ii] = 1;
           }
         }
         boxes.push_back({Vec3(planes_[0][i], planes_[1][j], planes_[2][k]),

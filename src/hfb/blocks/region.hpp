@@ -29,7 +29,9 @@ class Region {
 
  private:
   [[nodiscard]] bool inside(int i, int j, int k) const;
-  [[nodiscard]] int cell_count(int axis) const { return static_cast<int>(planes_[axis].size()) - 1; }
+  [[nodiscard]] int cell_count(int axis) const {
+    return static_cast<int>(planes_[axis].size()) - 1;
+  }
 
   Box box_;
   std::array<std::vector<double>, 3> planes_;

@@ -1,10 +1,11 @@
 #include "hfb/resolve/graph.hpp"
 
 #include <algorithm>
+#include <limits>
+
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/hawick_circuits.hpp>
 #include <boost/graph/strong_components.hpp>
-#include <limits>
 
 namespace hfb {
 namespace {
@@ -47,8 +48,8 @@ std::vector<std::vector<int>> elementary_cycles(const Digraph& graph, std::size_
 std::vector<std::pair<int, int>> edges_on_cycles(const Digraph& graph) {
   const BoostGraph g = to_boost(graph);
   std::vector<int> component(graph.size());
-  boost::strong_components(g, boost::make_iterator_property_map(component.begin(),
-                                                                boost::get(boost::vertex_index, g)));
+  boost::strong_components(
+      g, boost::make_iterator_property_map(component.begin(), boost::get(boost::vertex_index, g)));
   std::vector<std::pair<int, int>> edges;
   for (int u = 0; u < static_cast<int>(graph.size()); ++u) {
     for (int v : graph[u]) {

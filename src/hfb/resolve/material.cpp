@@ -1,8 +1,8 @@
 #include "hfb/resolve/material.hpp"
 
-#include <CGAL/Side_of_triangle_mesh.h>
-
 #include <array>
+
+#include <CGAL/Side_of_triangle_mesh.h>
 
 #include "hfb/core/box_tree.hpp"
 #include "hfb/grow/obstacles.hpp"
@@ -25,8 +25,8 @@ MaterialProbe::MaterialProbe(const Mesh& solid) : impl_(std::make_unique<Impl>()
   }
   impl_->tree = BoxTree(impl_->face_boxes);
   impl_->surface = cgal::to_surface_mesh<cgal::InexactMesh>(solid);
-  impl_->side = std::make_unique<CGAL::Side_of_triangle_mesh<cgal::InexactMesh, cgal::Epick>>(
-      impl_->surface);
+  impl_->side =
+      std::make_unique<CGAL::Side_of_triangle_mesh<cgal::InexactMesh, cgal::Epick>>(impl_->surface);
 }
 
 MaterialProbe::~MaterialProbe() = default;
@@ -40,16 +40,15 @@ bool MaterialProbe::rectangle_meets_interior(int axis, double value, const Box& 
   region.lo[axis] = region.hi[axis] = value;
   const Mesh& solid = *impl_->solid;
   bool touched = false;
-  impl_->tree.traverse([&](const Box& b) { return b.intersects(region); },
-                       [&](std::int32_t f) {
-                         const Triangle& t = solid.faces[f];
-                         const Corners c = {solid.vertices[t[0]], solid.vertices[t[1]],
-                                            solid.vertices[t[2]]};
-                         const bool in_plane = c[0][axis] == value && c[1][axis] == value &&
-                                               c[2][axis] == value;
-                         touched = !in_plane && triangle_meets_open_rectangle(c, axis, value, rect);
-                         return !touched;
-                       });
+  impl_->tree.traverse(
+      [&](const Box& b) { return b.intersects(region); },
+      [&](std::int32_t f) {
+        const Triangle& t = solid.faces[f];
+        const Corners c = {solid.vertices[t[0]], solid.vertices[t[1]], solid.vertices[t[2]]};
+        const bool in_plane = c[0][axis] == value && c[1][axis] == value && c[2][axis] == value;
+        touched = !in_plane && triangle_meets_open_rectangle(c, axis, value, rect);
+        return !touched;
+      });
   if (touched) return true;
   // Nothing crosses the rectangle: it is wholly inside or wholly outside, apart from faces
   // lying in it. Probe points until one is off the surface.

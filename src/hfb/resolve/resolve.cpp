@@ -35,7 +35,8 @@ SplitChoice best_split(const std::vector<WorkingBox>& boxes, int b1, int b2,
   const Direction d = boxes[b2].placed.direction;
   for (int first_axis = 0; first_axis < 3; ++first_axis) {
     if (first_axis == axis_of(d)) continue;
-    std::vector<Box> pieces = split_around(boxes[b2].placed.box, boxes[b1].placed.box, d, first_axis);
+    std::vector<Box> pieces =
+        split_around(boxes[b2].placed.box, boxes[b1].placed.box, d, first_axis);
     double smallest = std::numeric_limits<double>::infinity();
     for (const Box& p : pieces) {
       const double v = volume(p);

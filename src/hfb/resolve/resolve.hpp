@@ -29,10 +29,10 @@ struct ResolvedBox {
 };
 
 struct ResolveStats {
-  int conflict_edges = 0;     ///< edges of the initial conflict graph
-  std::size_t cycles = 0;     ///< elementary cycles of the initial graph (capped)
-  bool cycles_capped = false; ///< the enumeration stopped at max_reported_cycles
-  int splits = 0;             ///< boxes split to break cycles
+  int conflict_edges = 0;      ///< edges of the initial conflict graph
+  std::size_t cycles = 0;      ///< elementary cycles of the initial graph (capped)
+  bool cycles_capped = false;  ///< the enumeration stopped at max_reported_cycles
+  int splits = 0;              ///< boxes split to break cycles
 };
 
 struct ResolveResult {

@@ -1,0 +1,169 @@
+// hfblocks decompose INPUT -o OUTDIR [options]: the whole pipeline, written to OUTDIR.
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include <tbb/global_control.h>
+
+#include "hfb/core/error.hpp"
+#include "hfb/export/decompose_file.hpp"
+#include "hfb/orient/rotation.hpp"
+
+#include "commands.hpp"
+
+namespace hfb::cli {
+namespace {
+
+struct DecomposeArguments {
+  std::string input;
+  std::string outdir;
+  DecomposeOptions options;
+  std::string orientation = "auto";
+  std::string rotation;
+  double max_height = 0.0;
+  double max_height_mm = 0.0;
+  std::string chamber;
+  std::string growth = "exact";
+  bool no_pruning = false;
+  std::string stop_after;
+  int threads = 0;
+  bool quiet = false;
+};
+
+Vec3 parse_triple(const std::string& text, const std::string& option) {
+  std::stringstream stream(text);
+  Vec3 v;
+  char comma1 = 0, comma2 = 0;
+  if (!(stream >> v.x() >> comma1 >> v.y() >> comma2 >> v.z()) || comma1 != ',' || comma2 != ',' ||
+      !stream.eof() || (v.array() <= 0.0).any()) {
+    throw UsageError(option + " '" + text + "': give three positive numbers X,Y,Z (millimetres)");
+  }
+  return v;
+}
+
+// Turns the command line into DecomposeOptions.
+DecomposeOptions options_from(DecomposeArguments& args) {
+  DecomposeOptions o = args.options;
+  if (!args.rotation.empty()) {
+    o.orientation = OrientationMode::given;
+    o.rotation = parse_rotation(args.rotation);
+  } else {
+    o.orientation = args.orientation == "none" ? OrientationMode::none : OrientationMode::automatic;
+  }
+  if (args.max_height > 0.0 && args.max_height_mm > 0.0) {
+    throw UsageError("give --max-height or --max-height-mm, not both");
+  }
+  if (args.max_height > 0.0) o.field.max_height = MaxHeight{args.max_height};
+  if (args.max_height_mm > 0.0) {
+    o.field.max_height =
+        MaxHeight{args.max_height_mm / millimetres_per_unit(o.unit), MaxHeight::Unit::model_units};
+  }
+  if (!args.chamber.empty()) o.chamber_mm = parse_triple(args.chamber, "--chamber");
+  o.grow.method = args.growth == "paper" ? GrowthMethod::paper : GrowthMethod::exact;
+  o.grow.pruning = !args.no_pruning;
+  o.stop_after_boxes = args.stop_after == "boxes";
+  return o;
+}
+
+void print_progress(const std::string& stage, const std::string& message, double seconds) {
+  if (message.empty()) return;
+  std::fprintf(stderr, "%-9s %7.2f s  %s\n", stage.c_str(), seconds, message.c_str());
+}
+
+void run_decompose(DecomposeArguments& args, int& exit_status) {
+  const DecomposeOptions options = options_from(args);
+  std::unique_ptr<tbb::global_control> threads;
+  if (args.threads > 0) {
+    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                    args.threads);
+  }
+  const Decomposition d = decompose_file(args.input, args.outdir, options,
+                                         args.quiet ? Progress{} : Progress{print_progress});
+  if (options.stop_after_boxes) {
+    std::cout << "wrote " << d.candidates.boxes.size() << " candidate boxes to " << args.outdir
+              << "/boxes.json and boxes.obj\n";
+    exit_status = 0;
+    return;
+  }
+  if (!d.validation->valid) {
+    std::cout << to_text(*d.validation);
+    std::cerr << "hfblocks: error: the decomposition written to " << args.outdir
+              << " is NOT valid (see above); do not mill it\n";
+    exit_status = static_cast<int>(ExitCode::invalid_result);
+    return;
+  }
+  std::cout << "wrote " << d.blocks.blocks.size() << " valid height-field blocks to " << args.outdir
+            << '\n';
+  exit_status = 0;
+}
+
+void add_decompose_command(CLI::App& root, int& exit_status) {
+  CLI::App* command = root.add_subcommand(
+      "decompose",
+      "Decompose a closed mesh into non-overlapping, axis-aligned height-field blocks and write "
+      "OUTDIR/decomposition.json and OUTDIR/blocks/block-NN.obj (in the input's frame). The "
+      "result is validated before the command returns: exit 0 only when every block is a strict "
+      "height field, nothing overlaps and the surface is covered; exit 4 otherwise.");
+  auto args = std::make_shared<DecomposeArguments>();
+  command->add_option("INPUT", args->input, "Mesh file: .obj, .off, .stl or .ply")->required();
+  command->add_option("-o,--output", args->outdir, "Output folder (replaced if it exists)")
+      ->required();
+  add_unit_option(*command, args->options.unit);
+  command
+      ->add_option("--orientation", args->orientation,
+                   "auto: rotate the model to align its normals with the axes (paper 4.1); "
+                   "none: keep the input's frame")
+      ->check(CLI::IsMember({"auto", "none"}))
+      ->default_str("auto");
+  command->add_option("--rotation", args->rotation,
+                      "Rotation into the milling frame, by hand: rx,ry,rz in degrees (about x, "
+                      "then y, then z) or 9 numbers of a row-major rotation matrix");
+  command->add_option("--max-height", args->max_height,
+                      "Maximal block height (depth of material below the surface), as a fraction "
+                      "of the bounding-box diagonal (paper Table 1), > 0; default: unlimited");
+  command->add_option("--max-height-mm", args->max_height_mm,
+                      "The same in millimetres (see --unit), > 0");
+  command->add_option("--chamber", args->chamber,
+                      "Machine work volume X,Y,Z in millimetres: a block's extent along its "
+                      "milling axis is at most Z, the other two fit X by Y either way round");
+  command
+      ->add_option("--overhang", args->options.field.overhang_degrees,
+                   "For support-free 3D printing: allow overhangs up to this angle, degrees "
+                   "[0, 89]; 0 = strict height fields for milling")
+      ->check(CLI::Range(0.0, 89.0))
+      ->default_str("0");
+  command
+      ->add_option("--growth", args->growth,
+                   "Box growth: exact (every face pushed to its exact limit) or paper (BFGS on "
+                   "the direction fields, then checked and shrunk exactly)")
+      ->check(CLI::IsMember({"exact", "paper"}))
+      ->default_str("exact");
+  command->add_flag("--no-pruning", args->no_pruning,
+                    "Seed every triangle for each direction it faces (slower, more candidates)");
+  command
+      ->add_option("--grid-spacing", args->options.field.grid.spacing_scale,
+                   "Field grid spacing as a multiple of the mean edge length (0, 100]")
+      ->default_str("1");
+  command->add_option("--seed", args->options.grow.random_seed, "Random seed of the seed order")
+      ->default_str("1");
+  command
+      ->add_option("--cover-time-limit", args->options.cover.time_limit_seconds,
+                   "Seconds the minimal covering (CBC) may take, > 0")
+      ->default_str("30");
+  command
+      ->add_option("--stop-after", args->stop_after,
+                   "boxes: stop after growing the candidate boxes and write OUTDIR/boxes.json "
+                   "and OUTDIR/boxes.obj (their outlines) to look at")
+      ->check(CLI::IsMember({"boxes"}));
+  command->add_option("--threads", args->threads, "Worker threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  command->add_flag("-q,--quiet", args->quiet, "No progress on standard error");
+  command->callback([args, &exit_status] { run_decompose(*args, exit_status); });
+}
+
+const bool registered = register_command(30, add_decompose_command);
+
+}  // namespace
+}  // namespace hfb::cli

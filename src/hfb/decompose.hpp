@@ -1,0 +1,78 @@
+// hfblocks' one entry point: a closed triangle mesh in, non-overlapping height-field blocks
+// out, each stage in order (docs/pipeline.md):
+//   orient -> fields -> grow -> cover -> resolve -> blocks -> validate
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "hfb/blocks/blocks.hpp"
+#include "hfb/core/units.hpp"
+#include "hfb/cover/set_cover.hpp"
+#include "hfb/field/field_set.hpp"
+#include "hfb/grow/grow.hpp"
+#include "hfb/orient/orient.hpp"
+#include "hfb/resolve/resolve.hpp"
+#include "hfb/validate/validate.hpp"
+
+namespace hfb {
+
+enum class OrientationMode {
+  automatic,  ///< the rotation of paper 4.1 (OrientOptions)
+  none,       ///< the input's own frame
+  given,      ///< DecomposeOptions::rotation
+};
+
+struct DecomposeOptions {
+  Unit unit = Unit::mm;  ///< what one model unit is
+  OrientationMode orientation = OrientationMode::automatic;
+  /// Input frame to milling frame (p' = R p), with OrientationMode::given; a rotation.
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  OrientOptions orient;
+  /// Grid spacing, height limit and overhang (the overhang is passed on to growth and to the
+  /// validator, which then accepts faces overhanging less than it).
+  FieldOptions field;
+  /// Machine work volume (X, Y, Z), millimetres; nullopt: unlimited. See SizeLimits.
+  std::optional<Vec3> chamber_mm;
+  GrowOptions grow;
+  CoverOptions cover;
+  ResolveOptions resolve;
+  ValidateOptions validate;
+  /// Stop after growing the candidate boxes (a debugging aid: --stop-after boxes).
+  bool stop_after_boxes = false;
+};
+
+struct StageTiming {
+  std::string stage;     ///< "orient", "fields", "grow", "cover", "resolve", "blocks", "validate"
+  double seconds = 0.0;  ///< wall-clock
+};
+
+struct Decomposition {
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< input -> milling frame
+  double objective_before = 0.0;  ///< orientation objective in the input frame (paper 4.1)
+  double objective_after = 0.0;   ///< and in the milling frame
+  Candidates candidates;          ///< in the milling frame; its mesh is the solid worked on
+  std::vector<int> chosen;        ///< candidate boxes kept by the minimal covering
+  CoverResult cover;
+  ResolveResult resolve;
+  BlocksResult blocks;                         ///< meshes in the milling frame
+  std::vector<Mesh> input_frame_blocks;        ///< the same blocks in the input's frame
+  std::optional<ValidationReport> validation;  ///< absent when stopped after the boxes
+  std::vector<StageTiming> timings;
+};
+
+/// Called when a stage starts ("grow", empty message) and ends (a summary of its result).
+using Progress =
+    std::function<void(const std::string& stage, const std::string& message, double seconds)>;
+
+/// Runs the pipeline. Throws InputError when the mesh cannot be decomposed (e.g. a sharp edge
+/// no axis can mill), UsageError for options out of range, SolverError when a solver fails.
+/// A result whose validation fails is returned as is: the caller decides (the CLI exits 4).
+Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
+                        const Progress& progress = {});
+
+}  // namespace hfb

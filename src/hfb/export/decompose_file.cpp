@@ -1,0 +1,38 @@
+#include "hfb/export/decompose_file.hpp"
+
+#include "hfb/export/decomposition_writer.hpp"
+#include "hfb/mesh/load.hpp"
+
+namespace fs = std::filesystem;
+
+namespace hfb {
+namespace {
+
+Decomposition decompose_and_write(const Mesh& mesh, const std::string& input_label,
+                                  const fs::path& outdir, const DecomposeOptions& options,
+                                  const Progress& progress,
+                                  const std::vector<fs::path>& protected_inputs) {
+  Decomposition d = decompose(mesh, options, progress);
+  if (options.stop_after_boxes) {
+    write_candidate_boxes(d, outdir, protected_inputs);
+  } else {
+    write_decomposition(d, options, input_label, outdir, protected_inputs);
+  }
+  return d;
+}
+
+}  // namespace
+
+Decomposition decompose_to_folder(const Mesh& mesh, const std::string& input_label,
+                                  const fs::path& outdir, const DecomposeOptions& options,
+                                  const Progress& progress) {
+  return decompose_and_write(mesh, input_label, outdir, options, progress, {});
+}
+
+Decomposition decompose_file(const fs::path& input, const fs::path& outdir,
+                             const DecomposeOptions& options, const Progress& progress) {
+  const LoadedMesh loaded = load_solid(input);
+  return decompose_and_write(loaded.mesh, input.string(), outdir, options, progress, {input});
+}
+
+}  // namespace hfb

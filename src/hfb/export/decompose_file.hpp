@@ -1,0 +1,23 @@
+// The whole job of `hfblocks decompose`: read the mesh, decompose it, write the output folder.
+#pragma once
+
+#include <filesystem>
+
+#include "hfb/decompose.hpp"
+
+namespace hfb {
+
+/// Reads `input` (harmless defects fixed, InputError when unusable), decomposes it and writes
+/// `outdir` (see write_decomposition; with stop_after_boxes, write_candidate_boxes). The
+/// folder is written even when validation fails, so that the failure can be inspected; the
+/// returned Decomposition's validation says whether the blocks may be used.
+Decomposition decompose_file(const std::filesystem::path& input,
+                             const std::filesystem::path& outdir, const DecomposeOptions& options,
+                             const Progress& progress = {});
+
+/// The same for a mesh in memory; `input_label` is recorded as the input's name.
+Decomposition decompose_to_folder(const Mesh& mesh, const std::string& input_label,
+                                  const std::filesystem::path& outdir,
+                                  const DecomposeOptions& options, const Progress& progress = {});
+
+}  // namespace hfb

@@ -1,0 +1,223 @@
+#include "hfb/export/decomposition_writer.hpp"
+
+#include <cstdio>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "hfb/core/error.hpp"
+#include "hfb/core/staged_output.hpp"
+#include "hfb/mesh/io.hpp"
+#include "hfb/validate/decomposition_format.hpp"
+
+namespace fs = std::filesystem;
+
+namespace hfb {
+namespace {
+
+using nlohmann::json;
+
+json vector_json(const Vec3& v) {
+  return json::array({v.x(), v.y(), v.z()});
+}
+
+json box_json(const Box& b) {
+  return {{"lo", vector_json(b.lo)}, {"hi", vector_json(b.hi)}};
+}
+
+json matrix_json(const Eigen::Matrix3d& m) {
+  json rows = json::array();
+  for (int r = 0; r < 3; ++r) rows.push_back(json::array({m(r, 0), m(r, 1), m(r, 2)}));
+  return rows;
+}
+
+// Blocks are neighbours when their boxes (milling frame) touch along a face: the boxes meet
+// and their intersection is flat in at most one axis.
+std::vector<std::vector<int>> neighbours(const std::vector<Block>& blocks) {
+  std::vector<Box> boxes;
+  for (const Block& b : blocks) boxes.push_back(bounding_box(b.mesh));
+  std::vector<std::vector<int>> result(blocks.size());
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    for (std::size_t j = i + 1; j < blocks.size(); ++j) {
+      if (!boxes[i].intersects(boxes[j])) continue;
+      const Vec3 contact = boxes[i].intersection(boxes[j]).extent();
+      if ((contact.array() > 0.0).count() >= 2) {
+        result[i].push_back(static_cast<int>(j));
+        result[j].push_back(static_cast<int>(i));
+      }
+    }
+  }
+  return result;
+}
+
+json options_json(const DecomposeOptions& o) {
+  json options = {
+      {"unit", std::string(to_string(o.unit))},
+      {"orientation", o.orientation == OrientationMode::automatic ? "auto"
+                      : o.orientation == OrientationMode::none    ? "none"
+                                                                  : "given"},
+      {"grid_spacing_scale", o.field.grid.spacing_scale},
+      {"overhang_degrees", o.field.overhang_degrees},
+      {"growth", o.grow.method == GrowthMethod::paper ? "paper" : "exact"},
+      {"pruning", o.grow.pruning},
+      {"random_seed", o.grow.random_seed},
+      {"cover_time_limit_seconds", o.cover.time_limit_seconds},
+      {"angle_tolerance_degrees", o.validate.angle_tolerance_deg},
+  };
+  if (o.field.max_height) {
+    options["max_height"] = {{"value", o.field.max_height->value},
+                             {"unit", o.field.max_height->unit == MaxHeight::Unit::diagonal_fraction
+                                          ? "diagonal fraction"
+                                          : "model units"}};
+  }
+  if (o.chamber_mm) options["chamber_mm"] = vector_json(*o.chamber_mm);
+  return options;
+}
+
+json blocks_json(const Decomposition& d) {
+  const int count = static_cast<int>(d.blocks.blocks.size());
+  const auto adjacent = neighbours(d.blocks.blocks);
+  json blocks = json::array();
+  for (int i = 0; i < count; ++i) {
+    const Block& b = d.blocks.blocks[i];
+    blocks.push_back({{"file", "blocks/" + block_file_name(i, count)},
+                      {"direction", std::string(to_string(b.direction))},
+                      {"base", b.base},
+                      {"box", box_json(b.box)},
+                      {"bounds", box_json(bounding_box(b.mesh))},
+                      {"volume", b.volume},
+                      {"order", b.order},
+                      {"source_box", b.source},
+                      {"faces", b.mesh.faces.size()},
+                      {"neighbours", adjacent[i]}});
+  }
+  return blocks;
+}
+
+json figures_json(const Decomposition& d) {
+  json figures = {
+      {"faces", d.candidates.mesh.faces.size()},
+      {"refined_faces", d.candidates.stats.refined_faces},
+      {"candidate_boxes", d.candidates.boxes.size()},
+      {"shrunk_boxes", d.candidates.stats.shrunk_boxes},
+      {"chosen_boxes", d.chosen.size()},
+      {"cover_status", to_string(d.cover.status)},
+      {"cover_lower_bound", d.cover.lower_bound},
+      {"conflict_edges", d.resolve.stats.conflict_edges},
+      {"cycles", d.resolve.stats.cycles},
+      {"splits", d.resolve.stats.splits},
+      {"blocks", d.blocks.blocks.size()},
+      {"empty_regions", d.blocks.stats.empty_regions},
+      {"inner_pieces", d.blocks.stats.inner_pieces},
+      {"inner_volume", d.blocks.stats.inner_volume},
+      {"partitioned_regions", d.blocks.stats.partitioned_regions},
+      {"orientation_objective_before", d.objective_before},
+      {"orientation_objective_after", d.objective_after},
+  };
+  if (d.validation) {
+    figures["smallest_block_volume"] = d.validation->smallest_block_volume;
+    figures["smallest_block_relative"] = d.validation->smallest_block_relative;
+    figures["total_block_relative"] = d.validation->total_block_relative;
+  }
+  return figures;
+}
+
+void write_json(const json& content, const fs::path& path) {
+  std::ofstream file(path);
+  file << content.dump(2) << '\n';
+  if (!file) throw IoError("cannot write '" + path.string() + "'");
+}
+
+}  // namespace
+
+std::string block_file_name(int index, int block_count) {
+  char name[32];
+  std::snprintf(name, sizeof name, "block-%0*d.obj", block_count > 100 ? 3 : 2, index);
+  return name;
+}
+
+json decomposition_json(const Decomposition& d, const DecomposeOptions& options,
+                        const std::string& input) {
+  json timings = json::object();
+  double total = 0.0;
+  for (const StageTiming& t : d.timings) {
+    timings[t.stage] = t.seconds;
+    total += t.seconds;
+  }
+  timings["total"] = total;
+  json result = {{"format", "hfblocks-decomposition"},
+                 {"version", 1},
+                 {"generator", "hfblocks 0.1.0"},
+                 {"input", input},
+                 {"unit", std::string(to_string(options.unit))},
+                 {"rotation", matrix_json(d.rotation)},
+                 {"options", options_json(options)},
+                 {"blocks", blocks_json(d)},
+                 {"figures", figures_json(d)},
+                 {"timings_seconds", timings}};
+  if (d.validation) result["validation"] = json::parse(to_json(*d.validation));
+  return result;
+}
+
+void write_decomposition(const Decomposition& d, const DecomposeOptions& options,
+                         const std::string& input, const fs::path& outdir,
+                         const std::vector<fs::path>& protected_inputs) {
+  StagedDirectory staged(outdir, protected_inputs);
+  const fs::path blocks = staged.path() / "blocks";
+  fs::create_directories(blocks);
+  const int count = static_cast<int>(d.input_frame_blocks.size());
+  for (int i = 0; i < count; ++i)
+    write_mesh(d.input_frame_blocks[i], blocks / block_file_name(i, count));
+  write_json(decomposition_json(d, options, input), staged.path() / decomposition_file_name);
+  staged.commit();
+}
+
+void write_candidate_boxes(const Decomposition& d, const fs::path& outdir,
+                           const std::vector<fs::path>& protected_inputs) {
+  StagedDirectory staged(outdir, protected_inputs);
+  json boxes = json::array();
+  std::ofstream obj(staged.path() / "boxes.obj");
+  obj.precision(17);
+  int vertex = 1;
+  for (std::size_t i = 0; i < d.candidates.boxes.size(); ++i) {
+    const CandidateBox& c = d.candidates.boxes[i];
+    boxes.push_back({{"box", box_json(c.box)},
+                     {"direction", std::string(to_string(c.direction))},
+                     {"seed_face", c.seed_face},
+                     {"shrunk", c.shrunk},
+                     {"covered_faces", d.candidates.covered_faces[i].size()}});
+    obj << "g box-" << i << "-" << to_string(c.direction) << '\n';
+    for (int corner = 0; corner < 8; ++corner) {
+      const Vec3 p(corner & 1 ? c.box.hi.x() : c.box.lo.x(),
+                   corner & 2 ? c.box.hi.y() : c.box.lo.y(),
+                   corner & 4 ? c.box.hi.z() : c.box.lo.z());
+      const Vec3 q = d.rotation.transpose() * p;
+      obj << "v " << q.x() << ' ' << q.y() << ' ' << q.z() << '\n';
+    }
+    for (const auto& [a, b] : {std::pair{0, 1},
+                               {2, 3},
+                               {4, 5},
+                               {6, 7},
+                               {0, 2},
+                               {1, 3},
+                               {4, 6},
+                               {5, 7},
+                               {0, 4},
+                               {1, 5},
+                               {2, 6},
+                               {3, 7}}) {
+      obj << "l " << vertex + a << ' ' << vertex + b << '\n';
+    }
+    vertex += 8;
+  }
+  if (!obj) throw IoError("cannot write '" + (outdir / "boxes.obj").string() + "'");
+  obj.close();
+  write_json({{"format", "hfblocks-boxes"},
+              {"version", 1},
+              {"rotation", matrix_json(d.rotation)},
+              {"boxes", boxes}},
+             staged.path() / "boxes.json");
+  staged.commit();
+}
+
+}  // namespace hfb
