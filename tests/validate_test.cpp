@@ -7,13 +7,22 @@
 #include <numbers>
 #include <set>
 
+// GCC 12 reports a false -Wmaybe-uninitialized inside CGAL's corefinement with Epeck.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <CGAL/Polygon_mesh_processing/clip.h>
+#include <CGAL/Polygon_mesh_processing/corefinement.h>
+#pragma GCC diagnostic pop
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <tbb/global_control.h>
 
 #include "hfb/core/error.hpp"
+#include "hfb/mesh/cgal_mesh.hpp"
+#include "hfb/mesh/load.hpp"
 
 #include "support/box_union.hpp"
+#include "support/support.hpp"
 
 namespace hfb {
 namespace {
@@ -97,10 +106,19 @@ Eigen::Matrix3d rotation(const Vec3& axis, double degrees) {
       .toRotationMatrix();
 }
 
-class HandBuilt : public ::testing::TestWithParam<Decomposition (*)()> {};
+/// A hand-built decomposition by name (the name also labels the test).
+struct Example {
+  const char* name;
+  Decomposition (*make)();
+};
+void PrintTo(const Example& example, std::ostream* out) {
+  *out << example.name;
+}
+
+class HandBuilt : public ::testing::TestWithParam<Example> {};
 
 TEST_P(HandBuilt, ValidDecompositionPasses) {
-  const Decomposition d = GetParam()();
+  const Decomposition d = GetParam().make();
   const ValidationReport report = validate_decomposition(d.solid, d.blocks);
   EXPECT_TRUE(report.valid) << d.name << "\n" << explain(report);
   EXPECT_EQ(report.block_count, static_cast<int>(d.blocks.size()));
@@ -117,7 +135,7 @@ TEST_P(HandBuilt, ValidDecompositionPasses) {
 }
 
 TEST_P(HandBuilt, InferredDirectionsAlsoPass) {
-  Decomposition d = GetParam()();
+  Decomposition d = GetParam().make();
   for (BlockInput& b : d.blocks) b.direction.reset();
   const ValidationReport report = validate_decomposition(d.solid, d.blocks);
   EXPECT_TRUE(report.valid) << explain(report);
@@ -125,7 +143,7 @@ TEST_P(HandBuilt, InferredDirectionsAlsoPass) {
 }
 
 TEST_P(HandBuilt, OverlapFailsForThatReasonOnly) {
-  Decomposition d = GetParam()();
+  Decomposition d = GetParam().make();
   // Grow the last block (a box) by 0.25 into the solid along -z or sideways: it then
   // overlaps a neighbour but stays inside the solid and keeps covering it.
   Mesh& last = d.blocks.back().mesh;
@@ -144,7 +162,7 @@ TEST_P(HandBuilt, OverlapFailsForThatReasonOnly) {
 }
 
 TEST_P(HandBuilt, GapFailsAsUncoveredOnly) {
-  Decomposition d = GetParam()();
+  Decomposition d = GetParam().make();
   Mesh& last = d.blocks.back().mesh;
   const Box b = bounding_box(last);
   last = union_of_boxes({box(b.lo.x(), b.lo.y(), b.lo.z() + 0.1, b.hi.x(), b.hi.y(), b.hi.z())});
@@ -160,7 +178,7 @@ TEST_P(HandBuilt, GapFailsAsUncoveredOnly) {
 }
 
 TEST_P(HandBuilt, BlockPokingOutsideFailsForThatBlock) {
-  Decomposition d = GetParam()();
+  Decomposition d = GetParam().make();
   Mesh& last = d.blocks.back().mesh;
   const Box b = bounding_box(last);
   last = union_of_boxes({box(b.lo.x(), b.lo.y(), b.lo.z(), b.hi.x(), b.hi.y(), b.hi.z() + 0.3)});
@@ -178,7 +196,7 @@ TEST_P(HandBuilt, BlockPokingOutsideFailsForThatBlock) {
 }
 
 TEST_P(HandBuilt, StrayBlockOutsideFailsForThatReasonOnly) {
-  Decomposition d = GetParam()();
+  Decomposition d = GetParam().make();
   d.blocks.push_back(block({box(10, 10, 10, 11, 11, 11)}, Direction::pos_z, "stray"));
   const ValidationReport report = validate_decomposition(d.solid, d.blocks);
   ASSERT_EQ(kinds(report), std::multiset{FailureKind::outside_solid}) << explain(report);
@@ -187,7 +205,7 @@ TEST_P(HandBuilt, StrayBlockOutsideFailsForThatReasonOnly) {
 }
 
 TEST_P(HandBuilt, RotatedInputWithItsRotationPasses) {
-  Decomposition d = GetParam()();
+  Decomposition d = GetParam().make();
   const Eigen::Matrix3d to_milling = rotation(Vec3(1, 2, 3), 37.0);
   // Stored in the input frame: p_input = R^T p_milling, rounded to doubles.
   const Mesh solid = test::transformed(d.solid, to_milling.transpose());
@@ -200,7 +218,7 @@ TEST_P(HandBuilt, RotatedInputWithItsRotationPasses) {
 }
 
 TEST_P(HandBuilt, BlocksRotatedAwayFromTheAxesFail) {
-  Decomposition d = GetParam()();
+  Decomposition d = GetParam().make();
   const Eigen::Matrix3d tilt = rotation(Vec3(1, 0, 0), 5.0);
   for (BlockInput& b : d.blocks) b.mesh = test::transformed(b.mesh, tilt);
   const Mesh solid = test::transformed(d.solid, tilt);
@@ -212,11 +230,11 @@ TEST_P(HandBuilt, BlocksRotatedAwayFromTheAxesFail) {
     EXPECT_NEAR(b.height_field.worst_overhang_deg, 85.0, 1e-6);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Validate, HandBuilt, ::testing::Values(&cube_in_two, &l_shape_in_two, &mushroom_in_three),
-    [](const auto& info) {
-      return std::string(info.index == 0 ? "Cube" : info.index == 1 ? "LShape" : "Mushroom");
-    });
+INSTANTIATE_TEST_SUITE_P(Validate, HandBuilt,
+                         ::testing::Values(Example{"Cube", &cube_in_two},
+                                           Example{"LShape", &l_shape_in_two},
+                                           Example{"Mushroom", &mushroom_in_three}),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 TEST(Validate, UpsideDownBlockFailsAsNotHeightFieldOnly) {
   for (auto make : {&l_shape_in_two, &mushroom_in_three}) {
@@ -590,6 +608,54 @@ TEST(Containment, OutsideShareAndDistance) {
   EXPECT_NEAR(poking.max_distance, 1.0, 1e-12);
   // Upper half of the sides and the top lie outside: 5 of 10 unit squares.
   EXPECT_NEAR(poking.outside_fraction, 0.5, 0.02);
+}
+
+/// `model` cut exactly into the part inside `corner` and the rest (each possibly several
+/// components), rounded exactly to doubles. The rest's bounding box contains the corner's:
+/// the overlap check has a pair to measure.
+std::vector<BlockInput> corner_and_rest(const Mesh& model, const Box& corner) {
+  namespace PMP = CGAL::Polygon_mesh_processing;
+  const cgal::ExactMesh solid = cgal::to_surface_mesh<cgal::ExactMesh>(model);
+  cgal::ExactMesh inside = solid;
+  PMP::clip(inside,
+            cgal::Epeck::Iso_cuboid_3(corner.lo.x(), corner.lo.y(), corner.lo.z(), corner.hi.x(),
+                                      corner.hi.y(), corner.hi.z()),
+            CGAL::parameters::clip_volume(true));
+  cgal::ExactMesh copy = solid;
+  cgal::ExactMesh corner_mesh = cgal::to_surface_mesh<cgal::ExactMesh>(union_of_boxes({corner}));
+  cgal::ExactMesh rest;
+  EXPECT_TRUE(PMP::corefine_and_compute_difference(copy, corner_mesh, rest));
+  return {{cgal::from_surface_mesh(inside), std::nullopt, "corner", std::nullopt},
+          {cgal::from_surface_mesh(rest), std::nullopt, "rest", std::nullopt}};
+}
+
+TEST(Validate, SharedModelCutInTwo) {
+  const auto models = test::shared_models_dir();
+  if (!models) GTEST_SKIP() << "shared models folder not found (set HFB_MODELS_DIR)";
+  const Mesh model = load_solid(*models / "moai.obj").mesh;
+  const Box b = bounding_box(model);
+  const Box corner{b.lo + Vec3(0.4731, -0.1, 0.5123).cwiseProduct(b.extent()),
+                   b.hi + 0.1 * b.extent()};
+  std::vector<BlockInput> blocks = corner_and_rest(model, corner);
+  const ValidationReport report = validate_decomposition(model, blocks);
+  // The pieces are no height fields, but they touch without overlap, cover the surface
+  // exactly and stay inside.
+  EXPECT_EQ(distinct_kinds(report), std::set{FailureKind::not_height_field}) << explain(report);
+  EXPECT_GE(report.overlap.pairs_tested, 1);
+  EXPECT_EQ(report.overlap.total_volume, 0.0);
+  EXPECT_EQ(report.coverage.uncovered_samples, 0);
+  EXPECT_EQ(report.containment.outside_samples, 0);
+  EXPECT_NEAR(report.total_block_relative, 1.0, 1e-9);
+
+  // The same stored in a rotated frame and validated with the rotation.
+  const Eigen::Matrix3d to_milling = rotation(Vec3(2, -1, 3), 23.0);
+  for (BlockInput& block : blocks)
+    block.mesh = test::transformed(block.mesh, to_milling.transpose());
+  const ValidationReport rotated = validate_decomposition(
+      test::transformed(model, to_milling.transpose()), blocks, {}, to_milling);
+  EXPECT_EQ(distinct_kinds(rotated), std::set{FailureKind::not_height_field}) << explain(rotated);
+  EXPECT_EQ(rotated.overlap.total_volume, 0.0);
+  EXPECT_EQ(rotated.coverage.uncovered_samples, 0);
 }
 
 TEST(Validate, ResultDoesNotDependOnTheThreadCount) {
