@@ -1,0 +1,264 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <functional>
+#include <random>
+#include <set>
+
+#include "hfb/resolve/graph.hpp"
+#include "hfb/resolve/split.hpp"
+
+namespace hfb {
+namespace {
+
+Digraph random_graph(std::mt19937_64& rng, int n, double density) {
+  std::bernoulli_distribution edge(density);
+  Digraph g(n);
+  for (int u = 0; u < n; ++u) {
+    for (int v = 0; v < n; ++v) {
+      if (u != v && edge(rng)) g[u].push_back(v);
+    }
+  }
+  return g;
+}
+
+// Every elementary cycle by brute force: simple paths from each start to itself through
+// larger vertices only, so each cycle is found once, from its smallest vertex.
+std::set<std::vector<int>> brute_force_cycles(const Digraph& g) {
+  std::set<std::vector<int>> cycles;
+  std::vector<int> path;
+  std::vector<char> on_path(g.size(), 0);
+  std::function<void(int, int)> walk = [&](int start, int u) {
+    for (int v : g[u]) {
+      if (v == start) cycles.insert(path);
+      if (v > start && !on_path[v]) {
+        on_path[v] = 1;
+        path.push_back(v);
+        walk(start, v);
+        path.pop_back();
+        on_path[v] = 0;
+      }
+    }
+  };
+  for (int s = 0; s < static_cast<int>(g.size()); ++s) {
+    path = {s};
+    on_path[s] = 1;
+    walk(s, s);
+    on_path[s] = 0;
+  }
+  return cycles;
+}
+
+// A cycle rotated to start at its smallest vertex.
+std::vector<int> canonical(std::vector<int> cycle) {
+  std::rotate(cycle.begin(), std::min_element(cycle.begin(), cycle.end()), cycle.end());
+  return cycle;
+}
+
+TEST(Cycles, EnumerationMatchesBruteForceOnRandomGraphs) {
+  std::mt19937_64 rng(1);
+  int total = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const Digraph g = random_graph(rng, 2 + trial % 7, 0.15 + 0.05 * (trial % 6));
+    const auto expected = brute_force_cycles(g);
+    std::set<std::vector<int>> found;
+    for (const auto& c : elementary_cycles(g, 1000000)) {
+      EXPECT_TRUE(found.insert(canonical(c)).second) << "cycle reported twice";
+    }
+    EXPECT_EQ(found, expected) << "trial " << trial;
+    total += static_cast<int>(expected.size());
+  }
+  EXPECT_GT(total, 200);  // the sample has plenty of cycles
+}
+
+TEST(Cycles, EnumerationStopsAtTheCap) {
+  Digraph complete(6);
+  for (int u = 0; u < 6; ++u) {
+    for (int v = 0; v < 6; ++v) {
+      if (u != v) complete[u].push_back(v);
+    }
+  }
+  EXPECT_EQ(elementary_cycles(complete, 10).size(), 10u);
+  EXPECT_EQ(elementary_cycles(complete, 1000000).size(), brute_force_cycles(complete).size());
+}
+
+TEST(Cycles, EdgesOnCyclesAreTheEdgesOfElementaryCycles) {
+  std::mt19937_64 rng(2);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Digraph g = random_graph(rng, 3 + trial % 6, 0.2);
+    std::set<std::pair<int, int>> expected;
+    for (const auto& c : brute_force_cycles(g)) {
+      for (std::size_t i = 0; i < c.size(); ++i) expected.emplace(c[i], c[(i + 1) % c.size()]);
+    }
+    const auto edges = edges_on_cycles(g);
+    const std::set<std::pair<int, int>> found(edges.begin(), edges.end());
+    EXPECT_EQ(found, expected);
+  }
+}
+
+TEST(Order, ReverseTopologicalOrderRespectsEdgesAndPrefersSmallVertices) {
+  // 0 -> 1 means 1 must come before 0.
+  const Digraph g = {{1, 2}, {3}, {3}, {}};
+  const std::vector<double> size = {1, 5, 2, 9};
+  const auto order =
+      reverse_topological_order(g, [&](int v, const std::vector<int>&) { return size[v]; });
+  ASSERT_EQ(order, (std::vector<int>{3, 2, 1, 0}));
+  // The size may depend on what is ordered: here vertex 2 grows once 3 is placed.
+  const auto dynamic = reverse_topological_order(g, [&](int v, const std::vector<int>& done) {
+    return v == 2 && !done.empty() ? 100.0 : size[v];
+  });
+  ASSERT_EQ(dynamic, (std::vector<int>{3, 1, 2, 0}));
+  EXPECT_TRUE(reverse_topological_order({{1}, {0}}, [](int, const std::vector<int>&) { return 0.0; })
+                  .empty());
+}
+
+TEST(Order, RandomDagsGiveValidOrders) {
+  std::mt19937_64 rng(3);
+  for (int trial = 0; trial < 100; ++trial) {
+    const int n = 2 + trial % 10;
+    Digraph g(n);
+    for (int u = 0; u < n; ++u) {
+      for (int v = u + 1; v < n; ++v) {
+        if (rng() % 3 == 0) g[u].push_back(v);
+      }
+    }
+    const auto order =
+        reverse_topological_order(g, [](int v, const std::vector<int>&) { return -v; });
+    ASSERT_EQ(static_cast<int>(order.size()), n);
+    std::vector<int> position(n);
+    for (int i = 0; i < n; ++i) position[order[i]] = i;
+    for (int u = 0; u < n; ++u) {
+      for (int v : g[u]) EXPECT_LT(position[v], position[u]);
+    }
+  }
+}
+
+double total_volume(const std::vector<Box>& boxes) {
+  double v = 0.0;
+  for (const Box& b : boxes) v += b.volume();
+  return v;
+}
+
+TEST(Split, PiecesTileB2MinusB1AndAvoidB1) {
+  std::mt19937_64 rng(4);
+  std::uniform_int_distribution<int> coordinate(0, 6);
+  int split_cases = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    Box b1, b2;
+    for (int k = 0; k < 3; ++k) {
+      int a = coordinate(rng), b = coordinate(rng), c = coordinate(rng), d = coordinate(rng);
+      if (a == b || c == d) {
+        b = a + 1;
+        d = c + 1;
+      }
+      b1.lo[k] = std::min(a, b), b1.hi[k] = std::max(a, b);
+      b2.lo[k] = std::min(c, d), b2.hi[k] = std::max(c, d);
+    }
+    if (!b1.overlaps_interior(b2)) continue;
+    ++split_cases;
+    const Direction d = all_directions[trial % 6];
+    for (int first = 0; first < 3; ++first) {
+      if (first == axis_of(d)) continue;
+      const auto pieces = split_around(b2, b1, d, first);
+      // Disjoint, inside b2, away from b1, and together b2 minus b1.
+      for (std::size_t i = 0; i < pieces.size(); ++i) {
+        EXPECT_FALSE(pieces[i].empty());
+        EXPECT_FALSE(pieces[i].overlaps_interior(b1));
+        EXPECT_EQ(pieces[i].intersection(b2), pieces[i]);
+        for (std::size_t j = i + 1; j < pieces.size(); ++j) {
+          EXPECT_FALSE(pieces[i].overlaps_interior(pieces[j]));
+        }
+      }
+      EXPECT_DOUBLE_EQ(total_volume(pieces), b2.volume() - b2.intersection(b1).volume());
+      EXPECT_LE(pieces.size(), 6u);
+    }
+  }
+  EXPECT_GT(split_cases, 200);
+}
+
+}  // namespace
+}  // namespace hfb
+
+#include "hfb/resolve/conflict.hpp"
+#include "hfb/resolve/resolve.hpp"
+#include "hfb/shapes/shapes.hpp"
+
+namespace hfb {
+namespace {
+
+// A box from fractions of the solid's bounding box.
+Box part(const Box& whole, Vec3 from, Vec3 to) {
+  const Vec3 e = whole.extent();
+  return {whole.lo + from.cwiseProduct(e), whole.lo + to.cwiseProduct(e)};
+}
+
+TEST(Conflicts, BoxesWhoseTopsAreLevelDoNotConflict) {  // Fig. 7a
+  const Mesh solid = shapes::box({.size_x = 3, .size_y = 1, .size_z = 1});
+  const Box bb = bounding_box(solid);
+  const MaterialProbe material(solid);
+  const PlacedBox a{part(bb, {0, 0, 0}, {2.0 / 3, 1, 1}), Direction::pos_z};
+  const PlacedBox b{part(bb, {1.0 / 3, 0, 0}, {1, 1, 1}), Direction::pos_z};
+  EXPECT_FALSE(conflicts(a, b, material));
+  EXPECT_FALSE(conflicts(b, a, material));
+}
+
+TEST(Conflicts, AShelfWithMaterialAboveConflictsOneWay) {  // Fig. 7b
+  // An L standing up: a foot along x and an upright on its left.
+  const Mesh solid = shapes::l_shape({.width = 2, .height = 2, .depth = 1, .thickness = 0.5});
+  const Box bb = bounding_box(solid);
+  const MaterialProbe material(solid);
+  // b1, milled along +x, holds the lower half of the upright; b2, milled along +z, the whole L.
+  const PlacedBox b1{part(bb, {0, 0, 0}, {0.25, 1, 0.5}), Direction::pos_x};
+  const PlacedBox b2{bb, Direction::pos_z};
+  // b1's top face (z = half height) is inside b2 with the upright's material above it.
+  EXPECT_TRUE(conflicts(b1, b2, material));
+  // b2 spans b1 completely across x: subtracting b2 from b1 leaves nothing to conflict with.
+  EXPECT_FALSE(conflicts(b2, b1, material));
+  // Without material above (b1 reaching only to the foot's top), no conflict.
+  const PlacedBox low{part(bb, {0.25, 0, 0}, {0.75, 1, 0.25}), Direction::pos_x};
+  EXPECT_FALSE(conflicts(low, b2, material));
+}
+
+TEST(Conflicts, CrossingBoxesConflictBothWaysAndResolutionSplitsOne) {  // Fig. 7c
+  const Mesh solid = shapes::box({.size_x = 2, .size_y = 2, .size_z = 2});
+  const Box bb = bounding_box(solid);
+  const MaterialProbe material(solid);
+  const PlacedBox up{part(bb, {0, 0, 0}, {0.5, 0.5, 1}), Direction::pos_z};
+  const PlacedBox side{part(bb, {0, 0.25, 0}, {1, 1, 0.5}), Direction::pos_x};
+  EXPECT_TRUE(conflicts(up, side, material));
+  EXPECT_TRUE(conflicts(side, up, material));
+  const MaterialVolume volume = [&](const Box& b) { return b.intersection(bb).volume(); };
+  const ResolveResult result = resolve_overlaps({up, side}, material, volume);
+  EXPECT_EQ(result.stats.cycles, 1u);
+  EXPECT_EQ(result.stats.splits, 1);
+  EXPECT_GT(result.order.size(), 2u);
+  // In the order found, no box conflicts with a box before it.
+  for (std::size_t j = 0; j < result.order.size(); ++j) {
+    for (std::size_t i = 0; i < j; ++i) {
+      const PlacedBox earlier{result.order[i].box, result.order[i].direction};
+      const PlacedBox later{result.order[j].box, result.order[j].direction};
+      EXPECT_FALSE(conflicts(earlier, later, material)) << i << " before " << j;
+    }
+  }
+}
+
+TEST(Resolve, OrderTakesTheSmallestAvailableBlockFirst) {  // Fig. 9
+  const Mesh solid = shapes::box({.size_x = 4, .size_y = 1, .size_z = 1});
+  const Box bb = bounding_box(solid);
+  const MaterialProbe material(solid);
+  const MaterialVolume volume = [&](const Box& b) { return b.intersection(bb).volume(); };
+  // Three level boxes along x, no conflicts: the smallest remaining block goes first.
+  const std::vector<PlacedBox> boxes = {{part(bb, {0, 0, 0}, {0.6, 1, 1}), Direction::pos_z},
+                                        {part(bb, {0.5, 0, 0}, {0.7, 1, 1}), Direction::pos_z},
+                                        {part(bb, {0.4, 0, 0}, {1, 1, 1}), Direction::pos_z}};
+  const ResolveResult result = resolve_overlaps(boxes, material, volume);
+  ASSERT_EQ(result.order.size(), 3u);
+  // Box 1 is the smallest (0.8); then box 2 keeps 1.6 of its 2.4 and box 0 keeps 2.0.
+  EXPECT_EQ(result.order[0].source, 1);
+  EXPECT_EQ(result.order[1].source, 2);
+  EXPECT_EQ(result.order[2].source, 0);
+  EXPECT_EQ(result.stats.conflict_edges, 0);
+}
+
+}  // namespace
+}  // namespace hfb
