@@ -52,4 +52,15 @@ std::vector<int> CoverageIndex::covered_faces(const Box& box) const {
   return faces;
 }
 
+std::vector<int> CoverageIndex::faces_meeting(const Box& box) const {
+  std::vector<int> faces;
+  tree_.traverse([&](const Box& b) { return b.intersects(box); },
+                 [&](std::int32_t f) {
+                   if (face_boxes_[f].intersects(box)) faces.push_back(f);
+                   return true;
+                 });
+  std::sort(faces.begin(), faces.end());
+  return faces;
+}
+
 }  // namespace hfb

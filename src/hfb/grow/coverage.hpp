@@ -19,6 +19,8 @@ class CoverageIndex {
   explicit CoverageIndex(const Mesh& mesh);
   /// Covered faces in increasing order.
   [[nodiscard]] std::vector<int> covered_faces(const Box& box) const;
+  /// Faces whose bounding box meets the closed box, in increasing order.
+  [[nodiscard]] std::vector<int> faces_meeting(const Box& box) const;
 
  private:
   const Mesh* mesh_;

@@ -9,6 +9,7 @@
 #include "hfb/core/error.hpp"
 #include "hfb/core/random.hpp"
 #include "hfb/grow/coverage.hpp"
+#include "hfb/grow/patches.hpp"
 #include "hfb/grow/refine.hpp"
 #include "hfb/mesh/facing.hpp"
 
@@ -193,6 +194,31 @@ void remove_duplicates(Candidates& candidates) {
   candidates.covered_faces = std::move(covered);
 }
 
+// One candidate per separate surface piece a box covers (see patches.hpp).
+void split_candidates_into_patches(Candidates& candidates, const CoverageIndex& coverage) {
+  const Mesh& mesh = candidates.mesh;
+  const auto neighbours = face_neighbours(mesh);
+  std::vector<std::vector<Patch>> patches(candidates.boxes.size());
+  tbb::parallel_for(0, static_cast<int>(candidates.boxes.size()), [&](int i) {
+    const CandidateBox& c = candidates.boxes[i];
+    patches[i] = split_into_patches(mesh, neighbours, coverage, c.box, c.direction,
+                                    candidates.covered_faces[i]);
+  });
+  std::vector<CandidateBox> boxes;
+  std::vector<std::vector<int>> covered;
+  for (std::size_t i = 0; i < patches.size(); ++i) {
+    for (Patch& p : patches[i]) {
+      const CandidateBox& c = candidates.boxes[i];
+      const bool has_seed = std::binary_search(p.covered.begin(), p.covered.end(), c.seed_face);
+      boxes.push_back({p.box, c.direction, has_seed ? c.seed_face : p.covered.front(), c.shrunk});
+      covered.push_back(std::move(p.covered));
+    }
+  }
+  candidates.stats.patch_splits = static_cast<int>(boxes.size() - candidates.boxes.size());
+  candidates.boxes = std::move(boxes);
+  candidates.covered_faces = std::move(covered);
+}
+
 }  // namespace
 
 Candidates grow_candidates(const Mesh& input, const GrowOptions& options,
@@ -240,6 +266,10 @@ Candidates grow_candidates(const Mesh& input, const GrowOptions& options,
   }
   result.stats.seeds = static_cast<int>(result.boxes.size());
   remove_duplicates(result);
+  if (options.split_patches) {
+    split_candidates_into_patches(result, coverage);
+    remove_duplicates(result);
+  }
   return result;
 }
 

@@ -36,6 +36,9 @@ struct GrowOptions {
   int max_refinement_rounds = 4;
   /// Growth steps; min_step in model units (> 0).
   ExactGrowthOptions exact;
+  /// Split boxes whose covered faces lie on separate pieces of the surface into one box per
+  /// piece, narrowed to it (see patches.hpp), so that the covering counts blocks.
+  bool split_patches = true;
   /// Every seed grows one box per order listed (non-empty): more orders, more diverse boxes.
   /// The paper method grows one box per seed and shrinks failed boxes with `exact`'s order.
   std::vector<GrowthOrder> orders = {GrowthOrder::even, GrowthOrder::lateral_first};
@@ -55,6 +58,7 @@ struct GrowStats {
   int refinement_rounds = 0;  ///< subdivision rounds run
   int refined_faces = 0;      ///< faces split 1-to-4 over all rounds
   int shrunk_boxes = 0;       ///< boxes the exact check had to shrink
+  int patch_splits = 0;       ///< extra boxes made by splitting boxes into surface pieces
 };
 
 struct Candidates {

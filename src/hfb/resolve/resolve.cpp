@@ -25,35 +25,56 @@ std::vector<PlacedBox> placed_boxes(const std::vector<WorkingBox>& boxes) {
 struct SplitChoice {
   int victim = -1;  ///< the box that is split (b2)
   std::vector<Box> pieces;
-  double smallest = -std::numeric_limits<double>::infinity();
+  int material_pieces = std::numeric_limits<int>::max();  ///< pieces holding material
+  double smallest = 0.0;                                  ///< material of the smallest of them
+
+  // Fewer blocks first, then the largest smallest block (paper 4.3).
+  [[nodiscard]] bool better_than(const SplitChoice& other) const {
+    if (material_pieces != other.material_pieces) return material_pieces < other.material_pieces;
+    return smallest > other.smallest;
+  }
 };
 
-// Of the two ways to cut b2 minus b1, the one whose smallest piece holds the most material.
+SplitChoice score(int victim, std::vector<Box> pieces, const MaterialVolume& volume) {
+  SplitChoice choice{victim, std::move(pieces), 0, std::numeric_limits<double>::infinity()};
+  for (const Box& p : choice.pieces) {
+    const double v = volume(p);
+    if (v > 0.0) {
+      ++choice.material_pieces;
+      choice.smallest = std::min(choice.smallest, v);
+    }
+  }
+  return choice;
+}
+
+// The best way to cut b2 so that b1's face is no longer inside it: along the milling direction
+// around b1 (two orders of the side cuts) or, with `cut_across`, across it at b1's face.
 SplitChoice best_split(const std::vector<WorkingBox>& boxes, int b1, int b2,
-                       const MaterialVolume& volume) {
-  SplitChoice best;
+                       const MaterialVolume& volume, bool cut_across) {
+  const Box& outer = boxes[b2].placed.box;
+  const Box& inner = boxes[b1].placed.box;
   const Direction d = boxes[b2].placed.direction;
+  SplitChoice best;
   for (int first_axis = 0; first_axis < 3; ++first_axis) {
     if (first_axis == axis_of(d)) continue;
-    std::vector<Box> pieces =
-        split_around(boxes[b2].placed.box, boxes[b1].placed.box, d, first_axis);
-    double smallest = std::numeric_limits<double>::infinity();
-    for (const Box& p : pieces) {
-      const double v = volume(p);
-      if (v > 0.0) smallest = std::min(smallest, v);
-    }
-    if (smallest > best.smallest) best = {b2, std::move(pieces), smallest};
+    SplitChoice choice = score(b2, split_around(outer, inner, d, first_axis), volume);
+    if (choice.better_than(best)) best = std::move(choice);
+  }
+  if (cut_across) {
+    SplitChoice choice = score(b2, split_across(outer, inner, d), volume);
+    if (choice.better_than(best)) best = std::move(choice);
   }
   return best;
 }
 
-// Splits one box on a cycle: the edge whose split leaves the largest smallest block (paper 4.3).
+// Splits one box on a cycle: of every edge on a cycle and every way to cut, the one that makes
+// the fewest blocks, then the largest smallest block.
 void break_one_cycle(std::vector<WorkingBox>& boxes, const std::vector<std::pair<int, int>>& edges,
-                     const MaterialVolume& volume) {
+                     const MaterialVolume& volume, bool cut_across) {
   SplitChoice best;
   for (const auto& [b1, b2] : edges) {
-    SplitChoice choice = best_split(boxes, b1, b2, volume);
-    if (choice.smallest > best.smallest) best = std::move(choice);
+    SplitChoice choice = best_split(boxes, b1, b2, volume, cut_across);
+    if (choice.better_than(best)) best = std::move(choice);
   }
   const WorkingBox victim = boxes[best.victim];
   boxes.erase(boxes.begin() + best.victim);
@@ -111,7 +132,7 @@ ResolveResult resolve_overlaps(const std::vector<PlacedBox>& input, const Materi
       throw SolverError("overlap resolution: " + std::to_string(options.max_splits) +
                         " splits did not remove every cycle of the conflict graph; this is a bug");
     }
-    break_one_cycle(boxes, edges, volume);
+    break_one_cycle(boxes, edges, volume, options.cut_across);
     ++result.stats.splits;
     graph = conflict_graph(placed_boxes(boxes), material);
   }

@@ -19,6 +19,9 @@ struct ResolveOptions {
   /// Splits allowed before giving up with a SolverError (1..1e6); termination is guaranteed
   /// (paper 4.3), this only guards against bugs.
   int max_splits = 10000;
+  /// Also consider cutting a box across its milling direction at the conflicting face (two
+  /// pieces instead of up to six; beyond the paper, which cuts only along the direction).
+  bool cut_across = true;
 };
 
 /// A box in processing order: block i is the solid inside box i minus boxes 0..i-1.

@@ -38,4 +38,14 @@ std::vector<Box> split_around(const Box& b2, const Box& b1, Direction d2, int fi
   return pieces;
 }
 
+std::vector<Box> split_across(const Box& b2, const Box& b1, Direction d2) {
+  const int axis = axis_of(d2);
+  const double face = sign_of(d2) > 0 ? b1.hi[axis] : b1.lo[axis];
+  assert(b2.lo[axis] < face && face < b2.hi[axis]);
+  Box below = b2, above = b2;
+  below.hi[axis] = face;
+  above.lo[axis] = face;
+  return {below, above};
+}
+
 }  // namespace hfb

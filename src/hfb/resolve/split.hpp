@@ -14,4 +14,10 @@ namespace hfb {
 /// `first_axis` is the axis across `d2` cut first (it decides how the side parts are merged).
 std::vector<Box> split_around(const Box& b2, const Box& b1, Direction d2, int first_axis);
 
+/// The two pieces of `b2` on either side of the plane of b1's face that faces along `d2`
+/// (assumed strictly inside b2): neither piece has that face in its interior, so the conflict
+/// b1 -> b2 is gone. A cut across the milling direction: beyond the paper, which cuts only
+/// along it, and fewer pieces.
+std::vector<Box> split_across(const Box& b2, const Box& b1, Direction d2);
+
 }  // namespace hfb

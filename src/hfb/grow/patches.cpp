@@ -1,0 +1,90 @@
+#include "hfb/grow/patches.hpp"
+
+#include <algorithm>
+#include <map>
+#include <numeric>
+#include <utility>
+
+#include "hfb/grow/obstacles.hpp"
+
+namespace hfb {
+namespace {
+
+int find_root(std::vector<int>& parent, int x) {
+  while (parent[x] != x) x = parent[x] = parent[parent[x]];
+  return x;
+}
+
+// Whether face f lies (at least partly) inside the box: inside it closed, or meeting its
+// open interior.
+bool in_box(const Mesh& mesh, int f, const Box& box) {
+  const Box b = face_box(mesh, f);
+  if (!b.intersects(box)) return false;
+  if ((b.lo.array() >= box.lo.array()).all() && (b.hi.array() <= box.hi.array()).all()) return true;
+  const Triangle& t = mesh.faces[f];
+  return triangle_meets_open_box({mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]},
+                                 box);
+}
+
+}  // namespace
+
+std::vector<std::array<int, 3>> face_neighbours(const Mesh& mesh) {
+  std::map<std::pair<int, int>, int> edge_face;
+  std::vector<std::array<int, 3>> neighbours(mesh.faces.size(), {-1, -1, -1});
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+    for (int i = 0; i < 3; ++i) {
+      const int a = mesh.faces[f][i], b = mesh.faces[f][(i + 1) % 3];
+      // The opposite half-edge belongs to the neighbour.
+      const auto it = edge_face.find({b, a});
+      if (it != edge_face.end()) {
+        const int g = it->second;
+        neighbours[f][i] = g;
+        const Triangle& tg = mesh.faces[g];
+        for (int j = 0; j < 3; ++j) {
+          if (tg[j] == b && tg[(j + 1) % 3] == a) neighbours[g][j] = f;
+        }
+      } else {
+        edge_face.emplace(std::pair{a, b}, f);
+      }
+    }
+  }
+  return neighbours;
+}
+
+std::vector<Patch> split_into_patches(const Mesh& mesh,
+                                      const std::vector<std::array<int, 3>>& neighbours,
+                                      const CoverageIndex& coverage, const Box& box, Direction d,
+                                      const std::vector<int>& covered) {
+  // Faces inside the box, joined across shared edges.
+  std::vector<int> inside = coverage.faces_meeting(box);
+  inside.erase(
+      std::remove_if(inside.begin(), inside.end(), [&](int f) { return !in_box(mesh, f, box); }),
+      inside.end());
+  std::map<int, int> slot;
+  for (int i = 0; i < static_cast<int>(inside.size()); ++i) slot.emplace(inside[i], i);
+  std::vector<int> parent(inside.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  for (int i = 0; i < static_cast<int>(inside.size()); ++i) {
+    for (int g : neighbours[inside[i]]) {
+      const auto it = slot.find(g);
+      if (it != slot.end()) parent[find_root(parent, i)] = find_root(parent, it->second);
+    }
+  }
+  std::map<int, Box> group_boxes;  // by root, ordered: deterministic
+  for (int f : covered) group_boxes[find_root(parent, slot.at(f))].extend(face_box(mesh, f));
+  if (group_boxes.size() <= 1) return {{box, covered}};
+  std::vector<Patch> patches;
+  const int milling = axis_of(d);
+  for (const auto& [root, faces_box] : group_boxes) {
+    Box narrowed = box;
+    for (int axis = 0; axis < 3; ++axis) {
+      if (axis == milling) continue;
+      narrowed.lo[axis] = faces_box.lo[axis];
+      narrowed.hi[axis] = faces_box.hi[axis];
+    }
+    patches.push_back({narrowed, coverage.covered_faces(narrowed)});
+  }
+  return patches;
+}
+
+}  // namespace hfb
