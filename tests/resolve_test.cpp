@@ -1,11 +1,13 @@
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <functional>
 #include <random>
 #include <set>
 
+#include <gtest/gtest.h>
+
+#include "hfb/grow/grow.hpp"
 #include "hfb/resolve/graph.hpp"
+#include "hfb/resolve/snap.hpp"
 #include "hfb/resolve/split.hpp"
 
 namespace hfb {
@@ -108,8 +110,9 @@ TEST(Order, ReverseTopologicalOrderRespectsEdgesAndPrefersSmallVertices) {
     return v == 2 && !done.empty() ? 100.0 : size[v];
   });
   ASSERT_EQ(dynamic, (std::vector<int>{3, 1, 2, 0}));
-  EXPECT_TRUE(reverse_topological_order({{1}, {0}}, [](int, const std::vector<int>&) { return 0.0; })
-                  .empty());
+  EXPECT_TRUE(reverse_topological_order({{1}, {0}}, [](int, const std::vector<int>&) {
+                return 0.0;
+              }).empty());
 }
 
 TEST(Order, RandomDagsGiveValidOrders) {
@@ -258,6 +261,73 @@ TEST(Resolve, OrderTakesTheSmallestAvailableBlockFirst) {  // Fig. 9
   EXPECT_EQ(result.order[1].source, 2);
   EXPECT_EQ(result.order[2].source, 0);
   EXPECT_EQ(result.stats.conflict_edges, 0);
+}
+
+// What snapping needs for a solid: its obstacles (no height limit), domain and coverage.
+struct SnapSetup {
+  explicit SnapSetup(Mesh m)
+      : mesh(std::move(m)),
+        obstacles(build_obstacle_sets(mesh, 0.0, {})),
+        limits{bounding_box(mesh), std::nullopt},
+        coverage(mesh),
+        context{mesh, obstacles, limits, coverage} {}
+  Mesh mesh;
+  ObstacleSets obstacles;
+  SizeLimits limits;
+  CoverageIndex coverage;
+  SnapContext context;
+};
+
+std::set<int> covered_by_any(const std::vector<PlacedBox>& boxes, const CoverageIndex& coverage) {
+  std::set<int> faces;
+  for (const PlacedBox& b : boxes) {
+    for (int f : coverage.covered_faces(b.box)) faces.insert(f);
+  }
+  return faces;
+}
+
+TEST(Snap, CloseParallelFacesAreMadeToTouch) {  // 4.4
+  const SnapSetup s(shapes::box({.size_x = 4, .size_y = 1, .size_z = 1}));
+  const Box bb = s.limits.domain;
+  std::vector<PlacedBox> boxes = {{part(bb, {0, 0, 0}, {0.5, 1, 1}), Direction::pos_z},
+                                  {part(bb, {0.525, 0, 0}, {1, 1, 1}), Direction::pos_z}};
+  const SnapStats far = snap_and_shrink(boxes, s.context, {.distance = 0.05, .shrink = true});
+  EXPECT_EQ(far.snapped, 0);  // the gap is 0.1 model units
+  const SnapStats near = snap_and_shrink(boxes, s.context, {.distance = 0.2, .shrink = true});
+  EXPECT_EQ(near.snapped, 1);
+  EXPECT_EQ(boxes[0].box.hi.x(), boxes[1].box.lo.x());
+}
+
+TEST(Snap, AMoveThatWouldSwallowAnObstacleIsRefused) {
+  // Mushroom: stem |x|, |y| <= 0.3 up to z = 1, flat cap |x|, |y| <= 0.8 from z = 1 to 1.5.
+  const SnapSetup s(shapes::mushroom({.dome_height = 0.0}));
+  // The column over the stem, milled along +z: valid, the cap's underside only touches it.
+  const PlacedBox column{{Vec3(-0.3, -0.3, 0), Vec3(0.3, 0.3, 1.5)}, Direction::pos_z};
+  // The cap's right part, milled along -z, 0.1 to the right of the column.
+  const PlacedBox cap{{Vec3(0.4, -0.8, 1), Vec3(0.8, 0.8, 1.5)}, Direction::neg_z};
+  std::vector<PlacedBox> boxes = {column, cap};
+  const SnapStats stats = snap_and_shrink(boxes, s.context, {.distance = 0.2, .shrink = false});
+  // Widening the column would put the cap's underside (facing against +z) inside it, so the
+  // cap moves instead.
+  EXPECT_EQ(stats.snapped, 1);
+  EXPECT_EQ(boxes[0].box.hi.x(), 0.3);
+  EXPECT_EQ(boxes[1].box.lo.x(), 0.3);
+}
+
+TEST(Snap, ShrinkingRemovesOverlapsAndKeepsCoverage) {
+  const SnapSetup s(shapes::torus({}));
+  GrowOptions options;
+  const Candidates candidates = grow_candidates(s.mesh, options, {}, nullptr);
+  std::vector<PlacedBox> boxes;
+  for (const CandidateBox& c : candidates.boxes) boxes.push_back({c.box, c.direction});
+  const SnapSetup grown(candidates.mesh);
+  const std::set<int> before = covered_by_any(boxes, grown.coverage);
+  const SnapStats stats = snap_and_shrink(boxes, grown.context, {.distance = 0.0, .shrink = true});
+  EXPECT_GT(stats.shrunk, 0);
+  EXPECT_EQ(covered_by_any(boxes, grown.coverage), before);
+  for (const PlacedBox& b : boxes) {
+    EXPECT_FALSE(grown.obstacles[static_cast<int>(b.direction)].meets_open_box(b.box));
+  }
 }
 
 }  // namespace

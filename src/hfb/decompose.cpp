@@ -138,9 +138,16 @@ Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
       placed.push_back({d.candidates.boxes[i].box, d.candidates.boxes[i].direction});
     const MaterialProbe material(d.candidates.mesh);
     const MaterialVolume volume = [&](const Box& b) { return material_grid->volume(b); };
-    d.resolve = resolve_overlaps(placed, material, volume, options.resolve);
-    return concat(d.resolve.stats.conflict_edges, " conflicts, ", d.resolve.stats.cycles,
-                  " cycles, ", d.resolve.stats.splits, " splits");
+    const SizeLimits limits{bounding_box(d.candidates.mesh),
+                            growth_options(options, spacing).chamber};
+    const CoverageIndex coverage(d.candidates.mesh);
+    const SnapContext snap{d.candidates.mesh, d.candidates.obstacles, limits, coverage};
+    ResolveOptions resolve = options.resolve;
+    if (resolve.snap.distance < 0.0) resolve.snap.distance = spacing;
+    d.resolve = resolve_overlaps(placed, material, volume, resolve, &snap);
+    return concat(d.resolve.stats.snap.snapped, " faces snapped, ", d.resolve.stats.snap.shrunk,
+                  " overlaps shrunk away, ", d.resolve.stats.conflict_edges, " conflicts, ",
+                  d.resolve.stats.cycles, " cycles, ", d.resolve.stats.splits, " splits");
   });
 
   stages.run("blocks", [&] {

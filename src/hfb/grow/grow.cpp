@@ -16,27 +16,9 @@
 namespace hfb {
 namespace {
 
-using ObstacleSets = std::array<ObstacleSet, 6>;
-
 Corners corners_of(const Mesh& mesh, int f) {
   const Triangle& t = mesh.faces[f];
   return {mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]};
-}
-
-// Per direction: the faces a box milled along it must not contain, plus the deep points.
-ObstacleSets build_obstacles(const Mesh& mesh, double overhang_degrees,
-                             const std::vector<Vec3>& deep_points) {
-  ObstacleSets sets;
-  tbb::parallel_for(0, 6, [&](int i) {
-    const Direction d = all_directions[i];
-    std::vector<Corners> obstacles;
-    for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
-      if (faces_against(mesh, f, d, overhang_degrees)) obstacles.push_back(corners_of(mesh, f));
-    }
-    for (const Vec3& p : deep_points) obstacles.push_back({p, p, p});
-    sets[i] = ObstacleSet(std::move(obstacles));
-  });
-  return sets;
 }
 
 // Directions a box containing face f may be milled along, nearest axis first: those the
@@ -129,7 +111,7 @@ void refine_until_seedable(Mesh& mesh, ObstacleSets& obstacles, const GrowOption
     }
     RefineResult refined = refine_faces(mesh, missing);
     ObstacleSets refined_obstacles =
-        build_obstacles(refined.mesh, options.overhang_degrees, deep_points);
+        build_obstacle_sets(refined.mesh, options.overhang_degrees, deep_points);
     std::vector<int> still_missing = faces_without_seed(refined.mesh, refined_obstacles, step);
     if (still_missing.size() >= missing.size())
       throw InputError(describe_unseedable(mesh, missing));
@@ -221,6 +203,21 @@ void split_candidates_into_patches(Candidates& candidates, const CoverageIndex& 
 
 }  // namespace
 
+ObstacleSets build_obstacle_sets(const Mesh& mesh, double overhang_degrees,
+                                 const std::vector<Vec3>& deep_points) {
+  ObstacleSets sets;
+  tbb::parallel_for(0, 6, [&](int i) {
+    const Direction d = all_directions[i];
+    std::vector<Corners> obstacles;
+    for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+      if (faces_against(mesh, f, d, overhang_degrees)) obstacles.push_back(corners_of(mesh, f));
+    }
+    for (const Vec3& p : deep_points) obstacles.push_back({p, p, p});
+    sets[i] = ObstacleSet(std::move(obstacles));
+  });
+  return sets;
+}
+
 Candidates grow_candidates(const Mesh& input, const GrowOptions& options,
                            const std::vector<Vec3>& deep_points, const FieldSet* fields) {
   const bool paper = options.method == GrowthMethod::paper;
@@ -228,7 +225,8 @@ Candidates grow_candidates(const Mesh& input, const GrowOptions& options,
          (fields != nullptr && fields->options.overhang_degrees == options.overhang_degrees));
   Candidates result;
   result.mesh = input;
-  ObstacleSets obstacles = build_obstacles(result.mesh, options.overhang_degrees, deep_points);
+  ObstacleSets& obstacles = result.obstacles;
+  obstacles = build_obstacle_sets(result.mesh, options.overhang_degrees, deep_points);
   refine_until_seedable(result.mesh, obstacles, options, deep_points, result.stats);
 
   const Mesh& mesh = result.mesh;

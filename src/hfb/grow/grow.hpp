@@ -61,8 +61,17 @@ struct GrowStats {
   int patch_splits = 0;       ///< extra boxes made by splitting boxes into surface pieces
 };
 
+/// Per direction (indexed by Direction), what a box milled along it must not contain.
+using ObstacleSets = std::array<ObstacleSet, 6>;
+
+/// The faces facing against each direction (with an overhang angle: overhanging more than
+/// it), plus the deep points of a height limit.
+ObstacleSets build_obstacle_sets(const Mesh& mesh, double overhang_degrees,
+                                 const std::vector<Vec3>& deep_points);
+
 struct Candidates {
-  Mesh mesh;  ///< the input, after any refinement; face indices below refer to it
+  Mesh mesh;               ///< the input, after any refinement; face indices below refer to it
+  ObstacleSets obstacles;  ///< for `mesh`: later stages re-check moved boxes exactly
   std::vector<CandidateBox> boxes;
   std::vector<std::vector<int>> covered_faces;  ///< per box, increasing
   GrowStats stats;

@@ -116,10 +116,13 @@ double region_material_volume(const Box& box, const std::vector<Box>& removed,
 }
 
 ResolveResult resolve_overlaps(const std::vector<PlacedBox>& input, const MaterialProbe& material,
-                               const MaterialVolume& volume, const ResolveOptions& options) {
+                               const MaterialVolume& volume, const ResolveOptions& options,
+                               const SnapContext* snap) {
   ResolveResult result;
+  std::vector<PlacedBox> placed = input;
+  if (snap != nullptr) result.stats.snap = snap_and_shrink(placed, *snap, options.snap);
   std::vector<WorkingBox> boxes;
-  for (int i = 0; i < static_cast<int>(input.size()); ++i) boxes.push_back({input[i], i});
+  for (int i = 0; i < static_cast<int>(placed.size()); ++i) boxes.push_back({placed[i], i});
 
   Digraph graph = conflict_graph(placed_boxes(boxes), material);
   for (const auto& out : graph) result.stats.conflict_edges += static_cast<int>(out.size());

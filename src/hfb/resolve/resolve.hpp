@@ -9,6 +9,7 @@
 
 #include "hfb/resolve/conflict.hpp"
 #include "hfb/resolve/material.hpp"
+#include "hfb/resolve/snap.hpp"
 
 namespace hfb {
 
@@ -22,6 +23,8 @@ struct ResolveOptions {
   /// Also consider cutting a box across its milling direction at the conflicting face (two
   /// pieces instead of up to six; beyond the paper, which cuts only along the direction).
   bool cut_across = true;
+  /// Snapping and shrinking before the graph (paper 4.4); needs a SnapContext.
+  SnapOptions snap;
 };
 
 /// A box in processing order: block i is the solid inside box i minus boxes 0..i-1.
@@ -32,6 +35,7 @@ struct ResolvedBox {
 };
 
 struct ResolveStats {
+  SnapStats snap;
   int conflict_edges = 0;      ///< edges of the initial conflict graph
   std::size_t cycles = 0;      ///< elementary cycles of the initial graph (capped)
   bool cycles_capped = false;  ///< the enumeration stopped at max_reported_cycles
@@ -47,7 +51,10 @@ struct ResolveResult {
 double region_material_volume(const Box& box, const std::vector<Box>& removed,
                               const MaterialVolume& volume);
 
+/// Snaps and shrinks the boxes when `snap` is given (checking every move against it), then
+/// orders them, splitting boxes on cycles.
 ResolveResult resolve_overlaps(const std::vector<PlacedBox>& boxes, const MaterialProbe& material,
-                               const MaterialVolume& volume, const ResolveOptions& options = {});
+                               const MaterialVolume& volume, const ResolveOptions& options = {},
+                               const SnapContext* snap = nullptr);
 
 }  // namespace hfb
