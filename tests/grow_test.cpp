@@ -517,3 +517,94 @@ TEST(PaperGrowth, SharedModelsGetValidCoveringBoxesWhateverTheThreads) {
 
 }  // namespace
 }  // namespace hfb
+
+#include "hfb/mesh/load.hpp"
+#include "hfb/shapes/registry.hpp"
+
+namespace hfb {
+namespace {
+
+// The invariants every candidate set must satisfy, checked by brute force: each box strictly
+// valid (no face facing against its direction, and no deep point, in its open interior), inside
+// the chamber, and every face covered by some box.
+void expect_valid_covering_boxes(const Candidates& c, const std::vector<Vec3>& deep_points,
+                                 const std::optional<Vec3>& chamber, const std::string& name) {
+  const Mesh& mesh = c.mesh;
+  const SizeLimits limits{bounding_box(mesh), chamber};
+  std::vector<char> covered(mesh.faces.size(), 0);
+  for (std::size_t b = 0; b < c.boxes.size(); ++b) {
+    const CandidateBox& box = c.boxes[b];
+    ASSERT_TRUE(limits.admits(box.box, box.direction))
+        << name << ": box " << b << " extent " << box.box.extent().transpose() << " along "
+        << to_string(box.direction) << ", chamber " << chamber->transpose();
+    for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+      if (!face_box(mesh, f).overlaps_interior(box.box) || !faces_against(mesh, f, box.direction))
+        continue;
+      const Triangle& t = mesh.faces[f];
+      ASSERT_FALSE(triangle_meets_open_box(
+          {mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]}, box.box))
+          << name << ": box " << b << " holds obstacle face " << f;
+    }
+    for (const Vec3& p : deep_points) {
+      ASSERT_FALSE(triangle_meets_open_box({p, p, p}, box.box)) << name << ": deep point in " << b;
+    }
+    for (int f : c.covered_faces[b]) covered[f] = 1;
+  }
+  EXPECT_TRUE(std::all_of(covered.begin(), covered.end(), [](char v) { return v != 0; })) << name;
+}
+
+void expect_same_boxes(const Candidates& one, const Candidates& two, const std::string& name) {
+  ASSERT_EQ(one.boxes.size(), two.boxes.size()) << name;
+  for (std::size_t i = 0; i < one.boxes.size(); ++i) {
+    ASSERT_EQ(one.boxes[i].box, two.boxes[i].box) << name << ": box " << i;
+    ASSERT_EQ(one.boxes[i].direction, two.boxes[i].direction) << name << ": box " << i;
+  }
+}
+
+// Grows candidates with 1 and 2 threads, checks they agree and are valid and covering.
+void check_growth(const Mesh& mesh, GrowOptions options, std::optional<double> max_height,
+                  const std::string& name) {
+  FieldOptions field_options;
+  if (max_height) field_options.max_height = MaxHeight{*max_height};
+  const FieldSet fields = build_fields(mesh, field_options);
+  options.exact.min_step = fields.grid.spacing();
+  const auto run = [&](int threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    return grow_candidates(mesh, options, fields.deep_points, &fields);
+  };
+  const Candidates one = run(1);
+  expect_same_boxes(one, run(2), name);
+  expect_valid_covering_boxes(one, fields.deep_points, options.chamber, name);
+}
+
+TEST(ExactGrowth, EveryShapeGetsValidCoveringBoxesWhateverTheThreads) {
+  for (const shapes::ShapeInfo& shape : shapes::list_shapes()) {
+    const Mesh mesh = shapes::generate_shape(shape.name, {});
+    check_growth(mesh, GrowOptions{}, std::nullopt, shape.name);
+  }
+}
+
+TEST(ExactGrowth, ChamberAndHeightLimitsHoldOnShapes) {
+  for (const std::string name : {"sphere", "torus", "stairs"}) {
+    const Mesh mesh = shapes::generate_shape(name, {});
+    GrowOptions options;
+    // A chamber a little over half the model's extent forces several boxes.
+    options.chamber = bounding_box(mesh).extent() * 0.6;
+    check_growth(mesh, options, 0.1, name + " limited");
+  }
+}
+
+TEST(ExactGrowth, SharedModelsGetValidCoveringBoxesWhateverTheThreads) {
+  const std::optional<std::filesystem::path> dir = test::shared_models_dir();
+  if (!dir) GTEST_SKIP() << "shared models folder not found";
+  const std::vector<std::pair<std::string, std::optional<double>>> models = {
+      {"airplane.obj", std::nullopt},   {"cube-spike.obj", 0.4},
+      {"egea-smooth.obj", 0.1},         {"maxplank-smooth.obj", std::nullopt},
+      {"moai.obj", 0.225}};
+  for (const auto& [file, height] : models) {
+    check_growth(load_solid(*dir / file).mesh, GrowOptions{}, height, file);
+  }
+}
+
+}  // namespace
+}  // namespace hfb

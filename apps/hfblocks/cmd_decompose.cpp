@@ -122,9 +122,11 @@ void add_decompose_command(CLI::App& root, int& exit_status) {
                       "then y, then z) or 9 numbers of a row-major rotation matrix");
   command->add_option("--max-height", args->max_height,
                       "Maximal block height (depth of material below the surface), as a fraction "
-                      "of the bounding-box diagonal (paper Table 1), > 0; default: unlimited");
+                      "of the bounding-box diagonal (paper Table 1), > 0; default: unlimited")
+      ->check(CLI::PositiveNumber);
   command->add_option("--max-height-mm", args->max_height_mm,
-                      "The same in millimetres (see --unit), > 0");
+                      "The same in millimetres (see --unit), > 0")
+      ->check(CLI::PositiveNumber);
   command->add_option("--chamber", args->chamber,
                       "Machine work volume X,Y,Z in millimetres: a block's extent along its "
                       "milling axis is at most Z, the other two fit X by Y either way round");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cmath>
 #include <vector>
 
 namespace hfb {
@@ -17,6 +18,14 @@ bool advance_face(Box& box, int axis, int side, double target, const ObstacleSet
   return true;
 }
 
+// The coordinate at most `cap` from `from` towards `sign`: from + sign * cap, stepped back where
+// rounding put it further (so that the grown extent, computed as hi - lo, respects the cap).
+double within_cap(double from, double cap, int sign) {
+  double value = from + sign * cap;
+  while (sign * (value - from) > cap) value = std::nextafter(value, from);
+  return value;
+}
+
 // Inflates the box along the axes in `axes` until none of their faces can move.
 void inflate(Box& box, const std::vector<int>& axes, const Box& outer, Direction d,
              const ObstacleSet& obstacles, const SizeLimits& limits,
@@ -26,9 +35,9 @@ void inflate(Box& box, const std::vector<int>& axes, const Box& outer, Direction
     for (int axis : axes) {
       const double step = std::max(options.min_step, options.growth_rate * box.extent()[axis]);
       const double cap = limits.max_extent(box, axis, d);
-      const double up = std::min({outer.hi[axis], box.hi[axis] + step, box.lo[axis] + cap});
+      const double up = std::min({outer.hi[axis], box.hi[axis] + step, within_cap(box.lo[axis], cap, +1)});
       moved = advance_face(box, axis, +1, std::max(up, box.hi[axis]), obstacles) || moved;
-      const double down = std::max({outer.lo[axis], box.lo[axis] - step, box.hi[axis] - cap});
+      const double down = std::max({outer.lo[axis], box.lo[axis] - step, within_cap(box.hi[axis], cap, -1)});
       moved = advance_face(box, axis, -1, std::min(down, box.lo[axis]), obstacles) || moved;
     }
   }

@@ -1,0 +1,163 @@
+// hfblocks decompose end to end: generated shapes and the shared models are decomposed by the
+// CLI, and every result is re-checked by a separate `hfblocks validate` run.
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "support/support.hpp"
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace hfb {
+namespace {
+
+using test::run_cli;
+
+json read_json(const fs::path& path) {
+  std::ifstream in(path);
+  return json::parse(in);
+}
+
+// Generates a built-in shape into `dir` and returns its path.
+fs::path generate(const std::string& shape, const fs::path& dir) {
+  const fs::path file = dir / (shape + ".obj");
+  const auto result = run_cli({"generate", shape, "-o", file.string()});
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+  return file;
+}
+
+// Decomposes `input` into `outdir`, expects success, and checks the folder is what
+// decomposition.json says and that an independent `hfblocks validate` accepts it.
+json decompose_and_validate(const fs::path& input, const fs::path& outdir,
+                            const std::vector<std::string>& options) {
+  std::vector<std::string> args = {"decompose", input.string(), "-o", outdir.string(), "-q"};
+  args.insert(args.end(), options.begin(), options.end());
+  const auto result = run_cli(args);
+  EXPECT_EQ(result.exit_code, 0) << result.out << result.err;
+  if (result.exit_code != 0) return {};
+  const json manifest = read_json(outdir / "decomposition.json");
+  EXPECT_TRUE(manifest["validation"]["valid"].get<bool>());
+  const json& blocks = manifest["blocks"];
+  EXPECT_GE(blocks.size(), 1u);
+  EXPECT_EQ(manifest["figures"]["blocks"], blocks.size());
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(outdir / "blocks")) files += entry.is_regular_file();
+  EXPECT_EQ(files, static_cast<int>(blocks.size()));
+  for (const json& b : blocks) EXPECT_TRUE(fs::exists(outdir / b["file"].get<std::string>()));
+
+  const auto check = run_cli({"validate", input.string(), outdir.string(), "--json"});
+  EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+  const json report = json::parse(check.out);
+  EXPECT_TRUE(report["valid"].get<bool>());
+  EXPECT_EQ(report["block_count"], blocks.size());
+  EXPECT_DOUBLE_EQ(report["coverage"]["uncovered_fraction"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(report["containment"]["outside_fraction"].get<double>(), 0.0);
+  return manifest;
+}
+
+class GeneratedShape : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(GeneratedShape, DecomposesIntoValidBlocks) {
+  const fs::path dir = test::scratch_dir("cli_decompose_" + GetParam());
+  const fs::path input = generate(GetParam(), dir);
+  decompose_and_validate(input, dir / "out", {"--orientation", "none"});
+}
+
+INSTANTIATE_TEST_SUITE_P(Shapes, GeneratedShape,
+                         ::testing::Values("box", "l-shape", "stairs", "holed-slab", "sphere",
+                                           "torus", "mushroom", "spiky-cube", "blob"),
+                         [](const auto& info) {
+                           std::string name = info.param;
+                           std::erase(name, '-');
+                           return name;
+                         });
+
+TEST(CliDecompose, SingleHeightFieldsStayOneBlock) {
+  const fs::path dir = test::scratch_dir("cli_decompose_single");
+  for (const std::string shape : {"box", "stairs"}) {
+    const json manifest =
+        decompose_and_validate(generate(shape, dir), dir / shape, {"--orientation", "none"});
+    EXPECT_EQ(manifest["figures"]["blocks"], 1) << shape;
+  }
+}
+
+TEST(CliDecompose, ResultDoesNotDependOnTheThreadCount) {
+  const fs::path dir = test::scratch_dir("cli_decompose_threads");
+  const fs::path input = generate("torus", dir);
+  decompose_and_validate(input, dir / "one", {"--orientation", "none", "--threads", "1"});
+  decompose_and_validate(input, dir / "two", {"--orientation", "none", "--threads", "2"});
+  const json one = read_json(dir / "one" / "decomposition.json");
+  const json two = read_json(dir / "two" / "decomposition.json");
+  EXPECT_EQ(one["blocks"], two["blocks"]);
+  for (const json& b : one["blocks"]) {
+    const std::string file = b["file"].get<std::string>();
+    EXPECT_EQ(test::read_file(dir / "one" / file), test::read_file(dir / "two" / file)) << file;
+  }
+}
+
+TEST(CliDecompose, StopAfterBoxesWritesTheCandidates) {
+  const fs::path dir = test::scratch_dir("cli_decompose_boxes");
+  const fs::path input = generate("l-shape", dir);
+  const auto result = run_cli({"decompose", input.string(), "-o", (dir / "out").string(), "-q",
+                               "--orientation", "none", "--stop-after", "boxes"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const json boxes = read_json(dir / "out" / "boxes.json");
+  EXPECT_FALSE(boxes.empty());
+  EXPECT_TRUE(fs::exists(dir / "out" / "boxes.obj"));
+  EXPECT_FALSE(fs::exists(dir / "out" / "decomposition.json"));
+}
+
+TEST(CliDecompose, BadArgumentsAndInputsGetTheirExitCodes) {
+  const fs::path dir = test::scratch_dir("cli_decompose_errors");
+  const fs::path input = generate("box", dir);
+  const std::string out = (dir / "out").string();
+  EXPECT_EQ(run_cli({"decompose", input.string(), "-o", out, "--max-height", "-1"}).exit_code, 2);
+  EXPECT_EQ(run_cli({"decompose", input.string(), "-o", out, "--growth", "magic"}).exit_code, 2);
+  EXPECT_EQ(run_cli({"decompose", input.string()}).exit_code, 2);  // no -o
+  const auto missing = run_cli({"decompose", (dir / "nothing.obj").string(), "-o", out});
+  EXPECT_EQ(missing.exit_code, 3);
+  EXPECT_NE(missing.err.find("nothing.obj"), std::string::npos) << missing.err;
+  test::write_file(dir / "open.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  const auto open = run_cli({"decompose", (dir / "open.obj").string(), "-o", out});
+  EXPECT_EQ(open.exit_code, 3) << open.err;
+  EXPECT_FALSE(fs::exists(out));  // nothing half-written
+}
+
+// The shared models with the paper's height settings (../shared/models/README.md).
+struct SharedCase {
+  std::string file;
+  std::vector<std::string> options;
+};
+
+class SharedModel : public ::testing::TestWithParam<SharedCase> {};
+
+TEST_P(SharedModel, DecomposesIntoValidBlocks) {
+  const auto models = test::shared_models_dir();
+  if (!models) GTEST_SKIP() << "../shared/models is absent";
+  const fs::path input = *models / GetParam().file;
+  const fs::path dir = test::scratch_dir("cli_decompose_" + input.stem().string());
+  std::vector<std::string> options = {"--orientation", "none"};
+  options.insert(options.end(), GetParam().options.begin(), GetParam().options.end());
+  decompose_and_validate(input, dir / "out", options);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Paper, SharedModel,
+    ::testing::Values(SharedCase{"airplane.obj", {}},
+                      SharedCase{"cube-spike.obj", {"--max-height", "0.4"}},
+                      SharedCase{"egea-smooth.obj", {"--max-height", "0.1"}},
+                      SharedCase{"maxplank-smooth.obj", {}},
+                      SharedCase{"moai.obj", {"--max-height", "0.225"}}),
+    [](const auto& info) {
+      std::string name = fs::path(info.param.file).stem().string();
+      std::erase(name, '-');
+      return name;
+    });
+
+}  // namespace
+}  // namespace hfb
