@@ -1,6 +1,6 @@
 // Stage 6 of the pipeline (paper 4.3, "CSG operations"): the block meshes. Block i is the
-// solid inside box i minus the boxes processed before it, computed with CGAL's corefinement
-// in exact arithmetic; every connected piece that carries input surface is a block.
+// solid inside box i minus the boxes processed before it, clipped exactly (region_clip.hpp)
+// and rounded to doubles; every connected piece that carries input surface is a block.
 #pragma once
 
 #include <vector>

@@ -5,7 +5,7 @@
 #include <array>
 #include <vector>
 
-#include "hfb/mesh/mesh.hpp"
+#include "hfb/core/geometry.hpp"
 
 namespace hfb {
 
@@ -18,21 +18,19 @@ class Region {
   [[nodiscard]] bool empty() const;
   /// The region is the whole box (nothing removed from it).
   [[nodiscard]] bool is_box() const;
-  /// Its boundary as a closed triangle mesh (outward), or nullopt-like empty mesh when the
-  /// region is empty. `manifold` is set to false when cells touch along an edge or at a vertex
-  /// only, which a halfedge mesh cannot represent.
-  [[nodiscard]] Mesh boundary(bool& manifold) const;
   /// Disjoint boxes whose union is the region (cells merged greedily, deterministic).
   [[nodiscard]] std::vector<Box> box_partition() const;
-  /// The planes the region's boundary lies in, per axis (sorted).
+  /// The planes of the cell grid per axis, sorted: the box's two faces and the faces of the
+  /// removed boxes strictly inside it.
   [[nodiscard]] const std::array<std::vector<double>, 3>& planes() const { return planes_; }
-
- private:
-  [[nodiscard]] bool inside(int i, int j, int k) const;
+  /// Cells along `axis`: cell i spans [planes()[axis][i], planes()[axis][i + 1]].
   [[nodiscard]] int cell_count(int axis) const {
     return static_cast<int>(planes_[axis].size()) - 1;
   }
+  /// Whether cell (i, j, k) belongs to the region; false for indices outside the grid.
+  [[nodiscard]] bool inside(int i, int j, int k) const;
 
+ private:
   Box box_;
   std::array<std::vector<double>, 3> planes_;
   std::vector<char> in_;  ///< per cell, x fastest

@@ -1,0 +1,74 @@
+// The solid inside a region, computed exactly without artificial vertices: the solid's
+// triangles are split by the region's grid planes into convex pieces, the pieces in the
+// region's cells are kept, and the region's boundary faces are capped where they lie inside
+// the solid. Every output vertex is a solid vertex, a solid edge meeting a grid plane, a solid
+// triangle meeting a grid line, or a grid corner inside the solid, so rounding to doubles moves
+// no vertex onto another one merely because of how the result was triangulated (see
+// docs/blocks.md). Internal to the blocks stage; includes CGAL, so include it only from .cpp
+// files.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "hfb/blocks/region.hpp"
+#include "hfb/mesh/cgal_mesh.hpp"
+#include "hfb/mesh/mesh.hpp"
+
+namespace hfb {
+
+/// What keeps a clipped solid from being a closed 2-manifold with distinct double vertices.
+/// All counts are zero for a usable result.
+struct ClipDefects {
+  int boundary_edges = 0;         ///< edges with one face (never expected from a valid solid)
+  int non_manifold_edges = 0;     ///< edges with more than two faces, or two running the same way
+  int non_manifold_vertices = 0;  ///< vertices whose faces form several fans
+  int failed_caps = 0;            ///< planes whose cap could not be triangulated
+  int merged_vertices = 0;        ///< distinct exact vertices that round to the same point
+  int degenerate_faces = 0;       ///< faces whose rounded corners are collinear
+
+  /// Closed and manifold in exact arithmetic.
+  [[nodiscard]] bool exact_ok() const {
+    return boundary_edges == 0 && non_manifold_edges == 0 && non_manifold_vertices == 0 &&
+           failed_caps == 0;
+  }
+  /// Also still a proper mesh after rounding.
+  [[nodiscard]] bool ok() const {
+    return exact_ok() && merged_vertices == 0 && degenerate_faces == 0;
+  }
+};
+
+/// The solid inside a region: an exact closed mesh and its copy rounded to doubles, with the
+/// same vertex and face indices.
+struct ClippedSolid {
+  std::vector<cgal::Epeck::Point_3> exact_vertices;
+  Mesh mesh;  ///< the rounded copy; faces outward
+  /// Per face: it lies on the solid's surface (1) or on the region's boundary inside the
+  /// solid (0, a cap).
+  std::vector<char> on_solid;
+  ClipDefects defects;
+};
+
+/// The solid as the clipper needs it (defined in region_clip.cpp).
+struct PreparedSolid;
+
+/// Clips one closed, outward, self-intersection-free solid by any number of regions. The
+/// constructor prepares the solid once (face boxes, an exact point-location tree); clip() is
+/// const and may run concurrently; its result depends only on the solid and the region.
+class RegionClipper {
+ public:
+  /// `snap_tolerance`: solid vertex coordinates this close to a grid plane of the region are
+  /// moved onto it before clipping, so that the result has no slivers a few ulps wide.
+  /// Fraction of the solid's bounding-box diagonal, [0, 1e-9], default 1e-12.
+  explicit RegionClipper(const Mesh& solid, double snap_tolerance = 1e-12);
+  ~RegionClipper();
+  RegionClipper(const RegionClipper&) = delete;
+  RegionClipper& operator=(const RegionClipper&) = delete;
+
+  [[nodiscard]] ClippedSolid clip(const Region& region) const;
+
+ private:
+  std::unique_ptr<PreparedSolid> prepared_;
+};
+
+}  // namespace hfb
