@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <numeric>
 #include <string>
-#include <cstdio>
-#include <cstdlib>
 
 #include <tbb/parallel_for.h>
 
@@ -153,12 +151,6 @@ RegionResult region_blocks(const RegionClipper& clipper, const std::vector<Resol
     return out;
   }
   const ClippedSolid cut = clipper.clip(region);
-  if (std::getenv("HFB_DEBUG")) {
-    const auto& d = cut.defects;
-    std::fprintf(stderr, "region %d: %d %d %d %d %d %d\n", i, d.boundary_edges, d.non_manifold_edges, d.non_manifold_vertices, d.failed_caps, d.merged_vertices, d.degenerate_faces);
-    std::fprintf(stderr, "  box %.17g %.17g %.17g  %.17g %.17g %.17g\n", order[i].box.lo.x(), order[i].box.lo.y(), order[i].box.lo.z(), order[i].box.hi.x(), order[i].box.hi.y(), order[i].box.hi.z());
-    for (int j = 0; j < i; ++j) std::fprintf(stderr, "  minus %.17g %.17g %.17g  %.17g %.17g %.17g\n", order[j].box.lo.x(), order[j].box.lo.y(), order[j].box.lo.z(), order[j].box.hi.x(), order[j].box.hi.y(), order[j].box.hi.z());
-  }
   if (cut.defects.ok()) {
     if (cut.mesh.empty()) {
       ++out.stats.empty_regions;
@@ -176,7 +168,7 @@ RegionResult region_blocks(const RegionClipper& clipper, const std::vector<Resol
   ++out.stats.partitioned_regions;
   for (const Box& part : region.box_partition()) {
     const ClippedSolid cell = clipper.clip(Region(part, {}));
-    if (!cell.defects.exact_ok()) {
+    if (!cell.defects.cut_ok()) {
       throw SolverError("blocks: the solid inside a box of region " + std::to_string(i) +
                         " is not a 2-manifold (the solid touches itself along the box's " +
                         "boundary); try other box options");

@@ -101,6 +101,8 @@ class VertexPool {
   [[nodiscard]] const ExactPoint& exact(int v) const { return exact_[v]; }
   [[nodiscard]] const Vec3& rounded(int v) const { return rounded_[v]; }
   [[nodiscard]] int code(int v, int axis) const { return codes_[v][axis]; }
+  /// The first vertex that rounds to the same double point as `v` (usually `v` itself).
+  [[nodiscard]] int welded(int v) const { return welded_[v]; }
   [[nodiscard]] int size() const { return static_cast<int>(exact_.size()); }
 
  private:
@@ -126,6 +128,7 @@ class VertexPool {
       if (exact_[v] == p) return v;
     }
     bucket.push_back(size());
+    welded_.push_back(bucket.front());
     exact_.push_back(p);
     rounded_.push_back(r);
     codes_.push_back(codes);
@@ -137,6 +140,7 @@ class VertexPool {
   std::vector<ExactPoint> exact_;
   std::vector<Vec3> rounded_;
   std::vector<Codes> codes_;
+  std::vector<int> welded_;
   std::unordered_map<Key, std::vector<int>, KeyHash> by_rounded_;
 };
 
@@ -787,44 +791,101 @@ void count_topology_defects(const Mesh& mesh, ClipDefects& defects) {
   }
 }
 
-// What rounding did: vertices that became one point, faces that became segments.
-void count_rounding_defects(const Mesh& mesh, ClipDefects& defects) {
-  std::vector<Vec3> sorted = mesh.vertices;
-  std::sort(sorted.begin(), sorted.end(), [](const Vec3& a, const Vec3& b) {
-    return std::tie(a.x(), a.y(), a.z()) < std::tie(b.x(), b.y(), b.z());
-  });
-  for (std::size_t i = 1; i < sorted.size(); ++i) {
-    if (sorted[i] == sorted[i - 1]) ++defects.merged_vertices;
-  }
-  for (const Triangle& t : mesh.faces) {
-    const auto point = [&](int k) {
-      const Vec3& p = mesh.vertices[t[k]];
-      return cgal::Epick::Point_3(p.x(), p.y(), p.z());
-    };
-    if (CGAL::collinear(point(0), point(1), point(2))) ++defects.degenerate_faces;
-  }
+cgal::Epick::Point_3 point_of(const Mesh& mesh, int v) {
+  const Vec3& p = mesh.vertices[v];
+  return {p.x(), p.y(), p.z()};
 }
 
+bool collinear(const Mesh& mesh, const Triangle& t) {
+  return CGAL::collinear(point_of(mesh, t[0]), point_of(mesh, t[1]), point_of(mesh, t[2]));
+}
+
+// Faces whose rounded corners are collinear (distinct points, after welding).
+void count_degenerate_faces(const Mesh& mesh, ClipDefects& defects) {
+  for (const Triangle& t : mesh.faces) defects.degenerate_faces += collinear(mesh, t) ? 1 : 0;
+}
+
+// A face whose rounded corners are collinear, C strictly between A and B, is repaired by
+// flipping AB: with the neighbour B-A-D the two faces become A-D-C and D-B-C, which cover
+// the same rounded surface (A-B-C had none) with positive areas. Returns the flips made.
+int flip_collinear_faces(Mesh& mesh, std::vector<char>& on_solid) {
+  std::unordered_map<std::uint64_t, int> face_of;  // directed edge (from, to) -> face
+  const auto directed = [](int from, int to) {
+    return (static_cast<std::uint64_t>(from) << 32) | static_cast<std::uint32_t>(to);
+  };
+  const auto index_face = [&](int f) {
+    for (int k = 0; k < 3; ++k) face_of[directed(mesh.faces[f][k], mesh.faces[f][(k + 1) % 3])] = f;
+  };
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) index_face(f);
+  int flips = 0;
+  for (bool progress = true; progress;) {
+    progress = false;
+    for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+      const Triangle t = mesh.faces[f];
+      if (!collinear(mesh, t)) continue;
+      // The longest edge A-B is the one whose opposite corner C lies between its ends.
+      int k = 0;
+      for (int q = 1; q < 3; ++q) {
+        const auto len = [&](int e) {
+          return (mesh.vertices[t[e]] - mesh.vertices[t[(e + 1) % 3]]).squaredNorm();
+        };
+        if (len(q) > len(k)) k = q;
+      }
+      const int a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3];
+      const auto across = face_of.find(directed(b, a));
+      if (across == face_of.end()) continue;
+      const int g = across->second;
+      const Triangle& n = mesh.faces[g];
+      const int d = n[0] != a && n[0] != b ? n[0] : (n[1] != a && n[1] != b ? n[1] : n[2]);
+      if (d == c || face_of.count(directed(c, d)) || face_of.count(directed(d, c))) continue;
+      const Triangle first = {a, d, c}, second = {d, b, c};
+      if (collinear(mesh, first) || collinear(mesh, second)) continue;
+      for (int face : {f, g}) {
+        for (int q = 0; q < 3; ++q)
+          face_of.erase(directed(mesh.faces[face][q], mesh.faces[face][(q + 1) % 3]));
+      }
+      mesh.faces[f] = first;
+      mesh.faces[g] = second;
+      on_solid[f] = on_solid[g] = static_cast<char>(on_solid[f] || on_solid[g]);
+      index_face(f);
+      index_face(g);
+      ++flips;
+      progress = true;
+    }
+  }
+  return flips;
+}
+
+// Distinct exact vertices that round to one double point (where the solid's surface passes
+// within a few ulps of a grid line or corner) become one vertex; the faces between them had no
+// rounded area and are dropped.
 ClippedSolid Clip::assemble(const Output& out) const {
   ClippedSolid result;
   std::vector<int> index(pool_.size(), -1);
   result.mesh.faces.reserve(out.faces.size());
-  for (const Triangle& t : out.faces) {
-    Triangle mapped{};
-    for (int k = 0; k < 3; ++k) {
-      if (index[t[k]] < 0) {
-        index[t[k]] = static_cast<int>(result.exact_vertices.size());
-        result.exact_vertices.push_back(pool_.exact(t[k]));
-        result.mesh.vertices.push_back(pool_.rounded(t[k]));
-      }
-      mapped[k] = index[t[k]];
+  for (std::size_t f = 0; f < out.faces.size(); ++f) {
+    Triangle welded{};
+    for (int k = 0; k < 3; ++k) welded[k] = pool_.welded(out.faces[f][k]);
+    if (welded[0] == welded[1] || welded[1] == welded[2] || welded[2] == welded[0]) {
+      ++result.dropped_faces;
+      continue;
     }
-    result.mesh.faces.push_back(mapped);
+    for (int& x : welded) {
+      if (index[x] < 0) {
+        index[x] = static_cast<int>(result.exact_vertices.size());
+        result.exact_vertices.push_back(pool_.exact(x));
+        result.mesh.vertices.push_back(pool_.rounded(x));
+      }
+      x = index[x];
+    }
+    result.mesh.faces.push_back(welded);
+    result.on_solid.push_back(out.on_solid[f]);
   }
-  result.on_solid = out.on_solid;
+  for (int v = 0; v < pool_.size(); ++v) result.welded_vertices += pool_.welded(v) != v ? 1 : 0;
+  result.flipped_edges = flip_collinear_faces(result.mesh, result.on_solid);
   result.defects.failed_caps = out.failed_caps;
   count_topology_defects(result.mesh, result.defects);
-  count_rounding_defects(result.mesh, result.defects);
+  count_degenerate_faces(result.mesh, result.defects);
   return result;
 }
 

@@ -24,29 +24,31 @@ struct ClipDefects {
   int non_manifold_edges = 0;     ///< edges with more than two faces, or two running the same way
   int non_manifold_vertices = 0;  ///< vertices whose faces form several fans
   int failed_caps = 0;            ///< planes whose cap could not be triangulated
-  int merged_vertices = 0;        ///< distinct exact vertices that round to the same point
   int degenerate_faces = 0;       ///< faces whose rounded corners are collinear
 
-  /// Closed and manifold in exact arithmetic.
-  [[nodiscard]] bool exact_ok() const {
-    return boundary_edges == 0 && non_manifold_edges == 0 && non_manifold_vertices == 0 &&
-           failed_caps == 0;
-  }
-  /// Also still a proper mesh after rounding.
+  /// The cut itself succeeded: no cap failed (which only a self-touching solid causes).
+  [[nodiscard]] bool cut_ok() const { return failed_caps == 0; }
+  /// The rounded mesh is closed, manifold and has no zero-area faces.
   [[nodiscard]] bool ok() const {
-    return exact_ok() && merged_vertices == 0 && degenerate_faces == 0;
+    return cut_ok() && boundary_edges == 0 && non_manifold_edges == 0 &&
+           non_manifold_vertices == 0 && degenerate_faces == 0;
   }
 };
 
-/// The solid inside a region: an exact closed mesh and its copy rounded to doubles, with the
-/// same vertex and face indices.
+/// The solid inside a region: an exact closed mesh rounded to doubles, with the exact
+/// coordinates of its vertices. Where rounding put several exact vertices on one point they
+/// are one vertex (the first one's exact coordinates are kept) and the faces between them are
+/// dropped; faces that rounding made collinear are repaired by edge flips.
 struct ClippedSolid {
   std::vector<cgal::Epeck::Point_3> exact_vertices;
-  Mesh mesh;  ///< the rounded copy; faces outward
+  Mesh mesh;  ///< the rounded mesh; faces outward
   /// Per face: it lies on the solid's surface (1) or on the region's boundary inside the
   /// solid (0, a cap).
   std::vector<char> on_solid;
-  ClipDefects defects;
+  ClipDefects defects;  ///< of the rounded mesh, after the repairs
+  int welded_vertices = 0;  ///< exact vertices merged into another one by rounding
+  int dropped_faces = 0;    ///< faces left with two equal corners by the welding
+  int flipped_edges = 0;    ///< flips that repaired faces made collinear by rounding
 };
 
 /// The solid as the clipper needs it (defined in region_clip.cpp).
