@@ -1,29 +1,25 @@
-// The blocks stage: regions, the exact region clipper (against CGAL's corefinement where that
-// works, and on the coplanar configurations where corefinement plus rounding does not), and
-// build_blocks.
-#include <gtest/gtest.h>
-
-#include <CGAL/Polygon_mesh_processing/corefinement.h>
-#include <CGAL/Polygon_mesh_processing/measure.h>
+// The blocks stage: regions, the exact region clipper (volumes against exact expectations,
+// coplanar configurations, partitions, determinism) and build_blocks.
+#include "hfb/blocks/blocks.hpp"
 
 #include <algorithm>
-#include <map>
 #include <random>
-#include <set>
 
-#include "hfb/blocks/blocks.hpp"
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
 #include "hfb/blocks/region.hpp"
 #include "hfb/blocks/region_clip.hpp"
 #include "hfb/mesh/check.hpp"
 #include "hfb/shapes/shapes.hpp"
 #include "hfb/validate/validate.hpp"
+
 #include "support/box_union.hpp"
 #include "support/support.hpp"
 
 namespace hfb {
 namespace {
 
-namespace PMP = CGAL::Polygon_mesh_processing;
 using test::box;
 using test::union_of_boxes;
 
@@ -125,35 +121,224 @@ std::string describe(const ClipDefects& d) {
   return "boundary edges " + std::to_string(d.boundary_edges) + ", non-manifold edges " +
          std::to_string(d.non_manifold_edges) + ", non-manifold vertices " +
          std::to_string(d.non_manifold_vertices) + ", failed caps " +
-         std::to_string(d.failed_caps) + ", merged vertices " +
-         std::to_string(d.merged_vertices) + ", degenerate faces " +
-         std::to_string(d.degenerate_faces);
+         std::to_string(d.failed_caps) + ", degenerate faces " + std::to_string(d.degenerate_faces);
 }
 
-TEST(RegionClip, SpikyCubeHalf) {
+// The rounded clip is a proper solid by the mesh stage's own check (closed 2-manifold,
+// outward, no zero-area faces, no self-intersections).
+void expect_proper_solid(const Mesh& mesh, const std::string& what) {
+  const SolidCheck check = check_solid(mesh);
+  EXPECT_TRUE(check.usable()) << what << ": " << describe_problems(check);
+  EXPECT_GT(signed_volume(mesh), 0.0) << what;
+}
+
+ClippedSolid expect_clean_clip(const RegionClipper& clipper, const Region& region,
+                               const std::string& what) {
+  ClippedSolid cut = clipper.clip(region);
+  EXPECT_TRUE(cut.defects.ok()) << what << ": " << describe(cut.defects);
+  if (!cut.mesh.empty()) expect_proper_solid(cut.mesh, what);
+  return cut;
+}
+
+Box intersection(const Box& a, const Box& b) {
+  return {a.lo.cwiseMax(b.lo), a.hi.cwiseMin(b.hi)};
+}
+
+TEST(RegionClip, BoxShapeByBoxesIsTheIntersectionBox) {
+  const Mesh solid = shapes::box();  // [0, 2]^3
+  const Box shape = box(0, 0, 0, 2, 2, 2);
+  const RegionClipper clipper(solid);
+  // Crossing, sharing one to three face planes with the shape, inside, containing it.
+  for (const Box& b : {box(1, -1, 0.5, 3, 1.5, 3), box(0, 0, 0, 1, 2, 2), box(0.5, 0, -1, 2, 1, 2),
+                       box(0, 0, 0, 0.25, 0.25, 0.25), box(0.3, 0.7, 0.1, 1.9, 1.3, 1.7),
+                       box(-1, -1, -1, 3, 3, 3), box(1.0 / 3, 0.1, 0.2, 2, 1.0 / 7, 2)}) {
+    const std::string what = "box " + std::to_string(b.lo.x()) + " " + std::to_string(b.hi.x());
+    const ClippedSolid cut = expect_clean_clip(clipper, Region(b, {}), what);
+    EXPECT_NEAR(exact_volume(cut), intersection(b, shape).volume(), 1e-12) << what;
+  }
+  // Disjoint and touching boxes give nothing.
+  EXPECT_TRUE(clipper.clip(Region(box(3, 3, 3, 4, 4, 4), {})).mesh.empty());
+  EXPECT_TRUE(clipper.clip(Region(box(2, 0, 0, 3, 2, 2), {})).mesh.empty());
+}
+
+TEST(RegionClip, BoxShapeByRegionIsTheRegionInsideTheShape) {
+  const Mesh solid = shapes::box();
+  const RegionClipper clipper(solid);
+  // A region reaching past the shape on two sides, with a hole through it, a removed corner
+  // coplanar with the shape's top, and a removed slab touching the shape's side.
+  const Region region(
+      box(-1, 0.5, 0.5, 1.5, 3, 3),
+      {box(0.2, 1, 0, 0.8, 1.6, 4), box(1, 2, 2, 2, 4, 4), box(-2, 0, 1.2, 0, 4, 1.4)});
+  const ClippedSolid cut = expect_clean_clip(clipper, region, "region");
+  const Region inside(intersection(region.box(), box(0, 0, 0, 2, 2, 2)),
+                      {box(0.2, 1, 0, 0.8, 1.6, 4), box(1, 2, 2, 2, 4, 4)});
+  EXPECT_NEAR(exact_volume(cut), region_volume(inside), 1e-12);
+}
+
+// The spiky cube (side 2 centred at the origin, spikes of base 1.2 and height 1 on every face)
+// cut in its face planes: the cut planes are coplanar with its faces, the caps meet its
+// spikes' bases.
+TEST(RegionClip, SpikyCubeCutInItsFacePlanes) {
   const Mesh solid = shapes::spiky_cube();
   const RegionClipper clipper(solid);
-  const ClippedSolid cut = clipper.clip(Region(box(-2, -2, -2, 0, 2, 2), {}));
-  EXPECT_TRUE(cut.defects.ok()) << describe(cut.defects);
-  EXPECT_NEAR(exact_volume(cut), 5.44, 1e-9);
-  int shown = 0;
-  for (std::size_t f = 0; f < cut.mesh.faces.size() && shown < 6; ++f) {
-    const auto& t = cut.mesh.faces[f];
-    const auto& e = cut.exact_vertices;
-    if (!CGAL::collinear(e[t[0]], e[t[1]], e[t[2]]) ) {
-      const auto& m = cut.mesh.vertices;
-      cgal::Epick::Point_3 a(m[t[0]].x(), m[t[0]].y(), m[t[0]].z()), b(m[t[1]].x(), m[t[1]].y(), m[t[1]].z()), c(m[t[2]].x(), m[t[2]].y(), m[t[2]].z());
-      if (!CGAL::collinear(a, b, c)) continue;
-    }
-    ++shown;
-    std::printf("face %zu on_solid %d exact-collinear %d\n", f, cut.on_solid[f], (int)CGAL::collinear(e[t[0]], e[t[1]], e[t[2]]));
-    for (int k = 0; k < 3; ++k) {
-      const Vec3& p = cut.mesh.vertices[t[k]];
-      const bool is_solid = std::find(solid.vertices.begin(), solid.vertices.end(), p) != solid.vertices.end() && e[t[k]] == cgal::Epeck::Point_3(p.x(), p.y(), p.z());
-      std::printf("  %.17g %.17g %.17g solid %d  exact y %s\n", p.x(), p.y(), p.z(), (int)is_solid, CGAL::exact(e[t[k]].y()).get_str().c_str());
+  const double spike = 1.2 * 1.2 / 3;
+  const ClippedSolid half =
+      expect_clean_clip(clipper, Region(box(-2, -2, -2, 0, 2, 2), {}), "half");
+  EXPECT_NEAR(exact_volume(half), 4 + spike + 4 * spike / 2, 1e-12);
+  const ClippedSolid tip = expect_clean_clip(clipper, Region(box(1, -2, -2, 2, 2, 2), {}), "spike");
+  EXPECT_NEAR(exact_volume(tip), spike, 1e-12);
+  const ClippedSolid core =
+      expect_clean_clip(clipper, Region(box(-1, -1, -1, 1, 1, 1), {}), "core");
+  EXPECT_NEAR(exact_volume(core), 8, 1e-12);
+  // The cube minus its core: the six spikes, each its own piece.
+  const ClippedSolid shell = expect_clean_clip(
+      clipper, Region(box(-2, -2, -2, 2, 2, 2), {box(-1, -1, -1, 1, 1, 1)}), "spikes");
+  EXPECT_NEAR(exact_volume(shell), 6 * spike, 1e-12);
+}
+
+// Cells of a partition of the bounding box (with planes through the shape's faces and
+// vertices) clip the shape into pieces whose volumes add up to the shape's.
+void expect_partition_adds_up(const Mesh& solid, const std::array<std::vector<double>, 3>& cuts,
+                              const std::string& name) {
+  const RegionClipper clipper(solid);
+  double total = 0.0;
+  for (std::size_t i = 0; i + 1 < cuts[0].size(); ++i) {
+    for (std::size_t j = 0; j + 1 < cuts[1].size(); ++j) {
+      for (std::size_t k = 0; k + 1 < cuts[2].size(); ++k) {
+        const Box cell =
+            box(cuts[0][i], cuts[1][j], cuts[2][k], cuts[0][i + 1], cuts[1][j + 1], cuts[2][k + 1]);
+        total += exact_volume(expect_clean_clip(clipper, Region(cell, {}), name));
+      }
     }
   }
+  EXPECT_NEAR(total, signed_volume(solid), 1e-9 * signed_volume(solid)) << name;
 }
+
+TEST(RegionClip, PartitionsAddUpToTheSolid) {
+  const Mesh mushroom = shapes::mushroom();
+  const Box m = bounding_box(mushroom);
+  // Through the stem's sides (x, y = +-0.3 or 0.5 +- 0.3) and the cap's underside (z = 1).
+  const double stem_lo = 0.5 * (m.lo.x() + m.hi.x()) - 0.3, stem_hi = stem_lo + 0.6;
+  expect_partition_adds_up(
+      mushroom,
+      {{{m.lo.x() - 0.1, stem_lo, 0.5 * (m.lo.x() + m.hi.x()), stem_hi, m.hi.x() + 0.1},
+        {m.lo.y() - 0.1, stem_lo - m.lo.x() + m.lo.y(), m.hi.y() + 0.1},
+        {m.lo.z() - 0.1, m.lo.z() + 1.0, m.lo.z() + 1.25, m.hi.z() + 0.1}}},
+      "mushroom");
+  expect_partition_adds_up(shapes::spiky_cube(),
+                           {{{-2, -1, -0.3, 0, 0.6, 1, 2}, {-2, -1, 0.1, 1, 2}, {-2, -1, 1, 2}}},
+                           "spiky cube");
+  expect_partition_adds_up(shapes::torus(),
+                           {{{-2, -0.9, 0, 0.35, 2}, {-2, -1e-3, 1e-3, 2}, {-1, 0, 1}}}, "torus");
+  expect_partition_adds_up(shapes::blob(), {{{-2, -0.3, 0.1, 2}, {-2, 0.4, 0.5, 2}, {-2, 0.2, 2}}},
+                           "blob");
+}
+
+TEST(RegionClip, SameRegionSameResult) {
+  const Mesh solid = shapes::blob();
+  const RegionClipper clipper(solid);
+  const Region region(box(-0.5, -0.2, -0.3, 0.9, 1.2, 1.0), {box(0, 0, 0, 0.4, 2, 0.5)});
+  const ClippedSolid first = clipper.clip(region);
+  const ClippedSolid second = RegionClipper(solid).clip(region);
+  EXPECT_EQ(first.mesh.vertices, second.mesh.vertices);
+  EXPECT_EQ(first.mesh.faces, second.mesh.faces);
+  EXPECT_EQ(first.on_solid, second.on_solid);
+}
+
+// ---------------------------------------------------------------------------------------
+// build_blocks
+
+std::vector<ResolvedBox> resolved(const std::vector<Box>& boxes, Direction d) {
+  std::vector<ResolvedBox> order;
+  for (const Box& b : boxes) order.push_back({b, d, static_cast<int>(order.size())});
+  return order;
+}
+
+TEST(BuildBlocks, DisconnectedRegionsGiveOneBlockPerPiece) {
+  // A slab through the torus's axis cuts its ring in two; the box processed before it takes a
+  // bite out of one side.
+  const Mesh solid = shapes::torus();
+  const BlocksResult result = build_blocks(
+      solid, resolved({box(-2, 0.5, -1, 2, 2, 1), box(-2, -0.1, -1, 2, 2, 1)}, Direction::pos_z));
+  ASSERT_EQ(result.blocks.size(), 3u);  // the bite, then the slab's two pieces
+  for (const Block& b : result.blocks) expect_proper_solid(b.mesh, "block");
+  EXPECT_EQ(result.blocks[0].order, 0);
+  EXPECT_EQ(result.blocks[1].order, 1);
+  EXPECT_EQ(result.blocks[2].order, 1);
+  EXPECT_LT(result.blocks[1].mesh.vertices[0].x() * result.blocks[2].mesh.vertices[0].x(), 0.0);
+}
+
+TEST(BuildBlocks, PiecesWithoutInputSurfaceAreDroppedAndMeasured) {
+  // The box shape's core, then a shell around it: the core region holds no input surface.
+  const Mesh solid = shapes::box();
+  const BlocksResult result =
+      build_blocks(solid, resolved({box(-1, -1, 1.5, 3, 3, 3), box(0.5, 0.5, 0.5, 1.5, 1.5, 1.5),
+                                    box(-1, -1, -1, 3, 3, 1.5)},
+                                   Direction::pos_z));
+  ASSERT_EQ(result.blocks.size(), 2u);
+  EXPECT_EQ(result.stats.inner_pieces, 1);
+  EXPECT_NEAR(result.stats.inner_volume, 1.0, 1e-12);
+  double total = result.stats.inner_volume;
+  for (const Block& b : result.blocks) {
+    expect_proper_solid(b.mesh, "block");
+    total += b.volume;
+  }
+  EXPECT_NEAR(total, 8.0, 1e-12);
+}
+
+TEST(BuildBlocks, SameBlocksWhateverTheThreadCount) {
+  const Mesh solid = shapes::blob();
+  const Box b = bounding_box(solid);
+  std::vector<Box> boxes;
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      Box cell = b;
+      cell.lo.x() = b.lo.x() + (b.hi.x() - b.lo.x()) * (i / 4.0 - 0.05);
+      cell.hi.x() = b.lo.x() + (b.hi.x() - b.lo.x()) * ((i + 1) / 4.0 + 0.05);
+      cell.lo.z() = b.lo.z() + (b.hi.z() - b.lo.z()) * (j / 3.0 - 0.05);
+      cell.hi.z() = b.lo.z() + (b.hi.z() - b.lo.z()) * ((j + 1) / 3.0 + 0.05);
+      boxes.push_back(cell);
+    }
+  }
+  const std::vector<ResolvedBox> order = resolved(boxes, Direction::neg_y);
+  BlocksResult one;
+  {
+    const tbb::global_control single(tbb::global_control::max_allowed_parallelism, 1);
+    one = build_blocks(solid, order);
+  }
+  const BlocksResult many = build_blocks(solid, order);
+  ASSERT_EQ(one.blocks.size(), many.blocks.size());
+  double total = one.stats.inner_volume;
+  for (std::size_t i = 0; i < one.blocks.size(); ++i) {
+    EXPECT_EQ(one.blocks[i].mesh.vertices, many.blocks[i].mesh.vertices);
+    EXPECT_EQ(one.blocks[i].mesh.faces, many.blocks[i].mesh.faces);
+    expect_proper_solid(one.blocks[i].mesh, "block " + std::to_string(i));
+    total += one.blocks[i].volume;
+  }
+  EXPECT_NEAR(total, signed_volume(solid), 1e-9);
+}
+
+// ---------------------------------------------------------------------------------------
+// End to end: the shapes whose faces are coplanar with box faces decompose validly.
+
+class DecomposeShape : public testing::TestWithParam<std::string> {};
+
+TEST_P(DecomposeShape, IsValid) {
+  const std::filesystem::path dir = test::scratch_dir("blocks_" + GetParam());
+  const std::string mesh = (dir / "shape.obj").string();
+  ASSERT_EQ(test::run_cli({"generate", GetParam(), "-o", mesh}).exit_code, 0);
+  const test::CliResult run = test::run_cli(
+      {"decompose", mesh, "-o", (dir / "out").string(), "--orientation", "none", "--quiet"});
+  EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(Shapes, DecomposeShape,
+                         testing::Values("mushroom", "spiky-cube", "stairs", "holed-slab"),
+                         [](const auto& info) {
+                           std::string name = info.param;
+                           std::replace(name.begin(), name.end(), '-', '_');
+                           return name;
+                         });
 
 }  // namespace
 }  // namespace hfb

@@ -305,8 +305,9 @@ struct PlaneEdge {
 };
 
 using Vb = CGAL::Triangulation_vertex_base_with_info_2<int, K>;
-using Fb = CGAL::Constrained_triangulation_face_base_2<
-    K, CGAL::Triangulation_face_base_with_info_2<int, K>>;
+using Fb =
+    CGAL::Constrained_triangulation_face_base_2<K,
+                                                CGAL::Triangulation_face_base_with_info_2<int, K>>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 using Cdt = CGAL::Constrained_Delaunay_triangulation_2<
     K, Tds, CGAL::No_constraint_intersection_requiring_constructions_tag>;
@@ -574,13 +575,13 @@ class Clip {
   // Groups the triangulation's faces into components bounded by the solid's surface, decides
   // each component from the pieces along one of its surface edges, and outputs the faces of
   // components inside the solid that lie in a boundary face, oriented out of the region.
-  void emit_inside_triangles(Cdt& cdt, const std::vector<SurfaceEdge>& surface, int axis,
-                             int plane, Output& out) {
+  void emit_inside_triangles(Cdt& cdt, const std::vector<SurfaceEdge>& surface, int axis, int plane,
+                             Output& out) {
     const auto surface_edge = [&](int a, int b) -> const SurfaceEdge* {
       const std::uint64_t key = edge_key(a, b);
-      const auto it = std::lower_bound(
-          surface.begin(), surface.end(), key,
-          [](const SurfaceEdge& e, std::uint64_t k) { return e.key < k; });
+      const auto it =
+          std::lower_bound(surface.begin(), surface.end(), key,
+                           [](const SurfaceEdge& e, std::uint64_t k) { return e.key < k; });
       return it != surface.end() && it->key == key ? &*it : nullptr;
     };
     std::vector<int> state = components(cdt, surface_edge);
@@ -633,8 +634,7 @@ class Clip {
         for (int i = 0; i < 3; ++i) {
           const Cdt::Face_handle g = f->neighbor(i);
           if (cdt.is_infinite(g) || g->info() >= 0) continue;
-          if (surface_edge(f->vertex(Cdt::ccw(i))->info(), f->vertex(Cdt::cw(i))->info()))
-            continue;
+          if (surface_edge(f->vertex(Cdt::ccw(i))->info(), f->vertex(Cdt::cw(i))->info())) continue;
           g->info() = f->info();
           stack.push_back(g);
         }
@@ -648,28 +648,29 @@ class Clip {
   bool inside_beside(const SurfaceEdge& e, int w, int axis) const {
     const ExactPoint& beside = pool_.exact(w);
     const auto side_of = [&](int face) {
-      return CGAL::orientation(corner_point(face, 0), corner_point(face, 1),
-                               corner_point(face, 2), beside);
+      return CGAL::orientation(corner_point(face, 0), corner_point(face, 1), corner_point(face, 2),
+                               beside);
     };
     if (e.uses.size() == 1) return side_of(e.uses[0].face) == CGAL::NEGATIVE;
     const PlaneEdge& first = e.uses[0];
     const PlaneEdge& second = e.uses[1];
     // Reflex: the second triangle's far corner lies outside the first triangle's plane.
     const int far = far_corner(second.face, first.face);
-    const CGAL::Orientation fold = CGAL::orientation(
-        corner_point(first.face, 0), corner_point(first.face, 1), corner_point(first.face, 2),
-        corner_point(second.face, far));
-    for (const PlaneEdge& flat : {first, second}) {
+    const CGAL::Orientation fold =
+        CGAL::orientation(corner_point(first.face, 0), corner_point(first.face, 1),
+                          corner_point(first.face, 2), corner_point(second.face, far));
+    for (int which = 0; which < 2; ++which) {
+      const PlaneEdge& flat = e.uses[which];
+      const PlaneEdge& other = e.uses[1 - which];
       if (!flat.of_in_plane_piece) continue;
       const auto project = [&](int x) {
         const ExactPoint& p = pool_.exact(x);
         return K::Point_2(p[u_axis(axis)], p[v_axis(axis)]);
       };
       const int flat_side = facing(corners_of(flat.face), axis);
-      if (static_cast<int>(CGAL::orientation(project(flat.from), project(flat.to),
-                                             project(w))) == flat_side)
+      if (static_cast<int>(CGAL::orientation(project(flat.from), project(flat.to), project(w))) ==
+          flat_side)
         return false;  // on the piece lying in the plane: surface, not inside
-      const PlaneEdge& other = &flat == &first ? second : first;
       const CGAL::Orientation other_fold = CGAL::orientation(
           corner_point(flat.face, 0), corner_point(flat.face, 1), corner_point(flat.face, 2),
           corner_point(other.face, far_corner(other.face, flat.face)));

@@ -45,7 +45,7 @@ struct ClippedSolid {
   /// Per face: it lies on the solid's surface (1) or on the region's boundary inside the
   /// solid (0, a cap).
   std::vector<char> on_solid;
-  ClipDefects defects;  ///< of the rounded mesh, after the repairs
+  ClipDefects defects;      ///< of the rounded mesh, after the repairs
   int welded_vertices = 0;  ///< exact vertices merged into another one by rounding
   int dropped_faces = 0;    ///< faces left with two equal corners by the welding
   int flipped_edges = 0;    ///< flips that repaired faces made collinear by rounding
