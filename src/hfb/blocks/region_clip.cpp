@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <numeric>
 #include <optional>
+#include <type_traits>
+#include <utility>
 #include <unordered_map>
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
@@ -16,6 +18,9 @@ namespace {
 
 using K = cgal::Epeck;
 using FT = K::FT;
+// The exact number type behind FT: constructions are computed in it directly, which is several
+// times cheaper than building and then evaluating CGAL's lazy expression trees for them.
+using ET = std::decay_t<decltype(CGAL::exact(std::declval<FT>()))>;
 using ExactPoint = K::Point_3;
 using Planes = std::array<std::vector<double>, 3>;
 using Codes = std::array<int, 3>;
@@ -240,14 +245,14 @@ class TriangleSplitter {
     const double c = planes_[axis][plane];
     Codes known = {unknown_code, unknown_code, unknown_code};
     known[axis] = 2 * plane;
-    std::array<FT, 3> x;
-    x[axis] = FT(c);
+    std::array<ET, 3> x;
+    x[axis] = ET(c);
     if (support.edge >= 0) {
       const Vec3& p = corners_[support.edge];
       const Vec3& q = corners_[(support.edge + 1) % 3];
-      const FT t = (FT(c) - p[axis]) / (FT(q[axis]) - p[axis]);
+      const ET t = (ET(c) - ET(p[axis])) / (ET(q[axis]) - ET(p[axis]));
       for (int b = 0; b < 3; ++b) {
-        if (b != axis) x[b] = FT(p[b]) + t * (FT(q[b]) - p[b]);
+        if (b != axis) x[b] = ET(p[b]) + t * (ET(q[b]) - ET(p[b]));
       }
     } else {
       // On the triangle's plane n.(X - A) = 0 with X[axis] = c and X[b] = d: solve for X[e].
@@ -255,20 +260,20 @@ class TriangleSplitter {
       const int b = support.axis, e = 3 - axis - b;
       const double d = planes_[b][support.plane];
       known[b] = 2 * support.plane;
-      const std::array<FT, 3>& n = normal();
+      const std::array<ET, 3>& n = normal();
       const Vec3& a = corners_[0];
-      x[b] = FT(d);
-      x[e] = FT(a[e]) - (n[axis] * (FT(c) - a[axis]) + n[b] * (FT(d) - a[b])) / n[e];
+      x[b] = ET(d);
+      x[e] = ET(a[e]) - (n[axis] * (ET(c) - ET(a[axis])) + n[b] * (ET(d) - ET(a[b]))) / n[e];
     }
-    return pool_.constructed(ExactPoint(x[0], x[1], x[2]), known);
+    return pool_.constructed(ExactPoint(FT(x[0]), FT(x[1]), FT(x[2])), known);
   }
 
-  const std::array<FT, 3>& normal() {
+  const std::array<ET, 3>& normal() {
     if (!normal_) {
-      std::array<FT, 3> u, w;
+      std::array<ET, 3> u, w;
       for (int k = 0; k < 3; ++k) {
-        u[k] = FT(corners_[1][k]) - corners_[0][k];
-        w[k] = FT(corners_[2][k]) - corners_[0][k];
+        u[k] = ET(corners_[1][k]) - ET(corners_[0][k]);
+        w[k] = ET(corners_[2][k]) - ET(corners_[0][k]);
       }
       normal_ = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
     }
@@ -279,7 +284,7 @@ class TriangleSplitter {
   VertexPool& pool_;
   std::array<Vec3, 3> corners_;
   Polygon whole_;
-  std::optional<std::array<FT, 3>> normal_;
+  std::optional<std::array<ET, 3>> normal_;
 };
 
 // The sign of a triangle's normal along `axis` (exact on the double corners).
