@@ -5,8 +5,8 @@
 #include <numeric>
 #include <optional>
 #include <type_traits>
-#include <utility>
 #include <unordered_map>
+#include <utility>
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Side_of_triangle_mesh.h>
@@ -24,6 +24,7 @@ using ET = std::decay_t<decltype(CGAL::exact(std::declval<FT>()))>;
 using ExactPoint = K::Point_3;
 using Planes = std::array<std::vector<double>, 3>;
 using Codes = std::array<int, 3>;
+using ExactCoordinates = std::array<ET, 3>;
 
 constexpr int unknown_code = -100;
 
@@ -34,11 +35,18 @@ int grid_code(double x, const std::vector<double>& planes) {
   const int i = static_cast<int>(it - planes.begin());
   return it != planes.end() && *it == x ? 2 * i : 2 * i - 1;
 }
-int grid_code(const FT& x, const std::vector<double>& planes) {
+int grid_code(const ET& x, const std::vector<double>& planes) {
   const auto it = std::lower_bound(planes.begin(), planes.end(), x,
-                                   [](double plane, const FT& v) { return FT(plane) < v; });
+                                   [](double plane, const ET& v) { return ET(plane) < v; });
   const int i = static_cast<int>(it - planes.begin());
-  return it != planes.end() && FT(*it) == x ? 2 * i : 2 * i - 1;
+  return it != planes.end() && ET(*it) == x ? 2 * i : 2 * i - 1;
+}
+
+// The double an exact coordinate rounds to: itself when it is one, else a neighbour, as a
+// function of the exact value only (so every construction of a point rounds it alike).
+double round_to_double(const ET& x) {
+  const std::pair<double, double> bounds = CGAL::to_interval(x);
+  return bounds.first == bounds.second ? bounds.first : 0.5 * (bounds.first + bounds.second);
 }
 
 // Cell (slab) index along one axis of a piece whose vertices span the codes [lo, hi] on that
@@ -83,24 +91,24 @@ class VertexPool {
   int solid_vertex(int v, const Vec3& position) {
     if (of_solid_[v] < 0) {
       const Vec3& p = position;
-      of_solid_[v] = find_or_add(ExactPoint(p.x(), p.y(), p.z()), p, codes_of(p));
+      of_solid_[v] = find_or_add({ET(p.x()), ET(p.y()), ET(p.z())}, p, codes_of(p));
     }
     return of_solid_[v];
   }
   int corner(const Codes& plane_index) {
     const Vec3 p(planes_[0][plane_index[0]], planes_[1][plane_index[1]],
                  planes_[2][plane_index[2]]);
-    return find_or_add(ExactPoint(p.x(), p.y(), p.z()), p,
+    return find_or_add({ET(p.x()), ET(p.y()), ET(p.z())}, p,
                        {2 * plane_index[0], 2 * plane_index[1], 2 * plane_index[2]});
   }
   /// A constructed point; `known` has the codes the construction guarantees, unknown_code
   /// elsewhere.
-  int constructed(const ExactPoint& p, Codes known) {
-    const Vec3 r(cgal::rounded(p.x()), cgal::rounded(p.y()), cgal::rounded(p.z()));
+  int constructed(const ExactCoordinates& x, Codes known) {
+    const Vec3 r(round_to_double(x[0]), round_to_double(x[1]), round_to_double(x[2]));
     for (int a = 0; a < 3; ++a) {
-      if (known[a] == unknown_code) known[a] = grid_code(p[a], planes_[a]);
+      if (known[a] == unknown_code) known[a] = grid_code(x[a], planes_[a]);
     }
-    return find_or_add(p, r, known);
+    return find_or_add(x, r, known);
   }
 
   [[nodiscard]] const ExactPoint& exact(int v) const { return exact_[v]; }
@@ -126,15 +134,16 @@ class VertexPool {
     return {grid_code(p.x(), planes_[0]), grid_code(p.y(), planes_[1]),
             grid_code(p.z(), planes_[2])};
   }
-  int find_or_add(const ExactPoint& p, const Vec3& r, const Codes& codes) {
+  int find_or_add(const ExactCoordinates& x, const Vec3& r, const Codes& codes) {
     // + 0.0 turns -0.0 into +0.0, which compares equal and must hash equal.
     std::vector<int>& bucket = by_rounded_[Key{r.x() + 0.0, r.y() + 0.0, r.z() + 0.0}];
     for (int v : bucket) {
-      if (exact_[v] == p) return v;
+      if (coordinates_[v] == x) return v;
     }
     bucket.push_back(size());
     welded_.push_back(bucket.front());
-    exact_.push_back(p);
+    coordinates_.push_back(x);
+    exact_.emplace_back(FT(x[0]), FT(x[1]), FT(x[2]));
     rounded_.push_back(r);
     codes_.push_back(codes);
     return size() - 1;
@@ -142,6 +151,7 @@ class VertexPool {
 
   const Planes& planes_;
   std::vector<int> of_solid_;
+  std::vector<ExactCoordinates> coordinates_;
   std::vector<ExactPoint> exact_;
   std::vector<Vec3> rounded_;
   std::vector<Codes> codes_;
@@ -265,7 +275,7 @@ class TriangleSplitter {
       x[b] = ET(d);
       x[e] = ET(a[e]) - (n[axis] * (ET(c) - ET(a[axis])) + n[b] * (ET(d) - ET(a[b]))) / n[e];
     }
-    return pool_.constructed(ExactPoint(FT(x[0]), FT(x[1]), FT(x[2])), known);
+    return pool_.constructed(x, known);
   }
 
   const std::array<ET, 3>& normal() {
