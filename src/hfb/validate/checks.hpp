@@ -107,6 +107,9 @@ HeightFieldReport infer_direction(const Mesh& block, double plane_tolerance,
 struct OverlapVolume {
   double volume = 0.0;    ///< volume of the intersection (model units^3)
   bool computed = false;  ///< false when no exact boolean could produce it
+  /// `volume` is an upper bound (the boxes where the blocks might overlap, see
+  /// check_overlaps), not the exact volume.
+  bool upper_bound = false;
 };
 
 /// Volume of the intersection of two closed, outward, manifold, self-intersection-free
@@ -116,7 +119,24 @@ struct OverlapVolume {
 /// vol(B) - vol(B \ A), or vol(A) + vol(B) - vol(A u B). Each mesh is first clipped (exactly)
 /// to the common bounding box. Contact faces a few ulps from coplanar make CGAL's
 /// corefinement very slow (seconds to minutes): check_overlaps snaps them together first.
+/// Pairs whose interiors interiors_disjoint_by_planes proves disjoint give 0 without
+/// corefinement.
 OverlapVolume intersection_volume(const Mesh& a, const Mesh& b);
+/// intersection_volume by corefinement alone (no plane filter).
+OverlapVolume corefined_intersection_volume(const Mesh& a, const Mesh& b);
+
+/// Boxes with pairwise disjoint interiors, inside the common bounding box of two closed,
+/// outward, manifold, self-intersection-free meshes, whose union holds every point where
+/// the meshes' interiors meet: empty when the interiors are proven disjoint (intersection
+/// volume exactly 0). Exact predicates on the stored doubles only (triangle against open box,
+/// point in solid): each block's interior is shown to miss open boxes. The common box is
+/// shrunk to the part where both blocks' interiors may be, with sides at vertex coordinates;
+/// where that does not settle it, it is split at the coordinates most shared by both
+/// blocks' vertices, at most `max_splits` (>= 0) levels deep. See docs/validate.md.
+std::vector<Box> overlap_regions(const Mesh& a, const Mesh& b, int max_splits = 2);
+/// overlap_regions(a, b, max_splits).empty(): false means not proven, never that the
+/// interiors meet.
+bool interiors_disjoint_by_planes(const Mesh& a, const Mesh& b, int max_splits = 2);
 
 struct OverlapPair {
   int first = 0;   ///< index into the blocks given to check_overlaps
@@ -131,6 +151,7 @@ struct OverlapReport {
   /// (first, second) order.
   std::vector<OverlapPair> pairs;
   int pairs_not_computed = 0;
+  int pairs_bounded = 0;  ///< pairs whose volume is an upper bound; total_volume is one then
 };
 
 /// Pairwise intersection volumes of `blocks` (each as required by intersection_volume),
@@ -139,8 +160,14 @@ struct OverlapReport {
 /// all blocks, so that contact faces a few ulps apart become exactly coplanar (exact
 /// corefinement is very slow on nearly coplanar faces); the volumes are then exact for the
 /// snapped blocks, which differ from the given ones by at most snap_tolerance per
-/// coordinate. Runs in parallel; the result does not depend on the thread count.
-OverlapReport check_overlaps(const std::vector<Mesh>& blocks, double snap_tolerance = 0.0);
+/// coordinate. Each pair first goes through overlap_regions: a pair it proves disjoint has
+/// volume exactly 0, the others at most the volume of the boxes it leaves. When those bounds
+/// together are at most `volume_tolerance` (model units^3, >= 0), they are reported as the
+/// pairs' volumes (marked upper_bound: the verdict "overlap within the tolerance" is decided
+/// all the same); otherwise those pairs are measured exactly by corefinement. Runs in
+/// parallel; the result does not depend on the thread count.
+OverlapReport check_overlaps(const std::vector<Mesh>& blocks, double snap_tolerance = 0.0,
+                             double volume_tolerance = 0.0);
 
 // ---------------------------------------------------------------------------------------
 // Coverage and containment, by deterministic sampling.

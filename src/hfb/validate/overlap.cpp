@@ -67,6 +67,10 @@ std::optional<double> overlap_by_booleans(const ExactMesh& a, const ExactMesh& b
   return std::nullopt;
 }
 
+/// Makes sums of box volumes in doubles upper bounds of the exact sums: each term and each
+/// addition errs by at most a relative 2^-53, far less than this over any realistic count.
+constexpr double volume_bound_rounding = 1.0 + 1e-9;
+
 /// The closed, outward surface of a box.
 Mesh box_mesh(const Box& box) {
   Mesh mesh;
@@ -162,6 +166,11 @@ std::optional<ExactMesh> clipped(const ExactMesh& mesh, const Box& own, const Bo
 }  // namespace
 
 OverlapVolume intersection_volume(const Mesh& a, const Mesh& b) {
+  if (interiors_disjoint_by_planes(a, b)) return {0.0, true};
+  return corefined_intersection_volume(a, b);
+}
+
+OverlapVolume corefined_intersection_volume(const Mesh& a, const Mesh& b) {
   const Box box_a = bounding_box(a);
   const Box box_b = bounding_box(b);
   if (!box_a.overlaps_interior(box_b)) return {0.0, true};
@@ -181,7 +190,8 @@ OverlapVolume intersection_volume(const Mesh& a, const Mesh& b) {
   return {0.0, false};
 }
 
-OverlapReport check_overlaps(const std::vector<Mesh>& given_blocks, double snap_tolerance) {
+OverlapReport check_overlaps(const std::vector<Mesh>& given_blocks, double snap_tolerance,
+                             double volume_tolerance) {
   const std::vector<Mesh> blocks = snap_coordinates(given_blocks, snap_tolerance);
   std::vector<Box> boxes;
   boxes.reserve(blocks.size());
@@ -192,18 +202,39 @@ OverlapReport check_overlaps(const std::vector<Mesh>& given_blocks, double snap_
       if (boxes[i].overlaps_interior(boxes[j])) candidates.push_back({i, j, {}});
     }
   }
+  // First the exact plane filter: a proven pair overlaps by exactly 0, any other by at most
+  // the volume of the boxes left unproven.
   tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
-    candidates[k].overlap =
-        intersection_volume(blocks[candidates[k].first], blocks[candidates[k].second]);
+    double bound = 0.0;
+    for (const Box& region :
+         overlap_regions(blocks[candidates[k].first], blocks[candidates[k].second])) {
+      bound += region.volume();
+    }
+    candidates[k].overlap = {bound * volume_bound_rounding, true, bound > 0.0};
   });
+  double total_bound = 0.0;
+  for (const OverlapPair& pair : candidates) total_bound += pair.overlap.volume;
+  // Corefinement only when the bounds could exceed the tolerance: the verdict needs the
+  // exact figures then.
+  // (With a margin, so that the relative figure derived from the total stays within the
+  // relative tolerance too.)
+  if (total_bound * volume_bound_rounding > volume_tolerance / volume_bound_rounding) {
+    tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
+      if (!candidates[k].overlap.upper_bound) return;
+      candidates[k].overlap =
+          corefined_intersection_volume(blocks[candidates[k].first], blocks[candidates[k].second]);
+    });
+  }
 
   OverlapReport report;
   report.pairs_tested = static_cast<int>(candidates.size());
   for (const OverlapPair& pair : candidates) {
     report.total_volume += pair.overlap.volume;
     if (!pair.overlap.computed) ++report.pairs_not_computed;
+    if (pair.overlap.upper_bound) ++report.pairs_bounded;
     if (pair.overlap.volume > 0.0 || !pair.overlap.computed) report.pairs.push_back(pair);
   }
+  if (report.pairs_bounded > 0) report.total_volume *= volume_bound_rounding;
   return report;
 }
 

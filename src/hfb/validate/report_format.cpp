@@ -102,13 +102,15 @@ json to_json_overlap(const ValidationReport& r) {
   for (const OverlapPair& p : r.overlap.pairs) {
     pairs.push_back({{"blocks", {p.first, p.second}},
                      {"volume", p.overlap.volume},
-                     {"computed", p.overlap.computed}});
+                     {"computed", p.overlap.computed},
+                     {"upper_bound", p.overlap.upper_bound}});
   }
   return {{"pairs_tested", r.overlap.pairs_tested},
           {"skipped_blocks", r.overlap_skipped_blocks},
           {"total_volume", r.overlap.total_volume},
           {"relative", r.overlap_relative},
           {"pairs_not_computed", r.overlap.pairs_not_computed},
+          {"pairs_bounded", r.overlap.pairs_bounded},
           {"pairs", pairs}};
 }
 
@@ -156,10 +158,10 @@ std::string to_text(const ValidationReport& r) {
       r.block_count, r.smallest_block_volume, unit.c_str(), 100.0 * r.smallest_block_relative,
       100.0 * r.total_block_relative);
   text += printf_string(
-      "overlap:     %d pairs measured, total %.6g %s^3 (%.4g %% of the solid, tolerance %.4g "
+      "overlap:     %d pairs measured, total %s%.6g %s^3 (%.4g %% of the solid, tolerance %.4g "
       "%%)%s\n",
-      r.overlap.pairs_tested, r.overlap.total_volume, unit.c_str(), 100.0 * r.overlap_relative,
-      100.0 * r.options.overlap_tolerance,
+      r.overlap.pairs_tested, r.overlap.pairs_bounded > 0 ? "at most " : "", r.overlap.total_volume,
+      unit.c_str(), 100.0 * r.overlap_relative, 100.0 * r.options.overlap_tolerance,
       r.overlap_skipped_blocks > 0
           ? printf_string("; %d defective blocks not measured", r.overlap_skipped_blocks).c_str()
           : "");

@@ -191,7 +191,8 @@ void fill_overlaps(const std::vector<Component>& components, ValidationReport& r
     block_of.push_back(i);
   }
   report.overlap_skipped_blocks = static_cast<int>(components.size() - usable.size());
-  report.overlap = check_overlaps(usable, report.options.plane_tolerance * report.diagonal);
+  report.overlap = check_overlaps(usable, report.options.plane_tolerance * report.diagonal,
+                                  report.options.overlap_tolerance * report.solid_volume);
   for (OverlapPair& p : report.overlap.pairs) {
     p.first = block_of[p.first];
     p.second = block_of[p.second];
