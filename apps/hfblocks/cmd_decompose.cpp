@@ -24,6 +24,7 @@ struct DecomposeArguments {
   std::string rotation;
   double max_height = 0.0;
   double max_height_mm = 0.0;
+  double heightmap_resolution = 0.0;
   std::string chamber;
   std::string growth = "exact";
   bool no_pruning = false;
@@ -60,6 +61,7 @@ DecomposeOptions options_from(DecomposeArguments& args) {
     o.field.max_height =
         MaxHeight{args.max_height_mm / millimetres_per_unit(o.unit), MaxHeight::Unit::model_units};
   }
+  if (args.heightmap_resolution > 0.0) o.heightmap_pixels_per_mm = args.heightmap_resolution;
   if (!args.chamber.empty()) o.chamber_mm = parse_triple(args.chamber, "--chamber");
   o.grow.method = args.growth == "paper" ? GrowthMethod::paper : GrowthMethod::exact;
   o.grow.pruning = !args.no_pruning;
@@ -87,6 +89,8 @@ void run_decompose(DecomposeArguments& args, int& exit_status) {
     exit_status = 0;
     return;
   }
+  for (const std::string& warning : d.warnings)
+    std::cerr << "hfblocks: warning: " << warning << '\n';
   if (!d.validation->valid) {
     std::cout << to_text(*d.validation);
     std::cerr << "hfblocks: error: the decomposition written to " << args.outdir
@@ -103,8 +107,11 @@ void add_decompose_command(CLI::App& root, int& exit_status) {
   CLI::App* command = root.add_subcommand(
       "decompose",
       "Decompose a closed mesh into non-overlapping, axis-aligned height-field blocks and write "
-      "OUTDIR/decomposition.json and OUTDIR/blocks/block-NN.obj (in the input's frame). The "
-      "result is validated before the command returns: exit 0 only when every block is a strict "
+      "OUTDIR/decomposition.json and OUTDIR/blocks/block-NN.obj (in the input's frame), the "
+      "files for the machine (OUTDIR/fabrication: each block in its milling pose as STL in mm, "
+      "a 16-bit PNG height map) and for the assembly (OUTDIR/assembly.3mf, assembly.glb; the "
+      "gluing order in decomposition.json). The result is validated before the command returns: "
+      "exit 0 only when every block is a strict "
       "height field, nothing overlaps and the surface is covered; exit 4 otherwise.");
   auto args = std::make_shared<DecomposeArguments>();
   command->add_option("INPUT", args->input, "Mesh file: .obj, .off, .stl or .ply")->required();
@@ -128,6 +135,11 @@ void add_decompose_command(CLI::App& root, int& exit_status) {
   command->add_option("--chamber", args->chamber,
                       "Machine work volume X,Y,Z in millimetres: a block's extent along its "
                       "milling axis is at most Z, the other two fit X by Y either way round");
+  command
+      ->add_option("--heightmap-resolution", args->heightmap_resolution,
+                   "Height maps in OUTDIR/fabrication: pixels per millimetre, > 0; default: 1024 "
+                   "pixels along the longest footprint side of the largest block")
+      ->check(CLI::PositiveNumber);
   command
       ->add_option("--overhang", args->options.field.overhang_degrees,
                    "For support-free 3D printing: allow overhangs up to this angle, degrees "

@@ -38,6 +38,9 @@ struct DecomposeOptions {
   FieldOptions field;
   /// Machine work volume (X, Y, Z), millimetres; nullopt: unlimited. See SizeLimits.
   std::optional<Vec3> chamber_mm;
+  /// Height maps of the blocks (OUTDIR/fabrication), pixels per millimetre, > 0; nullopt:
+  /// 1024 pixels along the longest footprint side of the largest block.
+  std::optional<double> heightmap_pixels_per_mm;
   GrowOptions grow;
   CoverOptions cover;
   ResolveOptions resolve;
@@ -63,6 +66,9 @@ struct Decomposition {
   std::vector<Mesh> input_frame_blocks;        ///< the same blocks in the input's frame
   std::optional<ValidationReport> validation;  ///< absent when stopped after the boxes
   std::vector<StageTiming> timings;
+  /// What the user must know of the written files, one line each (e.g. a block that does not
+  /// fit the chamber); filled by decompose_file.
+  std::vector<std::string> warnings;
 };
 
 /// Called when a stage starts ("grow", empty message) and ends (a summary of its result).

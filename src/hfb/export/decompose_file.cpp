@@ -16,7 +16,7 @@ Decomposition decompose_and_write(const Mesh& mesh, const std::string& input_lab
   if (options.stop_after_boxes) {
     write_candidate_boxes(d, outdir, protected_inputs);
   } else {
-    write_decomposition(d, options, input_label, outdir, protected_inputs);
+    d.warnings = write_decomposition(d, options, input_label, outdir, protected_inputs);
   }
   return d;
 }

@@ -7,6 +7,7 @@
 
 #include "hfb/core/error.hpp"
 #include "hfb/core/staged_output.hpp"
+#include "hfb/export/fabrication.hpp"
 #include "hfb/mesh/io.hpp"
 #include "hfb/validate/decomposition_format.hpp"
 
@@ -159,17 +160,21 @@ json decomposition_json(const Decomposition& d, const DecomposeOptions& options,
   return result;
 }
 
-void write_decomposition(const Decomposition& d, const DecomposeOptions& options,
-                         const std::string& input, const fs::path& outdir,
-                         const std::vector<fs::path>& protected_inputs) {
+std::vector<std::string> write_decomposition(const Decomposition& d,
+                                             const DecomposeOptions& options,
+                                             const std::string& input, const fs::path& outdir,
+                                             const std::vector<fs::path>& protected_inputs) {
   StagedDirectory staged(outdir, protected_inputs);
   const fs::path blocks = staged.path() / "blocks";
   fs::create_directories(blocks);
   const int count = static_cast<int>(d.input_frame_blocks.size());
   for (int i = 0; i < count; ++i)
     write_mesh(d.input_frame_blocks[i], blocks / block_file_name(i, count));
-  write_json(decomposition_json(d, options, input), staged.path() / decomposition_file_name);
+  json manifest = decomposition_json(d, options, input);
+  std::vector<std::string> warnings = write_fabrication(d, options, staged.path(), manifest);
+  write_json(manifest, staged.path() / decomposition_file_name);
   staged.commit();
+  return warnings;
 }
 
 void write_candidate_boxes(const Decomposition& d, const fs::path& outdir,

@@ -22,10 +22,12 @@ std::string block_file_name(int index, int block_count);
 nlohmann::json decomposition_json(const Decomposition& d, const DecomposeOptions& options,
                                   const std::string& input);
 
-/// Writes the folder. `protected_inputs` are never overwritten (UsageError instead).
-void write_decomposition(const Decomposition& d, const DecomposeOptions& options,
-                         const std::string& input, const std::filesystem::path& outdir,
-                         const std::vector<std::filesystem::path>& protected_inputs);
+/// Writes the folder, with the fabrication and assembly files (write_fabrication), and returns
+/// write_fabrication's warnings. `protected_inputs` are never overwritten (UsageError instead).
+std::vector<std::string> write_decomposition(
+    const Decomposition& d, const DecomposeOptions& options, const std::string& input,
+    const std::filesystem::path& outdir,
+    const std::vector<std::filesystem::path>& protected_inputs);
 
 /// For --stop-after boxes: OUTDIR/boxes.json (every candidate box with its direction, seed
 /// face and covered faces count) and OUTDIR/boxes.obj (their outlines as line elements, one

@@ -1,0 +1,195 @@
+#include "hfb/export/fabrication.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "hfb/core/error.hpp"
+#include "hfb/export/assembly.hpp"
+#include "hfb/export/chamber_fit.hpp"
+#include "hfb/export/decomposition_writer.hpp"
+#include "hfb/export/gltf.hpp"
+#include "hfb/export/heightmap.hpp"
+#include "hfb/export/threemf.hpp"
+#include "hfb/mesh/io.hpp"
+
+namespace fs = std::filesystem;
+
+namespace hfb {
+namespace {
+
+using nlohmann::json;
+
+json vector_json(const Vec3& v) {
+  return json::array({v.x(), v.y(), v.z()});
+}
+
+json rows_json(const Eigen::Matrix4d& m) {
+  json rows = json::array();
+  for (int r = 0; r < 4; ++r) rows.push_back(json::array({m(r, 0), m(r, 1), m(r, 2), m(r, 3)}));
+  return rows;
+}
+
+std::string stock_text(const Vec3& v) {
+  char text[96];
+  std::snprintf(text, sizeof text, "%.3f x %.3f x %.3f mm", v.x(), v.y(), v.z());
+  return text;
+}
+
+void write_json(const json& content, const fs::path& path) {
+  std::ofstream file(path);
+  file << content.dump(2) << '\n';
+  if (!file) throw IoError("cannot write '" + path.string() + "'");
+}
+
+struct Posed {
+  FabricationPose pose;
+  LaidBlock laid;
+};
+
+std::vector<Posed> pose_blocks(const Decomposition& d, const DecomposeOptions& options) {
+  const int count = static_cast<int>(d.blocks.blocks.size());
+  std::vector<Posed> result;
+  for (int i = 0; i < count; ++i) {
+    const Block& b = d.blocks.blocks[i];
+    Posed p;
+    p.pose = fabrication_pose(b.mesh, b.direction, d.rotation, options.unit, options.chamber_mm,
+                              chamber_tolerance_mm);
+    p.laid = {fs::path(block_file_name(i, count)).stem().string(), b.direction,
+              apply_pose(b.mesh, p.pose), p.pose.to_assembly_mm};
+    result.push_back(std::move(p));
+  }
+  return result;
+}
+
+// --heightmap-resolution, or default_heightmap_pixels along the largest footprint side.
+double pixels_per_mm(const std::vector<Posed>& blocks, const DecomposeOptions& options) {
+  if (options.heightmap_pixels_per_mm) return *options.heightmap_pixels_per_mm;
+  double longest = 0.0;
+  for (const Posed& p : blocks) {
+    longest = std::max({longest, p.pose.stock_mm.x(), p.pose.stock_mm.y()});
+  }
+  return longest > 0.0 ? default_heightmap_pixels / longest : 1.0;
+}
+
+// Each block's STL and height map, and its "fabrication" entry.
+void write_block_files(const std::vector<Posed>& blocks, double resolution, const fs::path& folder,
+                       json& manifest) {
+  fs::create_directories(folder / "fabrication");
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    const Posed& p = blocks[i];
+    const std::string stem = "fabrication/" + p.laid.name;
+    write_mesh(p.laid.mesh_mm, folder / (stem + ".stl"));
+    const HeightMap map = height_map(p.laid.mesh_mm, p.pose.stock_mm, resolution);
+    write_height_png(map, folder / (stem + "-height.png"));
+    write_json(height_map_sidecar(map, p.laid.name + "-height.png"),
+               folder / (stem + "-height.json"));
+    manifest["blocks"][i]["fabrication"] = {{"stl", stem + ".stl"},
+                                            {"height_map", stem + "-height.png"},
+                                            {"height_map_sidecar", stem + "-height.json"},
+                                            {"stock_mm", vector_json(p.pose.stock_mm)},
+                                            {"to_assembly_mm", rows_json(p.pose.to_assembly_mm)}};
+  }
+}
+
+// The "chamber" section and the per-block verdicts; one warning per block that does not fit.
+std::vector<std::string> check_chamber(const std::vector<Posed>& blocks, const Vec3& chamber_mm,
+                                       json& manifest) {
+  std::vector<std::string> warnings;
+  json not_fitting = json::array();
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    const Vec3& stock = blocks[i].pose.stock_mm;
+    const ChamberFit fit = check_chamber_fit(stock, chamber_mm, chamber_tolerance_mm);
+    json& entry = manifest["blocks"][i]["fabrication"];
+    entry["fits_chamber"] = fit.fits();
+    if (fit.fits()) continue;
+    entry["chamber_problem"] = fit.reason;
+    not_fitting.push_back({{"block", i}, {"stock_mm", vector_json(stock)}, {"reason", fit.reason}});
+    warnings.push_back(blocks[i].laid.name + " (stock " + stock_text(stock) +
+                       ") does not fit the chamber " + stock_text(chamber_mm) + ": " + fit.reason);
+  }
+  manifest["chamber"] = {{"size_mm", vector_json(chamber_mm)},
+                         {"tolerance_mm", chamber_tolerance_mm},
+                         {"all_fit", not_fitting.empty()},
+                         {"not_fitting", not_fitting}};
+  return warnings;
+}
+
+json steps_json(const std::vector<AssemblyStep>& steps) {
+  json result = json::array();
+  for (const AssemblyStep& s : steps) {
+    result.push_back({{"block", s.block}, {"blocked_by", s.blocked_by}});
+  }
+  return result;
+}
+
+std::string names(const std::vector<int>& indices, const std::vector<Posed>& blocks) {
+  std::string text;
+  for (int i : indices) text += (text.empty() ? "" : ", ") + blocks[i].laid.name;
+  return text;
+}
+
+// The "assembly" section and the per-block steps; one warning per block that cannot slide in.
+std::vector<std::string> plan(const Decomposition& d, const std::vector<Posed>& blocks,
+                              json& manifest) {
+  Box all;
+  for (const Block& b : d.blocks.blocks) all.extend(bounding_box(b.mesh));
+  const AssemblyPlan assembly = plan_assembly(
+      d.blocks.blocks, assembly_tolerance_fraction * std::max(all.diagonal(), 1e-300));
+  std::vector<std::string> warnings;
+  json order = json::array();
+  for (std::size_t k = 0; k < assembly.order.size(); ++k) {
+    const AssemblyStep& s = assembly.order[k];
+    const Direction insertion = opposite(d.blocks.blocks[s.block].direction);
+    json& entry = manifest["blocks"][s.block]["fabrication"];
+    entry["assembly_step"] = k;
+    entry["insertion_direction"] = std::string(to_string(insertion));
+    entry["insertion_vector"] = vector_json(d.rotation.transpose() * unit_vector(insertion));
+    order.push_back(s.block);
+    if (!s.blocked_by.empty()) {
+      warnings.push_back(blocks[s.block].laid.name + " cannot slide into place along " +
+                         std::string(to_string(insertion)) +
+                         " (milling frame): " + names(s.blocked_by, blocks) +
+                         " block the way in every assembly order found");
+    }
+  }
+  const bool reordered =
+      !std::equal(assembly.order.begin(), assembly.order.end(), assembly.inverse_processing.begin(),
+                  [](const AssemblyStep& a, const AssemblyStep& b) { return a.block == b.block; });
+  manifest["assembly"] = {
+      {"order", order},
+      {"collision_free", assembly.collision_free()},
+      {"reordered", reordered},
+      {"steps", steps_json(assembly.order)},
+      {"inverse_processing_order", steps_json(assembly.inverse_processing)},
+      {"tolerance", assembly.tolerance},
+  };
+  return warnings;
+}
+
+}  // namespace
+
+std::vector<std::string> write_fabrication(const Decomposition& d, const DecomposeOptions& options,
+                                           const fs::path& folder, json& manifest) {
+  const std::vector<Posed> blocks = pose_blocks(d, options);
+  const double resolution = pixels_per_mm(blocks, options);
+  write_block_files(blocks, resolution, folder, manifest);
+  std::vector<LaidBlock> laid;
+  for (const Posed& p : blocks) laid.push_back(p.laid);
+  write_threemf(laid, folder / "assembly.3mf");
+  write_glb(laid, folder / "assembly.glb");
+  manifest["fabrication"] = {{"millimetres_per_model_unit", millimetres_per_unit(options.unit)},
+                             {"height_map_pixels_per_mm", resolution},
+                             {"stl", "fabrication/block-NN.stl"},
+                             {"assembly_3mf", "assembly.3mf"},
+                             {"assembly_glb", "assembly.glb"}};
+  std::vector<std::string> warnings;
+  if (options.chamber_mm) warnings = check_chamber(blocks, *options.chamber_mm, manifest);
+  const std::vector<std::string> stuck = plan(d, blocks, manifest);
+  warnings.insert(warnings.end(), stuck.begin(), stuck.end());
+  return warnings;
+}
+
+}  // namespace hfb
