@@ -1,5 +1,7 @@
 #include "hfb/export/decompose_file.hpp"
 
+#include <chrono>
+
 #include "hfb/export/decomposition_writer.hpp"
 #include "hfb/mesh/load.hpp"
 
@@ -16,7 +18,16 @@ Decomposition decompose_and_write(const Mesh& mesh, const std::string& input_lab
   if (options.stop_after_boxes) {
     write_candidate_boxes(d, outdir, protected_inputs);
   } else {
+    const auto start = std::chrono::steady_clock::now();
+    if (progress) progress("export", "", 0.0);
     d.warnings = write_decomposition(d, options, input_label, outdir, protected_inputs);
+    const std::chrono::duration<double> seconds = std::chrono::steady_clock::now() - start;
+    if (progress) {
+      progress("export",
+               std::to_string(d.blocks.blocks.size()) +
+                   " blocks with fabrication files, assembly.3mf and assembly.glb",
+               seconds.count());
+    }
   }
   return d;
 }

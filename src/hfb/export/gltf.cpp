@@ -33,13 +33,10 @@ std::array<double, 4> direction_colour(Direction d) {
   return colour;
 }
 
-// Input frame (mm, Z up) -> glTF (m, Y up).
-Eigen::Matrix4d to_gltf_frame() {
-  Eigen::Matrix4d m = Eigen::Matrix4d::Zero();
-  m(0, 0) = 1e-3;
-  m(1, 2) = 1e-3;
-  m(2, 1) = -1e-3;
-  m(3, 3) = 1.0;
+// Input frame, Z up -> glTF, Y up: (x, y, z) -> (x, z, -y).
+Eigen::Matrix3d y_up() {
+  Eigen::Matrix3d m;
+  m << 1, 0, 0, 0, 0, 1, 0, -1, 0;
   return m;
 }
 
@@ -108,8 +105,12 @@ void add_mesh(Document& doc, const LaidBlock& block, int material) {
                                    {"mode", 4}}}}});
 }
 
+// Positions are metres of the fabrication pose: the rotation of `to_assembly_mm` applies as
+// it is, its translation in metres.
 json node_matrix(const Eigen::Matrix4d& to_assembly_mm) {
-  const Eigen::Matrix4d m = to_gltf_frame() * to_assembly_mm;
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  m.topLeftCorner<3, 3>() = y_up() * to_assembly_mm.topLeftCorner<3, 3>();
+  m.topRightCorner<3, 1>() = 1e-3 * (y_up() * to_assembly_mm.topRightCorner<3, 1>());
   json column_major = json::array();
   for (int column = 0; column < 4; ++column) {
     for (int row = 0; row < 4; ++row) column_major.push_back(m(row, column));
