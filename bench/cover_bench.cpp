@@ -5,11 +5,12 @@
 //
 // Usage: cover_bench [--seconds S] [--seeds N] [--elements E] [--sets B] [--log L] [--compare]
 //   --log sets CBC's log level (default 0).
-//        [--model FILE.obj]...
+//        [--model FILE.obj]... [--no-pruning]
 //   --compare also runs, for each instance: without tie-break (the fewest sets only), the same
 //   with CbcModel::branchAndBound alone, and without the reductions (the raw program).
 //   --model grows the candidate boxes of a model (default growth options, no height limit, as
-//   oriented in the file) and covers those instead of the random instances.
+//   oriented in the file) and covers those instead of the random instances; --no-pruning
+//   grows them without the pruning heuristic (every face seeds, up to three directions).
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -187,7 +188,8 @@ void run_configurations(const char* instance, int seed, const hfb::SetCoverProbl
 }
 
 // The real thing: candidates grown on a model (as stored, no height limit, default options).
-bool run_model(const std::string& path, const std::vector<Configuration>& configurations) {
+bool run_model(const std::string& path, bool pruning,
+               const std::vector<Configuration>& configurations) {
   const std::optional<hfb::Mesh> mesh = read_obj(path);
   if (!mesh) {
     std::fprintf(stderr, "cannot read %s\n", path.c_str());
@@ -196,7 +198,9 @@ bool run_model(const std::string& path, const std::vector<Configuration>& config
   const auto start = std::chrono::steady_clock::now();
   hfb::Candidates candidates;
   try {
-    candidates = hfb::grow_candidates(*mesh, hfb::GrowOptions{});
+    hfb::GrowOptions grow;
+    grow.pruning = pruning;
+    candidates = hfb::grow_candidates(*mesh, grow);
   } catch (const hfb::Error& error) {
     std::fprintf(stderr, "%s: growth failed: %s\n", path.c_str(), error.what());
     return true;
@@ -213,6 +217,7 @@ struct Arguments {
   double seconds = 60.0;
   int seeds = 3, elements = 40000, sets = 2000, log_level = 0;
   bool compare = false;
+  bool pruning = true;
   std::vector<std::string> models;
 };
 
@@ -220,8 +225,8 @@ std::optional<Arguments> parse_arguments(int argc, char** argv) {
   Arguments a;
   for (int i = 1; i < argc; ++i) {
     const std::string name = argv[i];
-    if (name == "--compare") {
-      a.compare = true;
+    if (name == "--compare" || name == "--no-pruning") {
+      (name == "--compare" ? a.compare : a.pruning) = name == "--compare";
       continue;
     }
     if (i + 1 >= argc) return std::nullopt;
@@ -250,7 +255,7 @@ int main(int argc, char** argv) {
   if (!arguments) {
     std::fprintf(stderr,
                  "usage: %s [--seconds S] [--seeds N] [--elements E] [--sets B] [--log L] "
-                 "[--compare] [--model FILE.obj]...\n",
+                 "[--compare] [--model FILE.obj]... [--no-pruning]\n",
                  argv[0]);
     return 2;
   }
@@ -272,7 +277,7 @@ int main(int argc, char** argv) {
   print_header();
   if (!a.models.empty()) {
     for (const std::string& path : a.models) {
-      if (!run_model(path, configurations)) return 1;
+      if (!run_model(path, a.pruning, configurations)) return 1;
     }
     return 0;
   }
