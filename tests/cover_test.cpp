@@ -221,6 +221,38 @@ TEST(CoverReduce, ReducedProgramHasTheSameOptimum) {
   }
 }
 
+bool includes(const std::vector<int>& big, const std::vector<int>& small) {
+  return std::includes(big.begin(), big.end(), small.begin(), small.end());
+}
+
+TEST(CoverReduce, ReachesAFixpoint) {
+  // Pairwise checks of every rule on the result: nothing is left to reduce.
+  for (std::uint64_t seed = 1; seed <= 100; ++seed) {
+    const SetCoverProblem problem = random_problem(60, 30, 0.04 + 0.02 * (seed % 6), seed);
+    std::vector<int> quality;
+    for (double p : problem.preference) quality.push_back(quantised(p, 10));  // many ties
+    const ReducedProblem r = reduce(problem, quality);
+    const int columns = static_cast<int>(r.columns.size());
+    const std::vector<std::vector<int>> column_rows = transpose(r.rows, columns);
+    for (std::size_t a = 0; a < r.rows.size(); ++a) {
+      ASSERT_GE(r.rows[a].size(), 2u) << "seed " << seed << ": a row with a single set";
+      for (std::size_t b = 0; b < r.rows.size(); ++b) {
+        ASSERT_TRUE(a == b || !includes(r.rows[b], r.rows[a]))
+            << "seed " << seed << ": row " << b << " is implied by row " << a;
+      }
+    }
+    for (int a = 0; a < columns; ++a) {
+      ASSERT_FALSE(column_rows[a].empty()) << "seed " << seed;
+      for (int b = 0; b < columns; ++b) {
+        const bool dominated = a != b && includes(column_rows[b], column_rows[a]) &&
+                               quality[r.columns[b]] >= quality[r.columns[a]];
+        ASSERT_FALSE(dominated) << "seed " << seed << ": set " << r.columns[a]
+                                << " is dominated by set " << r.columns[b];
+      }
+    }
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Greedy start.
 

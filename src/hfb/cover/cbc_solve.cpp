@@ -54,8 +54,12 @@ CbcOutcome read_outcome(CbcModel& model, int column_count) {
   outcome.proven_optimal = model.isProvenOptimal();
   const double* x = model.bestSolution();
   if (x == nullptr || model.getNumCols() != column_count) {
-    outcome.message = model.isProvenInfeasible() ? "CBC declared the program infeasible"
-                                                 : "CBC returned no solution";
+    // The program is feasible (the start covers it); CBC says otherwise when the time limit
+    // cuts its preprocessing short.
+    outcome.message = model.isProvenInfeasible()
+                          ? "CBC declared the covering program infeasible, which it is not "
+                            "(seen when the time limit stops its preprocessing)"
+                          : "CBC returned no solution";
     return outcome;
   }
   for (int c = 0; c < column_count; ++c) {

@@ -19,7 +19,7 @@ struct ReducedProblem {
 /// `quality[s]` is set s's quantised preference (larger is better; all 0 without tie-break):
 /// a column only dominates another of no greater quality. `element_sets[e]` lists the sets
 /// covering element e, increasing, none empty. With apply false the program is returned as is.
-ReducedProblem reduce_cover(const std::vector<std::vector<int>>& element_sets, int set_count,
+ReducedProblem reduce_cover(std::vector<std::vector<int>> element_sets, int set_count,
                             const std::vector<int>& quality, bool apply);
 
 /// The transpose of `lists` (item -> the lists containing it), each increasing.
