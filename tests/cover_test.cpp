@@ -285,6 +285,18 @@ TEST(CoverGreedy, RedundancyPassRepairsTheClassicTrap) {
   EXPECT_EQ(with_middle, (std::vector<int>{0, 1}));
 }
 
+TEST(CoverGreedy, DisjointRowsBound) {
+  // Fewest columns first: {2}, then {0,1}, then {3,4}; {0,2} shares columns with both.
+  EXPECT_EQ(disjoint_rows_bound({{0, 1}, {2}, {0, 2}, {3, 4}}, 5), 3);
+  EXPECT_EQ(disjoint_rows_bound({{0, 1}, {1, 2}, {0, 2}}, 3), 1);  // the optimum is 2
+  EXPECT_EQ(disjoint_rows_bound({}, 0), 0);
+  for (std::uint64_t seed = 1; seed <= 100; ++seed) {
+    const SetCoverProblem problem = random_problem(12, 10, 0.15 + 0.03 * (seed % 10), seed);
+    const int bound = disjoint_rows_bound(transpose(problem.sets, 12), 10);
+    ASSERT_LE(bound, brute_force(make_problem(12, problem.sets), 1).count) << "seed " << seed;
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Whole solver.
 
@@ -361,6 +373,23 @@ TEST(CoverSolve, TrivialInstances) {
   EXPECT_EQ(one.chosen, (std::vector<int>{1}));
   EXPECT_EQ(one.lower_bound, 1);
   EXPECT_FALSE(one.solver_ran);  // decided by the reductions
+}
+
+TEST(CoverSolve, GreedyMeetingTheBoundNeedsNoSearch) {
+  // A ring of six elements and six sets of two neighbours: nothing reduces, the greedy cover
+  // has three sets and elements 0, 2, 4 have no set in common.
+  const std::vector<std::vector<int>> ring = {{0, 1}, {2, 3}, {4, 5}, {1, 2}, {3, 4}, {0, 5}};
+  const CoverResult plain = choose_cover(make_problem(6, ring));
+  EXPECT_EQ(plain.reduction.rows, 6);
+  EXPECT_EQ(plain.chosen.size(), 3u);
+  EXPECT_EQ(plain.status, CoverStatus::optimal);
+  EXPECT_EQ(plain.lower_bound, 3);
+  EXPECT_FALSE(plain.solver_ran);
+  // With preferences CBC still chooses between the two covers of three sets.
+  const CoverResult preferred = choose_cover(make_problem(6, ring, {0.9, 0.9, 0.1, 0.2, 0.2, 0.2}));
+  EXPECT_EQ(preferred.chosen, (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(preferred.status, CoverStatus::optimal);
+  EXPECT_TRUE(preferred.solver_ran);
 }
 
 TEST(CoverSolve, UncoveredElementIsReported) {

@@ -71,6 +71,23 @@ void remove_redundant(std::vector<int>& chosen, const std::vector<std::vector<in
   chosen = std::move(kept);
 }
 
+int disjoint_rows_bound(const std::vector<std::vector<int>>& rows, int column_count) {
+  std::vector<int> order(rows.size());
+  for (std::size_t r = 0; r < rows.size(); ++r) order[r] = static_cast<int>(r);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return rows[a].size() < rows[b].size(); });
+  std::vector<char> used(column_count, 0);
+  int bound = 0;
+  for (int r : order) {
+    if (std::any_of(rows[r].begin(), rows[r].end(), [&](int c) { return used[c] != 0; })) {
+      continue;
+    }
+    for (int c : rows[r]) used[c] = 1;
+    ++bound;
+  }
+  return bound;
+}
+
 bool covers_all(const std::vector<int>& chosen, const std::vector<std::vector<int>>& column_rows,
                 int row_count) {
   std::vector<char> covered(row_count, 0);

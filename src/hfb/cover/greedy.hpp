@@ -1,5 +1,5 @@
-// The classic ratio greedy for set cover with a redundancy-removal pass: CBC's starting
-// incumbent, and the answer when CBC fails.
+// The classic ratio greedy for set cover with a redundancy-removal pass (CBC's starting
+// incumbent, and the answer when CBC fails), and a greedy lower bound.
 #pragma once
 
 #include <vector>
@@ -18,6 +18,11 @@ std::vector<int> greedy_cover(const std::vector<std::vector<int>>& column_rows, 
 /// row; it stays a cover and comes back increasing.
 void remove_redundant(std::vector<int>& chosen, const std::vector<std::vector<int>>& column_rows,
                       int row_count, const std::vector<int>& quality);
+
+/// A lower bound on the size of any cover: rows no two of which share a column each need a
+/// column of their own. Rows are taken greedily, fewest columns first, then lower index.
+/// `rows[r]` lists the columns of row r (indices below column_count).
+int disjoint_rows_bound(const std::vector<std::vector<int>>& rows, int column_count);
 
 /// True when the chosen columns cover rows 0..row_count-1.
 bool covers_all(const std::vector<int>& chosen, const std::vector<std::vector<int>>& column_rows,

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <string>
 
 #include "hfb/core/error.hpp"
 #include "hfb/cover/cbc_solve.hpp"
@@ -113,67 +114,97 @@ bool usable(const CbcOutcome& outcome, const CoveringProgram& program) {
           static_cast<int>(outcome.chosen.size()) <= program.max_columns);
 }
 
-// Phase 2: among the covers with `fewest` columns, the largest quality sum, from `best`:
-// min sum (steps - quality) x with sum x <= fewest. Returns whether that was proven.
-bool break_ties(std::vector<int>& best, int fewest, CoveringProgram program,
-                const std::vector<int>& column_quality, const CoverOptions& options,
-                const Budget& budget) {
-  const double seconds = std::min(budget.left(), options.tie_break_seconds);
-  if (seconds <= 0.0) return false;
-  program.cost.clear();
-  for (int q : column_quality) program.cost.push_back(options.preference_steps - q);
-  program.max_columns = fewest;
-  program.start = best;
-  const CbcOutcome outcome = solve_with_cbc(program, cbc_settings(options, seconds));
-  if (!usable(outcome, program)) return false;
-  best = outcome.chosen;
-  return outcome.proven_optimal;
+struct CountPhase {
+  std::vector<int> cover;  ///< columns
+  int lower_bound = 0;     ///< on the number of columns
+  bool proven = false;     ///< cover has the fewest columns
+  bool solver_ran = false;
+  std::string failure;  ///< why CBC's answer was unusable (then cover is the start)
+};
+
+// Phase 1: the fewest columns, with unit costs (CBC prunes on the integral count). CBC is not
+// needed when the start already meets the disjoint-rows bound.
+CountPhase fewest_columns(const CoveringProgram& program, int packing_bound,
+                          const CoverOptions& options, const Budget& budget) {
+  CountPhase phase{program.start, packing_bound, false, false, {}};
+  if (packing_bound >= static_cast<int>(program.start.size())) {
+    phase.proven = true;
+    return phase;
+  }
+  const CbcOutcome outcome = solve_with_cbc(program, cbc_settings(options, budget.left()));
+  phase.solver_ran = true;
+  if (!usable(outcome, program)) {
+    phase.failure = outcome.has_solution ? "CBC returned a selection that does not cover every row"
+                                         : outcome.message;
+    return phase;
+  }
+  phase.cover = outcome.chosen;
+  phase.lower_bound = std::max(packing_bound, count_bound(outcome.best_bound, program.row_count));
+  phase.proven =
+      outcome.proven_optimal || phase.lower_bound >= static_cast<int>(phase.cover.size());
+  return phase;
 }
 
-// Greedy start, then CBC: phase 1 the fewest columns (unit costs: CBC prunes on the integral
-// count), phase 2 the tie-break among covers of that count. Fills chosen, status and bound.
+struct TieBreak {
+  bool solver_ran = false;
+  bool proven = false;
+};
+
+// Phase 2: among the covers with as many columns as `best`, the largest quality sum:
+// min sum (steps - quality) x with sum x <= |best|, from best.
+TieBreak break_ties(std::vector<int>& best, CoveringProgram program,
+                    const std::vector<int>& column_quality, const CoverOptions& options,
+                    const Budget& budget) {
+  const double seconds = std::min(budget.left(), options.tie_break_seconds);
+  if (seconds <= 0.0) return {};
+  program.cost.clear();
+  for (int q : column_quality) program.cost.push_back(options.preference_steps - q);
+  program.max_columns = static_cast<int>(best.size());
+  program.start = best;
+  const CbcOutcome outcome = solve_with_cbc(program, cbc_settings(options, seconds));
+  if (!usable(outcome, program)) return {true, false};
+  best = outcome.chosen;
+  return {true, outcome.proven_optimal};
+}
+
+// Greedy start, phase 1 (fewest sets), phase 2 (the tie-break among them). Fills chosen,
+// status, the bound and the timings.
 void solve_reduced(const SetCoverProblem& problem, const CoverOptions& options,
                    const ReducedProblem& reduced, const std::vector<int>& quality,
                    const Budget& budget, CoverResult& result) {
   const auto greedy_start = Clock::now();
   CoveringProgram program;
   program.row_count = static_cast<int>(reduced.rows.size());
-  program.column_rows = transpose(reduced.rows, static_cast<int>(reduced.columns.size()));
+  const int column_count = static_cast<int>(reduced.columns.size());
+  program.column_rows = transpose(reduced.rows, column_count);
   std::vector<int> column_quality;
   for (int s : reduced.columns) column_quality.push_back(quality[s]);
   program.start = greedy_cover(program.column_rows, program.row_count, column_quality);
-  program.cost.assign(reduced.columns.size(), 1.0);
+  program.cost.assign(column_count, 1.0);
+  const int packing_bound = disjoint_rows_bound(reduced.rows, column_count);
   result.greedy_seconds = seconds_since(greedy_start);
   const int forced = static_cast<int>(reduced.forced.size());
   result.greedy_size = forced + static_cast<int>(program.start.size());
 
   const auto solver_start = Clock::now();
-  result.solver_ran = true;
-  const CbcOutcome outcome = solve_with_cbc(program, cbc_settings(options, budget.left()));
-  if (!usable(outcome, program)) {
-    result.chosen = original_sets(program.start, reduced);
-    result.lower_bound = forced + 1;
-    result.status = CoverStatus::greedy_fallback;
-    result.solver_message = outcome.has_solution
-                                ? "CBC returned a selection that does not cover every row"
-                                : outcome.message;
-    result.solver_seconds = seconds_since(solver_start);
-    return;
-  }
-  std::vector<int> best = outcome.chosen;
-  const int fewest = static_cast<int>(best.size());
-  result.lower_bound = forced + count_bound(outcome.best_bound, program.row_count);
+  const CountPhase phase = fewest_columns(program, packing_bound, options, budget);
+  result.solver_ran = phase.solver_ran;
+  result.lower_bound = forced + phase.lower_bound;
+  std::vector<int> best = phase.cover;
   const bool ties_matter = std::any_of(column_quality.begin(), column_quality.end(),
                                        [&](int q) { return q != column_quality.front(); });
-  if (!outcome.proven_optimal) {
-    result.status =
-        result.lower_bound >= forced + fewest ? CoverStatus::optimal_count : CoverStatus::feasible;
+  if (!phase.failure.empty()) {
+    result.status = CoverStatus::greedy_fallback;
+    result.solver_message = phase.failure;
+  } else if (!phase.proven) {
+    result.status = CoverStatus::feasible;
   } else if (!ties_matter) {
     result.status = CoverStatus::optimal;
   } else {
     const auto tie_break_start = Clock::now();
-    const bool proven = break_ties(best, fewest, program, column_quality, options, budget);
-    result.status = proven ? CoverStatus::optimal : CoverStatus::optimal_count;
+    const TieBreak tie_break = break_ties(best, program, column_quality, options, budget);
+    result.solver_ran = result.solver_ran || tie_break.solver_ran;
+    result.status = tie_break.proven ? CoverStatus::optimal : CoverStatus::optimal_count;
     result.tie_break_seconds = seconds_since(tie_break_start);
   }
   result.solver_seconds = seconds_since(solver_start);
