@@ -285,6 +285,28 @@ TEST(CoverGreedy, RedundancyPassRepairsTheClassicTrap) {
   EXPECT_EQ(with_middle, (std::vector<int>{0, 1}));
 }
 
+TEST(CoverGreedy, SwapsImproveTheTieBreak) {
+  // Sets: A = {0,1}, B = {2}, C = {1,2}, D = {0,1}. D replaces A (higher quality, covers what
+  // only A covers); C does not replace B (lower quality).
+  const std::vector<std::vector<int>> sets = {{0, 1}, {2}, {1, 2}, {0, 1}};
+  const std::vector<int> quality = {1, 5, 1, 9};
+  std::vector<int> chosen = {0, 1};
+  improve_by_swaps(chosen, sets, transpose(sets, 3), quality);
+  EXPECT_EQ(chosen, (std::vector<int>{1, 3}));
+  for (std::uint64_t seed = 1; seed <= 50; ++seed) {
+    const SetCoverProblem problem = random_problem(40, 25, 0.1, seed);
+    std::vector<int> q;
+    for (double p : problem.preference) q.push_back(quantised(p, 1000));
+    std::vector<int> cover = greedy_cover(problem.sets, 40, std::vector<int>(25, 0));
+    const std::size_t size = cover.size();
+    const int before = quality_sum(problem, cover, 1000);
+    improve_by_swaps(cover, problem.sets, transpose(problem.sets, 40), q);
+    ASSERT_TRUE(is_cover(problem, cover)) << "seed " << seed;
+    EXPECT_EQ(cover.size(), size);
+    EXPECT_GE(quality_sum(problem, cover, 1000), before);
+  }
+}
+
 TEST(CoverGreedy, DisjointRowsBound) {
   // Fewest columns first: {2}, then {0,1}, then {3,4}; {0,2} shares columns with both.
   EXPECT_EQ(disjoint_rows_bound({{0, 1}, {2}, {0, 2}, {3, 4}}, 5), 3);

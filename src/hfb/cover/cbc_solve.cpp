@@ -7,6 +7,7 @@
 
 #include <coin/CbcModel.hpp>
 #include <coin/CbcSolver.hpp>
+#include <coin/ClpSimplex.hpp>
 #include <coin/CoinError.hpp>
 #include <coin/OsiClpSolverInterface.hpp>
 
@@ -125,9 +126,22 @@ CbcOutcome run_branch_and_bound(const OsiClpSolverInterface& solver, const Cover
   double start_objective = 0.0;
   for (int c : program.start) start_objective += program.cost[c];
   model.setBestSolution(x.data(), column_count, start_objective, true);
-  model.initialSolve();
+  model.initialSolve();  // from the solved relaxation's basis: no iterations
   model.branchAndBound();
   return read_outcome(model, column_count);
+}
+
+// CBC does not watch its time limit while it solves the root LP, which takes minutes on
+// programs of millions of entries: solve it here under the limit first (CBC then starts from
+// the optimal basis). False when the limit stopped it.
+bool solve_relaxation(OsiClpSolverInterface& solver, double seconds) {
+  ClpSimplex& clp = *solver.getModelPtr();
+  double no_limit = -1.0;
+  clp.getDblParam(ClpMaxWallSeconds, no_limit);
+  clp.setMaximumWallSeconds(seconds);
+  solver.initialSolve();
+  clp.setMaximumWallSeconds(no_limit);
+  return solver.isProvenOptimal();
 }
 
 }  // namespace
@@ -135,7 +149,13 @@ CbcOutcome run_branch_and_bound(const OsiClpSolverInterface& solver, const Cover
 CbcOutcome solve_with_cbc(const CoveringProgram& program, const CbcSettings& settings) {
   const std::lock_guard<std::mutex> lock(cbc_mutex);
   try {
-    const OsiClpSolverInterface solver = build_solver(program, settings.log_level);
+    OsiClpSolverInterface solver = build_solver(program, settings.log_level);
+    if (!solve_relaxation(solver, settings.seconds)) {
+      CbcOutcome outcome;
+      outcome.timed_out = true;
+      outcome.message = "the time limit ran out while solving the LP relaxation";
+      return outcome;
+    }
     return settings.driver == CbcDriver::standard ? run_standard(solver, program, settings)
                                                   : run_branch_and_bound(solver, program, settings);
   } catch (const CoinError& error) {

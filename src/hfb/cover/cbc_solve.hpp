@@ -30,7 +30,8 @@ struct CbcOutcome {
   std::vector<int> chosen;  ///< column indices, increasing (when has_solution)
   double best_bound = 0.0;  ///< proven lower bound on the objective
   bool proven_optimal = false;
-  std::string message;  ///< what went wrong, when there is no solution
+  bool timed_out = false;  ///< the LP relaxation alone took the whole limit: no answer
+  std::string message;     ///< what went wrong, when there is no solution
 };
 
 /// Solves the program with CBC. Never throws for solver trouble: reports it in the outcome.

@@ -71,6 +71,66 @@ void remove_redundant(std::vector<int>& chosen, const std::vector<std::vector<in
   chosen = std::move(kept);
 }
 
+namespace {
+
+// The rows only column c covers among the chosen ones.
+std::vector<int> private_rows(int c, const std::vector<std::vector<int>>& column_rows,
+                              const std::vector<int>& cover_count) {
+  std::vector<int> rows;
+  for (int r : column_rows[c]) {
+    if (cover_count[r] == 1) rows.push_back(r);
+  }
+  return rows;
+}
+
+// The best replacement for chosen column c, or -1.
+int best_replacement(int c, const std::vector<char>& is_chosen,
+                     const std::vector<std::vector<int>>& column_rows,
+                     const std::vector<std::vector<int>>& row_columns,
+                     const std::vector<int>& quality, const std::vector<int>& cover_count) {
+  const std::vector<int> only_c = private_rows(c, column_rows, cover_count);
+  if (only_c.empty()) return -1;  // redundant: remove_redundant's business
+  int best = -1;
+  for (int b : row_columns[only_c.front()]) {
+    if (is_chosen[b] || quality[b] <= quality[c]) continue;
+    if (best >= 0 && quality[b] <= quality[best]) continue;  // increasing b: ties keep the lower
+    if (std::includes(column_rows[b].begin(), column_rows[b].end(), only_c.begin(), only_c.end())) {
+      best = b;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+void improve_by_swaps(std::vector<int>& chosen, const std::vector<std::vector<int>>& column_rows,
+                      const std::vector<std::vector<int>>& row_columns,
+                      const std::vector<int>& quality) {
+  std::vector<int> cover_count(row_columns.size(), 0);
+  std::vector<char> is_chosen(column_rows.size(), 0);
+  for (int c : chosen) {
+    is_chosen[c] = 1;
+    for (int r : column_rows[c]) ++cover_count[r];
+  }
+  // Every swap raises the quality sum, so this ends.
+  for (bool swapped = true; swapped;) {
+    swapped = false;
+    std::sort(chosen.begin(), chosen.end(),
+              [&](int a, int b) { return std::tie(quality[a], a) < std::tie(quality[b], b); });
+    for (int& c : chosen) {
+      const int b = best_replacement(c, is_chosen, column_rows, row_columns, quality, cover_count);
+      if (b < 0) continue;
+      for (int r : column_rows[c]) --cover_count[r];
+      for (int r : column_rows[b]) ++cover_count[r];
+      is_chosen[c] = 0;
+      is_chosen[b] = 1;
+      c = b;
+      swapped = true;
+    }
+  }
+  std::sort(chosen.begin(), chosen.end());
+}
+
 int disjoint_rows_bound(const std::vector<std::vector<int>>& rows, int column_count) {
   std::vector<int> order(rows.size());
   for (std::size_t r = 0; r < rows.size(); ++r) order[r] = static_cast<int>(r);

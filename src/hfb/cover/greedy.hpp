@@ -19,6 +19,15 @@ std::vector<int> greedy_cover(const std::vector<std::vector<int>>& column_rows, 
 void remove_redundant(std::vector<int>& chosen, const std::vector<std::vector<int>>& column_rows,
                       int row_count, const std::vector<int>& quality);
 
+/// Tie-break by local search: while some chosen column can be replaced by one of higher
+/// quality that covers every row only it covers, replace it (the highest quality, then the
+/// lower index; chosen columns taken lowest quality first, then lower index). `chosen` stays a
+/// cover of the same size and comes back increasing. row_columns is the transpose of
+/// column_rows.
+void improve_by_swaps(std::vector<int>& chosen, const std::vector<std::vector<int>>& column_rows,
+                      const std::vector<std::vector<int>>& row_columns,
+                      const std::vector<int>& quality);
+
 /// A lower bound on the size of any cover: rows no two of which share a column each need a
 /// column of their own. Rows are taken greedily, fewest columns first, then lower index.
 /// `rows[r]` lists the columns of row r (indices below column_count).

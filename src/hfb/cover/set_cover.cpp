@@ -133,6 +133,7 @@ CountPhase fewest_columns(const CoveringProgram& program, int packing_bound,
   }
   const CbcOutcome outcome = solve_with_cbc(program, cbc_settings(options, budget.left()));
   phase.solver_ran = true;
+  if (outcome.timed_out) return phase;  // the start and the bound, unproven
   if (!usable(outcome, program)) {
     phase.failure = outcome.has_solution ? "CBC returned a selection that does not cover every row"
                                          : outcome.message;
@@ -167,8 +168,8 @@ TieBreak break_ties(std::vector<int>& best, CoveringProgram program,
   return {true, outcome.proven_optimal};
 }
 
-// Greedy start, phase 1 (fewest sets), phase 2 (the tie-break among them). Fills chosen,
-// status, the bound and the timings.
+// Greedy start, phase 1 (fewest sets), swaps and phase 2 (the tie-break among them). Fills
+// chosen, status, the bound and the timings.
 void solve_reduced(const SetCoverProblem& problem, const CoverOptions& options,
                    const ReducedProblem& reduced, const std::vector<int>& quality,
                    const Budget& budget, CoverResult& result) {
@@ -193,6 +194,8 @@ void solve_reduced(const SetCoverProblem& problem, const CoverOptions& options,
   std::vector<int> best = phase.cover;
   const bool ties_matter = std::any_of(column_quality.begin(), column_quality.end(),
                                        [&](int q) { return q != column_quality.front(); });
+  // Cheap first: swaps improve the tie-break of any cover, phase 2 may then prove the best.
+  if (ties_matter) improve_by_swaps(best, program.column_rows, reduced.rows, column_quality);
   if (!phase.failure.empty()) {
     result.status = CoverStatus::greedy_fallback;
     result.solver_message = phase.failure;

@@ -88,7 +88,7 @@ struct CoverResult {
   double gap = 0.0;             ///< (chosen.size() - lower_bound) / chosen.size(), 0 if optimal
   double preference_sum = 0.0;  ///< sum of the chosen sets' preferences (0 without them)
   int greedy_size = 0;          ///< size of the greedy cover CBC started from
-  bool solver_ran = false;      ///< false when the reductions alone decided everything
+  bool solver_ran = false;      ///< false when the reductions or the disjoint-rows bound decided
   std::string solver_message;   ///< why the greedy cover was used, for greedy_fallback
   ReductionStats reduction;
   double greedy_seconds = 0.0;     ///< wall-clock time of the greedy start
