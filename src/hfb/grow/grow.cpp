@@ -9,33 +9,16 @@
 #include "hfb/core/error.hpp"
 #include "hfb/core/random.hpp"
 #include "hfb/grow/coverage.hpp"
+#include "hfb/grow/patches.hpp"
 #include "hfb/grow/refine.hpp"
 #include "hfb/mesh/facing.hpp"
 
 namespace hfb {
 namespace {
 
-using ObstacleSets = std::array<ObstacleSet, 6>;
-
 Corners corners_of(const Mesh& mesh, int f) {
   const Triangle& t = mesh.faces[f];
   return {mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]};
-}
-
-// Per direction: the faces a box milled along it must not contain, plus the deep points.
-ObstacleSets build_obstacles(const Mesh& mesh, double overhang_degrees,
-                             const std::vector<Vec3>& deep_points) {
-  ObstacleSets sets;
-  tbb::parallel_for(0, 6, [&](int i) {
-    const Direction d = all_directions[i];
-    std::vector<Corners> obstacles;
-    for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
-      if (faces_against(mesh, f, d, overhang_degrees)) obstacles.push_back(corners_of(mesh, f));
-    }
-    for (const Vec3& p : deep_points) obstacles.push_back({p, p, p});
-    sets[i] = ObstacleSet(std::move(obstacles));
-  });
-  return sets;
 }
 
 // Directions a box containing face f may be milled along, nearest axis first: those the
@@ -128,7 +111,7 @@ void refine_until_seedable(Mesh& mesh, ObstacleSets& obstacles, const GrowOption
     }
     RefineResult refined = refine_faces(mesh, missing);
     ObstacleSets refined_obstacles =
-        build_obstacles(refined.mesh, options.overhang_degrees, deep_points);
+        build_obstacle_sets(refined.mesh, options.overhang_degrees, deep_points);
     std::vector<int> still_missing = faces_without_seed(refined.mesh, refined_obstacles, step);
     if (still_missing.size() >= missing.size())
       throw InputError(describe_unseedable(mesh, missing));
@@ -193,13 +176,57 @@ void remove_duplicates(Candidates& candidates) {
   candidates.covered_faces = std::move(covered);
 }
 
+// One candidate per separate surface piece a box covers (see patches.hpp).
+void split_candidates_into_patches(Candidates& candidates, const CoverageIndex& coverage) {
+  const Mesh& mesh = candidates.mesh;
+  const auto neighbours = face_neighbours(mesh);
+  std::vector<std::vector<Patch>> patches(candidates.boxes.size());
+  tbb::parallel_for(0, static_cast<int>(candidates.boxes.size()), [&](int i) {
+    const CandidateBox& c = candidates.boxes[i];
+    patches[i] = split_into_patches(mesh, neighbours, coverage, c.box, c.direction,
+                                    candidates.covered_faces[i]);
+  });
+  std::vector<CandidateBox> boxes;
+  std::vector<std::vector<int>> covered;
+  for (std::size_t i = 0; i < patches.size(); ++i) {
+    for (Patch& p : patches[i]) {
+      const CandidateBox& c = candidates.boxes[i];
+      const bool has_seed = std::binary_search(p.covered.begin(), p.covered.end(), c.seed_face);
+      boxes.push_back({p.box, c.direction, has_seed ? c.seed_face : p.covered.front(), c.shrunk});
+      covered.push_back(std::move(p.covered));
+    }
+  }
+  candidates.stats.patch_splits = static_cast<int>(boxes.size() - candidates.boxes.size());
+  candidates.boxes = std::move(boxes);
+  candidates.covered_faces = std::move(covered);
+}
+
 }  // namespace
 
+ObstacleSets build_obstacle_sets(const Mesh& mesh, double overhang_degrees,
+                                 const std::vector<Vec3>& deep_points) {
+  ObstacleSets sets;
+  tbb::parallel_for(0, 6, [&](int i) {
+    const Direction d = all_directions[i];
+    std::vector<Corners> obstacles;
+    for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+      if (faces_against(mesh, f, d, overhang_degrees)) obstacles.push_back(corners_of(mesh, f));
+    }
+    for (const Vec3& p : deep_points) obstacles.push_back({p, p, p});
+    sets[i] = ObstacleSet(std::move(obstacles));
+  });
+  return sets;
+}
+
 Candidates grow_candidates(const Mesh& input, const GrowOptions& options,
-                           const std::vector<Vec3>& deep_points) {
+                           const std::vector<Vec3>& deep_points, const FieldSet* fields) {
+  const bool paper = options.method == GrowthMethod::paper;
+  assert(!paper ||
+         (fields != nullptr && fields->options.overhang_degrees == options.overhang_degrees));
   Candidates result;
   result.mesh = input;
-  ObstacleSets obstacles = build_obstacles(result.mesh, options.overhang_degrees, deep_points);
+  ObstacleSets& obstacles = result.obstacles;
+  obstacles = build_obstacle_sets(result.mesh, options.overhang_degrees, deep_points);
   refine_until_seedable(result.mesh, obstacles, options, deep_points, result.stats);
 
   const Mesh& mesh = result.mesh;
@@ -210,20 +237,26 @@ Candidates grow_candidates(const Mesh& input, const GrowOptions& options,
   std::vector<char> covered(mesh.faces.size(), 0);
   for (std::size_t cursor = 0; cursor < order.size();) {
     const std::vector<Seed> batch = next_batch(mesh, obstacles, order, cursor, covered, options);
-    const std::size_t variants = options.orders.size();
+    const std::size_t variants = paper ? 1 : options.orders.size();
     std::vector<CandidateBox> grown(batch.size() * variants);
     std::vector<std::vector<int>> grown_covered(grown.size());
     tbb::parallel_for(0, static_cast<int>(grown.size()), [&](int i) {
       const Seed& s = batch[i / variants];
-      ExactGrowthOptions exact = options.exact;
-      exact.order = options.orders[i % variants];
-      const Box box =
-          grow_exact(s.box, s.direction, obstacles[static_cast<int>(s.direction)], limits, exact);
-      assert(covers(mesh, s.face, box));
-      grown[i] = {box, s.direction, s.face, false};
-      grown_covered[i] = coverage.covered_faces(box);
+      const ObstacleSet& set = obstacles[static_cast<int>(s.direction)];
+      if (paper) {
+        const PaperGrowthResult r =
+            grow_paper(s.box, s.direction, *fields, set, limits, options.paper, options.exact);
+        grown[i] = {r.box, s.direction, s.face, r.shrunk};
+      } else {
+        ExactGrowthOptions exact = options.exact;
+        exact.order = options.orders[i % variants];
+        grown[i] = {grow_exact(s.box, s.direction, set, limits, exact), s.direction, s.face, false};
+      }
+      assert(covers(mesh, s.face, grown[i].box));
+      grown_covered[i] = coverage.covered_faces(grown[i].box);
     });
     for (std::size_t i = 0; i < grown.size(); ++i) {
+      result.stats.shrunk_boxes += grown[i].shrunk;
       for (int f : grown_covered[i]) covered[f] = 1;
       result.boxes.push_back(grown[i]);
       result.covered_faces.push_back(std::move(grown_covered[i]));
@@ -231,6 +264,10 @@ Candidates grow_candidates(const Mesh& input, const GrowOptions& options,
   }
   result.stats.seeds = static_cast<int>(result.boxes.size());
   remove_duplicates(result);
+  if (options.split_patches) {
+    split_candidates_into_patches(result, coverage);
+    remove_duplicates(result);
+  }
   return result;
 }
 

@@ -7,12 +7,14 @@
 #include <vector>
 
 #include "hfb/grow/exact_growth.hpp"
+#include "hfb/grow/paper_growth.hpp"
 #include "hfb/mesh/mesh.hpp"
 
 namespace hfb {
 
 enum class GrowthMethod {
   exact,  ///< every face pushed to its exact limit (hfblocks' own method)
+  paper,  ///< the paper's energy minimisation on the direction fields, then checked exactly
 };
 
 struct GrowOptions {
@@ -34,8 +36,14 @@ struct GrowOptions {
   int max_refinement_rounds = 4;
   /// Growth steps; min_step in model units (> 0).
   ExactGrowthOptions exact;
+  /// Split boxes whose covered faces lie on separate pieces of the surface into one box per
+  /// piece, narrowed to it (see patches.hpp), so that the covering counts blocks.
+  bool split_patches = true;
   /// Every seed grows one box per order listed (non-empty): more orders, more diverse boxes.
+  /// The paper method grows one box per seed and shrinks failed boxes with `exact`'s order.
   std::vector<GrowthOrder> orders = {GrowthOrder::even, GrowthOrder::lateral_first};
+  /// The paper method's minimisation.
+  PaperGrowthOptions paper;
 };
 
 struct CandidateBox {
@@ -50,19 +58,32 @@ struct GrowStats {
   int refinement_rounds = 0;  ///< subdivision rounds run
   int refined_faces = 0;      ///< faces split 1-to-4 over all rounds
   int shrunk_boxes = 0;       ///< boxes the exact check had to shrink
+  int patch_splits = 0;       ///< extra boxes made by splitting boxes into surface pieces
 };
 
+/// Per direction (indexed by Direction), what a box milled along it must not contain.
+using ObstacleSets = std::array<ObstacleSet, 6>;
+
+/// The faces facing against each direction (with an overhang angle: overhanging more than
+/// it), plus the deep points of a height limit.
+ObstacleSets build_obstacle_sets(const Mesh& mesh, double overhang_degrees,
+                                 const std::vector<Vec3>& deep_points);
+
 struct Candidates {
-  Mesh mesh;  ///< the input, after any refinement; face indices below refer to it
+  Mesh mesh;               ///< the input, after any refinement; face indices below refer to it
+  ObstacleSets obstacles;  ///< for `mesh`: later stages re-check moved boxes exactly
   std::vector<CandidateBox> boxes;
   std::vector<std::vector<int>> covered_faces;  ///< per box, increasing
   GrowStats stats;
 };
 
 /// Grows the candidate boxes. `deep_points` are points too deep inside the solid under a
-/// height limit: no box may contain one in its interior. Throws InputError when some triangle
-/// cannot be covered by any valid box even after refinement, naming where.
+/// height limit: no box may contain one in its interior. `fields` (built from `mesh` with the
+/// same overhang angle) are required by GrowthMethod::paper and unused otherwise. Throws
+/// InputError when some triangle cannot be covered by any valid box even after refinement,
+/// naming where.
 Candidates grow_candidates(const Mesh& mesh, const GrowOptions& options,
-                           const std::vector<Vec3>& deep_points = {});
+                           const std::vector<Vec3>& deep_points = {},
+                           const FieldSet* fields = nullptr);
 
 }  // namespace hfb

@@ -1,0 +1,159 @@
+#include "hfb/resolve/resolve.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "hfb/core/error.hpp"
+#include "hfb/resolve/graph.hpp"
+#include "hfb/resolve/split.hpp"
+
+namespace hfb {
+namespace {
+
+struct WorkingBox {
+  PlacedBox placed;
+  int source;
+};
+
+std::vector<PlacedBox> placed_boxes(const std::vector<WorkingBox>& boxes) {
+  std::vector<PlacedBox> placed;
+  placed.reserve(boxes.size());
+  for (const WorkingBox& b : boxes) placed.push_back(b.placed);
+  return placed;
+}
+
+struct SplitChoice {
+  int victim = -1;  ///< the box that is split (b2)
+  std::vector<Box> pieces;
+  int material_pieces = std::numeric_limits<int>::max();  ///< pieces holding material
+  double smallest = 0.0;                                  ///< material of the smallest of them
+
+  // Fewer blocks first, then the largest smallest block (paper 4.3).
+  [[nodiscard]] bool better_than(const SplitChoice& other) const {
+    if (material_pieces != other.material_pieces) return material_pieces < other.material_pieces;
+    return smallest > other.smallest;
+  }
+};
+
+SplitChoice score(int victim, std::vector<Box> pieces, const MaterialVolume& volume) {
+  SplitChoice choice{victim, std::move(pieces), 0, std::numeric_limits<double>::infinity()};
+  for (const Box& p : choice.pieces) {
+    const double v = volume(p);
+    if (v > 0.0) {
+      ++choice.material_pieces;
+      choice.smallest = std::min(choice.smallest, v);
+    }
+  }
+  return choice;
+}
+
+// The best way to cut b2 so that b1's face is no longer inside it: along the milling direction
+// around b1 (two orders of the side cuts) or, with `cut_across`, across it at b1's face.
+SplitChoice best_split(const std::vector<WorkingBox>& boxes, int b1, int b2,
+                       const MaterialVolume& volume, bool cut_across) {
+  const Box& outer = boxes[b2].placed.box;
+  const Box& inner = boxes[b1].placed.box;
+  const Direction d = boxes[b2].placed.direction;
+  SplitChoice best;
+  for (int first_axis = 0; first_axis < 3; ++first_axis) {
+    if (first_axis == axis_of(d)) continue;
+    SplitChoice choice = score(b2, split_around(outer, inner, d, first_axis), volume);
+    if (choice.better_than(best)) best = std::move(choice);
+  }
+  if (cut_across) {
+    SplitChoice choice = score(b2, split_across(outer, inner, d), volume);
+    if (choice.better_than(best)) best = std::move(choice);
+  }
+  return best;
+}
+
+// Splits one box on a cycle: of every edge on a cycle and every way to cut, the one that makes
+// the fewest blocks, then the largest smallest block.
+void break_one_cycle(std::vector<WorkingBox>& boxes, const std::vector<std::pair<int, int>>& edges,
+                     const MaterialVolume& volume, bool cut_across) {
+  SplitChoice best;
+  for (const auto& [b1, b2] : edges) {
+    SplitChoice choice = best_split(boxes, b1, b2, volume, cut_across);
+    if (choice.better_than(best)) best = std::move(choice);
+  }
+  const WorkingBox victim = boxes[best.victim];
+  boxes.erase(boxes.begin() + best.victim);
+  for (const Box& piece : best.pieces) {
+    boxes.push_back({{piece, victim.placed.direction}, victim.source});
+  }
+}
+
+}  // namespace
+
+double region_material_volume(const Box& box, const std::vector<Box>& removed,
+                              const MaterialVolume& volume) {
+  // Cells of the arrangement of the removed boxes' planes inside the box.
+  std::array<std::vector<double>, 3> planes;
+  for (int a = 0; a < 3; ++a) {
+    planes[a] = {box.lo[a], box.hi[a]};
+    for (const Box& r : removed) {
+      for (double p : {r.lo[a], r.hi[a]}) {
+        if (box.lo[a] < p && p < box.hi[a]) planes[a].push_back(p);
+      }
+    }
+    std::sort(planes[a].begin(), planes[a].end());
+    planes[a].erase(std::unique(planes[a].begin(), planes[a].end()), planes[a].end());
+  }
+  double total = 0.0;
+  for (std::size_t i = 0; i + 1 < planes[0].size(); ++i) {
+    for (std::size_t j = 0; j + 1 < planes[1].size(); ++j) {
+      for (std::size_t k = 0; k + 1 < planes[2].size(); ++k) {
+        const Box cell{Vec3(planes[0][i], planes[1][j], planes[2][k]),
+                       Vec3(planes[0][i + 1], planes[1][j + 1], planes[2][k + 1])};
+        const Vec3 centre = cell.center();
+        const bool kept = std::none_of(removed.begin(), removed.end(),
+                                       [&](const Box& r) { return r.contains(centre); });
+        if (kept) total += volume(cell);
+      }
+    }
+  }
+  return total;
+}
+
+ResolveResult resolve_overlaps(const std::vector<PlacedBox>& input, const MaterialProbe& material,
+                               const MaterialVolume& volume, const ResolveOptions& options,
+                               const SnapContext* snap) {
+  ResolveResult result;
+  std::vector<PlacedBox> placed = input;
+  if (snap != nullptr) result.stats.snap = snap_and_shrink(placed, *snap, options.snap);
+  std::vector<WorkingBox> boxes;
+  for (int i = 0; i < static_cast<int>(placed.size()); ++i) boxes.push_back({placed[i], i});
+
+  Digraph graph = conflict_graph(placed_boxes(boxes), material);
+  for (const auto& out : graph) result.stats.conflict_edges += static_cast<int>(out.size());
+  const auto cycles = elementary_cycles(graph, options.max_reported_cycles);
+  result.stats.cycles = cycles.size();
+  result.stats.cycles_capped = cycles.size() == options.max_reported_cycles;
+
+  for (auto edges = edges_on_cycles(graph); !edges.empty(); edges = edges_on_cycles(graph)) {
+    if (result.stats.splits == options.max_splits) {
+      throw SolverError("overlap resolution: " + std::to_string(options.max_splits) +
+                        " splits did not remove every cycle of the conflict graph; this is a bug");
+    }
+    break_one_cycle(boxes, edges, volume, options.cut_across);
+    ++result.stats.splits;
+    graph = conflict_graph(placed_boxes(boxes), material);
+  }
+
+  // Kahn's order; "smallest" is the material the box would get after the boxes before it.
+  const auto remaining_volume = [&](int v, const std::vector<int>& before) {
+    std::vector<Box> removed;
+    for (int u : before) {
+      if (boxes[u].placed.box.overlaps_interior(boxes[v].placed.box)) {
+        removed.push_back(boxes[u].placed.box);
+      }
+    }
+    return region_material_volume(boxes[v].placed.box, removed, volume);
+  };
+  for (int v : reverse_topological_order(graph, remaining_volume)) {
+    result.order.push_back({boxes[v].placed.box, boxes[v].placed.direction, boxes[v].source});
+  }
+  return result;
+}
+
+}  // namespace hfb
