@@ -221,6 +221,38 @@ TEST(CoverReduce, ReducedProgramHasTheSameOptimum) {
   }
 }
 
+bool includes(const std::vector<int>& big, const std::vector<int>& small) {
+  return std::includes(big.begin(), big.end(), small.begin(), small.end());
+}
+
+TEST(CoverReduce, ReachesAFixpoint) {
+  // Pairwise checks of every rule on the result: nothing is left to reduce.
+  for (std::uint64_t seed = 1; seed <= 100; ++seed) {
+    const SetCoverProblem problem = random_problem(60, 30, 0.04 + 0.02 * (seed % 6), seed);
+    std::vector<int> quality;
+    for (double p : problem.preference) quality.push_back(quantised(p, 10));  // many ties
+    const ReducedProblem r = reduce(problem, quality);
+    const int columns = static_cast<int>(r.columns.size());
+    const std::vector<std::vector<int>> column_rows = transpose(r.rows, columns);
+    for (std::size_t a = 0; a < r.rows.size(); ++a) {
+      ASSERT_GE(r.rows[a].size(), 2u) << "seed " << seed << ": a row with a single set";
+      for (std::size_t b = 0; b < r.rows.size(); ++b) {
+        ASSERT_TRUE(a == b || !includes(r.rows[b], r.rows[a]))
+            << "seed " << seed << ": row " << b << " is implied by row " << a;
+      }
+    }
+    for (int a = 0; a < columns; ++a) {
+      ASSERT_FALSE(column_rows[a].empty()) << "seed " << seed;
+      for (int b = 0; b < columns; ++b) {
+        const bool dominated = a != b && includes(column_rows[b], column_rows[a]) &&
+                               quality[r.columns[b]] >= quality[r.columns[a]];
+        ASSERT_FALSE(dominated) << "seed " << seed << ": set " << r.columns[a]
+                                << " is dominated by set " << r.columns[b];
+      }
+    }
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Greedy start.
 
@@ -251,6 +283,40 @@ TEST(CoverGreedy, RedundancyPassRepairsTheClassicTrap) {
   std::vector<int> with_middle = {0, 1, 2};
   remove_redundant(with_middle, problem.sets, 6, std::vector<int>(5, 0));
   EXPECT_EQ(with_middle, (std::vector<int>{0, 1}));
+}
+
+TEST(CoverGreedy, SwapsImproveTheTieBreak) {
+  // Sets: A = {0,1}, B = {2}, C = {1,2}, D = {0,1}. D replaces A (higher quality, covers what
+  // only A covers); C does not replace B (lower quality).
+  const std::vector<std::vector<int>> sets = {{0, 1}, {2}, {1, 2}, {0, 1}};
+  const std::vector<int> quality = {1, 5, 1, 9};
+  std::vector<int> chosen = {0, 1};
+  improve_by_swaps(chosen, sets, transpose(sets, 3), quality);
+  EXPECT_EQ(chosen, (std::vector<int>{1, 3}));
+  for (std::uint64_t seed = 1; seed <= 50; ++seed) {
+    const SetCoverProblem problem = random_problem(40, 25, 0.1, seed);
+    std::vector<int> q;
+    for (double p : problem.preference) q.push_back(quantised(p, 1000));
+    std::vector<int> cover = greedy_cover(problem.sets, 40, std::vector<int>(25, 0));
+    const std::size_t size = cover.size();
+    const int before = quality_sum(problem, cover, 1000);
+    improve_by_swaps(cover, problem.sets, transpose(problem.sets, 40), q);
+    ASSERT_TRUE(is_cover(problem, cover)) << "seed " << seed;
+    EXPECT_EQ(cover.size(), size);
+    EXPECT_GE(quality_sum(problem, cover, 1000), before);
+  }
+}
+
+TEST(CoverGreedy, DisjointRowsBound) {
+  // Fewest columns first: {2}, then {0,1}, then {3,4}; {0,2} shares columns with both.
+  EXPECT_EQ(disjoint_rows_bound({{0, 1}, {2}, {0, 2}, {3, 4}}, 5), 3);
+  EXPECT_EQ(disjoint_rows_bound({{0, 1}, {1, 2}, {0, 2}}, 3), 1);  // the optimum is 2
+  EXPECT_EQ(disjoint_rows_bound({}, 0), 0);
+  for (std::uint64_t seed = 1; seed <= 100; ++seed) {
+    const SetCoverProblem problem = random_problem(12, 10, 0.15 + 0.03 * (seed % 10), seed);
+    const int bound = disjoint_rows_bound(transpose(problem.sets, 12), 10);
+    ASSERT_LE(bound, brute_force(make_problem(12, problem.sets), 1).count) << "seed " << seed;
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -329,6 +395,23 @@ TEST(CoverSolve, TrivialInstances) {
   EXPECT_EQ(one.chosen, (std::vector<int>{1}));
   EXPECT_EQ(one.lower_bound, 1);
   EXPECT_FALSE(one.solver_ran);  // decided by the reductions
+}
+
+TEST(CoverSolve, GreedyMeetingTheBoundNeedsNoSearch) {
+  // A ring of six elements and six sets of two neighbours: nothing reduces, the greedy cover
+  // has three sets and elements 0, 2, 4 have no set in common.
+  const std::vector<std::vector<int>> ring = {{0, 1}, {2, 3}, {4, 5}, {1, 2}, {3, 4}, {0, 5}};
+  const CoverResult plain = choose_cover(make_problem(6, ring));
+  EXPECT_EQ(plain.reduction.rows, 6);
+  EXPECT_EQ(plain.chosen.size(), 3u);
+  EXPECT_EQ(plain.status, CoverStatus::optimal);
+  EXPECT_EQ(plain.lower_bound, 3);
+  EXPECT_FALSE(plain.solver_ran);
+  // With preferences CBC still chooses between the two covers of three sets.
+  const CoverResult preferred = choose_cover(make_problem(6, ring, {0.9, 0.9, 0.1, 0.2, 0.2, 0.2}));
+  EXPECT_EQ(preferred.chosen, (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(preferred.status, CoverStatus::optimal);
+  EXPECT_TRUE(preferred.solver_ran);
 }
 
 TEST(CoverSolve, UncoveredElementIsReported) {
