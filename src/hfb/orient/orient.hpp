@@ -55,8 +55,10 @@ struct OrientOptions {
   /// The input's frame is returned as exactly the identity, keeping coordinates bit-exact,
   /// when its objective exceeds the best one by at most this fraction (and likewise replaces
   /// any candidate within min_separation_degrees of it). Relative, [0, 1] (1 always keeps the
-  /// input's frame, the objective being below sqrt 3 < 2); default 1e-6.
-  double identity_tolerance = 1e-6;
+  /// input's frame, the objective being below sqrt 3 < 2); default 1e-2: a turn that improves
+  /// the alignment by under 1% is not worth leaving the frame the model was made in (on the
+  /// shared models such turns of 0.5 to 9 degrees gained 1e-4 to 3e-3 and cost blocks).
+  double identity_tolerance = 1e-2;
 };
 
 /// A proper rotation (det +1) to apply to the model, p' = R p, and its objective.
