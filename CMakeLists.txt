@@ -36,6 +36,8 @@ target_link_libraries(hfb
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE CGAL::CGAL TBB::tbb Boost::boost PNG::PNG PkgConfig::CBC)
 target_compile_options(hfb PRIVATE -Wall -Wextra)
+# report.html's scripts (three.js from viewer/node_modules), compiled in.
+include(cmake/viewer_assets.cmake)
 
 # The command-line tool.
 file(GLOB HFB_APP_SOURCES CONFIGURE_DEPENDS apps/hfblocks/*.cpp)

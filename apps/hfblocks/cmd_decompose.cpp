@@ -2,8 +2,10 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <unistd.h>
 
 #include <tbb/global_control.h>
 
@@ -12,6 +14,7 @@
 #include "hfb/orient/rotation.hpp"
 
 #include "commands.hpp"
+#include "progress_display.hpp"
 
 namespace hfb::cli {
 namespace {
@@ -67,11 +70,6 @@ DecomposeOptions options_from(DecomposeArguments& args) {
   return o;
 }
 
-void print_progress(const std::string& stage, const std::string& message, double seconds) {
-  if (message.empty()) return;
-  std::fprintf(stderr, "%-9s %7.2f s  %s\n", stage.c_str(), seconds, message.c_str());
-}
-
 void run_decompose(DecomposeArguments& args, int& exit_status) {
   const DecomposeOptions options = options_from(args);
   std::unique_ptr<tbb::global_control> threads;
@@ -79,8 +77,12 @@ void run_decompose(DecomposeArguments& args, int& exit_status) {
     threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                     args.threads);
   }
-  const Decomposition d = decompose_file(args.input, args.outdir, options,
-                                         args.quiet ? Progress{} : Progress{print_progress});
+  std::optional<ProgressDisplay> display;
+  if (!args.quiet) display.emplace(isatty(fileno(stderr)) != 0);
+  const Decomposition d =
+      decompose_file(args.input, args.outdir, options, display ? display->callback() : Progress{},
+                     display ? &display->counter() : nullptr);
+  display.reset();
   if (options.stop_after_boxes) {
     std::cout << "wrote " << d.candidates.boxes.size() << " candidate boxes to " << args.outdir
               << "/boxes.json and boxes.obj\n";
@@ -159,7 +161,9 @@ void add_decompose_command(CLI::App& root, int& exit_status) {
       ->check(CLI::IsMember({"boxes"}));
   command->add_option("--threads", args->threads, "Worker threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
-  command->add_flag("-q,--quiet", args->quiet, "No progress on standard error");
+  command->add_flag("-q,--quiet", args->quiet,
+                    "No progress on standard error (otherwise: a live bar per stage on a "
+                    "terminal, one summary line per stage elsewhere)");
   command->callback([args, &exit_status] { run_decompose(*args, exit_status); });
 }
 

@@ -13,10 +13,12 @@ namespace {
 // Runs one stage: tells `progress` it starts and ends, and records its wall-clock time.
 class Stages {
  public:
-  Stages(Decomposition& result, const Progress& progress) : result_(result), progress_(progress) {}
+  Stages(Decomposition& result, const Progress& progress, WorkCounter* counter)
+      : result_(result), progress_(progress), counter_(counter) {}
 
   template <class Run>
   void run(const std::string& name, Run&& stage) {
+    if (counter_) counter_->reset();
     if (progress_) progress_(name, "", 0.0);
     const auto start = std::chrono::steady_clock::now();
     const std::string summary = stage();
@@ -29,6 +31,7 @@ class Stages {
  private:
   Decomposition& result_;
   const Progress& progress_;
+  WorkCounter* counter_;
 };
 
 template <class... Parts>
@@ -85,9 +88,9 @@ std::vector<BlockInput> validation_inputs(const Decomposition& d) {
 }  // namespace
 
 Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
-                        const Progress& progress) {
+                        const Progress& progress, WorkCounter* counter) {
   Decomposition d;
-  Stages stages(d, progress);
+  Stages stages(d, progress, counter);
 
   Mesh working;
   stages.run("orient", [&] {
@@ -118,7 +121,7 @@ Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
 
   stages.run("grow", [&] {
     d.candidates = grow_candidates(working, growth_options(options, spacing), deep_points,
-                                   fields ? &*fields : nullptr);
+                                   fields ? &*fields : nullptr, counter);
     return concat(d.candidates.boxes.size(), " candidate boxes from ", d.candidates.stats.seeds,
                   " seeds, ", d.candidates.stats.refined_faces, " faces refined, ",
                   d.candidates.stats.shrunk_boxes, " boxes shrunk by the exact check");
@@ -144,7 +147,7 @@ Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
   });
 
   stages.run("blocks", [&] {
-    d.blocks = build_blocks(d.candidates.mesh, d.resolve.order);
+    d.blocks = build_blocks(d.candidates.mesh, d.resolve.order, counter);
     for (const Block& b : d.blocks.blocks) {
       d.input_frame_blocks.push_back(
           is_identity(d.rotation) ? b.mesh : apply_inverse_rotation(b.mesh, d.rotation));
@@ -159,7 +162,8 @@ Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
     validate.unit = options.unit;
     validate.angle_tolerance_deg =
         std::max(validate.angle_tolerance_deg, options.field.overhang_degrees);
-    d.validation = validate_decomposition(input, validation_inputs(d), validate, d.rotation);
+    d.validation =
+        validate_decomposition(input, validation_inputs(d), validate, d.rotation, counter);
     return concat(d.validation->valid ? "valid" : "INVALID", ": ", d.validation->block_count,
                   " blocks, ", d.validation->failures.size(), " failures");
   });

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "hfb/blocks/blocks.hpp"
+#include "hfb/core/progress.hpp"
 #include "hfb/core/units.hpp"
 #include "hfb/cover/set_cover.hpp"
 #include "hfb/field/field_set.hpp"
@@ -72,7 +73,9 @@ using Progress =
 /// Runs the pipeline. Throws InputError when the mesh cannot be decomposed (e.g. a sharp edge
 /// no axis can mill), UsageError for options out of range, SolverError when a solver fails.
 /// A result whose validation fails is returned as is: the caller decides (the CLI exits 4).
+/// `counter`, when given, is reset at each stage's start and counts the work done within the
+/// long ones (grow, blocks, validate), for a progress bar.
 Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
-                        const Progress& progress = {});
+                        const Progress& progress = {}, WorkCounter* counter = nullptr);
 
 }  // namespace hfb

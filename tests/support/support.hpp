@@ -24,6 +24,13 @@ struct CliResult {
 /// Runs the hfblocks binary with `args` (no shell involved) and waits for it.
 CliResult run_cli(const std::vector<std::string>& args);
 
+/// Runs `argv[0]` (searched in PATH when it has no slash) with the rest as its arguments;
+/// exit code 127 when it cannot be started.
+CliResult run_program(const std::vector<std::string>& argv);
+
+/// True when `name` is an executable file in one of PATH's folders.
+bool in_path(const std::string& name);
+
 /// Writes `content` to `path` as is.
 void write_file(const std::filesystem::path& path, const std::string& content);
 std::string read_file(const std::filesystem::path& path);

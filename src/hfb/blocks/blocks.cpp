@@ -196,15 +196,19 @@ RegionResult region_blocks(const Solid& solid, const std::vector<ResolvedBox>& o
 
 }  // namespace
 
-BlocksResult build_blocks(const Mesh& solid, const std::vector<ResolvedBox>& order) {
+BlocksResult build_blocks(const Mesh& solid, const std::vector<ResolvedBox>& order,
+                          WorkCounter* counter) {
+  count_start(counter, static_cast<std::int64_t>(order.size()), "regions");
   Solid prepared;
   prepared.exact = cgal::to_surface_mesh<ExactMesh>(solid);
   prepared.inexact = cgal::to_surface_mesh<cgal::InexactMesh>(solid);
   prepared.side = std::make_unique<SideOfSolid>(prepared.inexact);
   (*prepared.side)(cgal::Epick::Point_3(0, 0, 0));  // builds its tree before the threads start
   std::vector<RegionResult> results(order.size());
-  tbb::parallel_for(0, static_cast<int>(order.size()),
-                    [&](int i) { results[i] = region_blocks(prepared, order, i); });
+  tbb::parallel_for(0, static_cast<int>(order.size()), [&](int i) {
+    results[i] = region_blocks(prepared, order, i);
+    count_add(counter);
+  });
   BlocksResult result;
   for (RegionResult& r : results) {
     for (Block& b : r.blocks) result.blocks.push_back(std::move(b));

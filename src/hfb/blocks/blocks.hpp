@@ -5,6 +5,7 @@
 
 #include <vector>
 
+#include "hfb/core/progress.hpp"
 #include "hfb/mesh/mesh.hpp"
 #include "hfb/resolve/resolve.hpp"
 
@@ -33,6 +34,8 @@ struct BlocksResult {
 };
 
 /// Cuts the blocks; regions are processed in parallel, the result is deterministic.
-BlocksResult build_blocks(const Mesh& solid, const std::vector<ResolvedBox>& order);
+/// `counter`, when given, counts the regions done.
+BlocksResult build_blocks(const Mesh& solid, const std::vector<ResolvedBox>& order,
+                          WorkCounter* counter = nullptr);
 
 }  // namespace hfb

@@ -10,9 +10,9 @@ namespace {
 
 Decomposition decompose_and_write(const Mesh& mesh, const std::string& input_label,
                                   const fs::path& outdir, const DecomposeOptions& options,
-                                  const Progress& progress,
+                                  const Progress& progress, WorkCounter* counter,
                                   const std::vector<fs::path>& protected_inputs) {
-  Decomposition d = decompose(mesh, options, progress);
+  Decomposition d = decompose(mesh, options, progress, counter);
   if (options.stop_after_boxes) {
     write_candidate_boxes(d, outdir, protected_inputs);
   } else {
@@ -25,14 +25,16 @@ Decomposition decompose_and_write(const Mesh& mesh, const std::string& input_lab
 
 Decomposition decompose_to_folder(const Mesh& mesh, const std::string& input_label,
                                   const fs::path& outdir, const DecomposeOptions& options,
-                                  const Progress& progress) {
-  return decompose_and_write(mesh, input_label, outdir, options, progress, {});
+                                  const Progress& progress, WorkCounter* counter) {
+  return decompose_and_write(mesh, input_label, outdir, options, progress, counter, {});
 }
 
 Decomposition decompose_file(const fs::path& input, const fs::path& outdir,
-                             const DecomposeOptions& options, const Progress& progress) {
+                             const DecomposeOptions& options, const Progress& progress,
+                             WorkCounter* counter) {
   const LoadedMesh loaded = load_solid(input);
-  return decompose_and_write(loaded.mesh, input.string(), outdir, options, progress, {input});
+  return decompose_and_write(loaded.mesh, input.string(), outdir, options, progress, counter,
+                             {input});
 }
 
 }  // namespace hfb

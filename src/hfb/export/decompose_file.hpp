@@ -13,11 +13,12 @@ namespace hfb {
 /// returned Decomposition's validation says whether the blocks may be used.
 Decomposition decompose_file(const std::filesystem::path& input,
                              const std::filesystem::path& outdir, const DecomposeOptions& options,
-                             const Progress& progress = {});
+                             const Progress& progress = {}, WorkCounter* counter = nullptr);
 
 /// The same for a mesh in memory; `input_label` is recorded as the input's name.
 Decomposition decompose_to_folder(const Mesh& mesh, const std::string& input_label,
                                   const std::filesystem::path& outdir,
-                                  const DecomposeOptions& options, const Progress& progress = {});
+                                  const DecomposeOptions& options, const Progress& progress = {},
+                                  WorkCounter* counter = nullptr);
 
 }  // namespace hfb

@@ -7,6 +7,8 @@
 
 #include "hfb/core/error.hpp"
 #include "hfb/core/staged_output.hpp"
+#include "hfb/export/preview.hpp"
+#include "hfb/export/report.hpp"
 #include "hfb/mesh/io.hpp"
 #include "hfb/validate/decomposition_format.hpp"
 
@@ -168,7 +170,10 @@ void write_decomposition(const Decomposition& d, const DecomposeOptions& options
   const int count = static_cast<int>(d.input_frame_blocks.size());
   for (int i = 0; i < count; ++i)
     write_mesh(d.input_frame_blocks[i], blocks / block_file_name(i, count));
-  write_json(decomposition_json(d, options, input), staged.path() / decomposition_file_name);
+  const json manifest = decomposition_json(d, options, input);
+  write_json(manifest, staged.path() / decomposition_file_name);
+  write_report(d, manifest, staged.path() / "report.html");
+  write_png(render_preview(d.blocks.blocks), staged.path() / "preview.png");
   staged.commit();
 }
 

@@ -1,6 +1,7 @@
 // The output folder of `hfblocks decompose` (format: docs/decomposition-format.md):
-// OUTDIR/decomposition.json and OUTDIR/blocks/block-NN.obj in the input's frame. Written to a
-// temporary sibling and renamed into place, so an interrupted run leaves nothing half-written.
+// OUTDIR/decomposition.json and OUTDIR/blocks/block-NN.obj in the input's frame, and for people
+// OUTDIR/report.html and OUTDIR/preview.png (docs/report.md). Written to a temporary sibling and
+// renamed into place, so an interrupted run leaves nothing half-written.
 #pragma once
 
 #include <filesystem>

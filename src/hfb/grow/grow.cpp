@@ -222,7 +222,8 @@ void split_candidates_into_patches(Candidates& candidates, const CoverageIndex& 
 }  // namespace
 
 Candidates grow_candidates(const Mesh& input, const GrowOptions& options,
-                           const std::vector<Vec3>& deep_points, const FieldSet* fields) {
+                           const std::vector<Vec3>& deep_points, const FieldSet* fields,
+                           WorkCounter* counter) {
   const bool paper = options.method == GrowthMethod::paper;
   assert(!paper ||
          (fields != nullptr && fields->options.overhang_degrees == options.overhang_degrees));
@@ -237,6 +238,7 @@ Candidates grow_candidates(const Mesh& input, const GrowOptions& options,
   const std::vector<int> order =
       seed_order(static_cast<int>(mesh.faces.size()), options.random_seed);
   std::vector<char> covered(mesh.faces.size(), 0);
+  count_start(counter, static_cast<std::int64_t>(mesh.faces.size()), "faces covered");
   for (std::size_t cursor = 0; cursor < order.size();) {
     const std::vector<Seed> batch = next_batch(mesh, obstacles, order, cursor, covered, options);
     const std::size_t variants = paper ? 1 : options.orders.size();
@@ -259,7 +261,10 @@ Candidates grow_candidates(const Mesh& input, const GrowOptions& options,
     });
     for (std::size_t i = 0; i < grown.size(); ++i) {
       result.stats.shrunk_boxes += grown[i].shrunk;
-      for (int f : grown_covered[i]) covered[f] = 1;
+      for (int f : grown_covered[i]) {
+        count_add(counter, covered[f] ? 0 : 1);
+        covered[f] = 1;
+      }
       result.boxes.push_back(grown[i]);
       result.covered_faces.push_back(std::move(grown_covered[i]));
     }

@@ -6,6 +6,7 @@
 #include <optional>
 #include <vector>
 
+#include "hfb/core/progress.hpp"
 #include "hfb/grow/exact_growth.hpp"
 #include "hfb/grow/paper_growth.hpp"
 #include "hfb/mesh/mesh.hpp"
@@ -72,9 +73,9 @@ struct Candidates {
 /// height limit: no box may contain one in its interior. `fields` (built from `mesh` with the
 /// same overhang angle) are required by GrowthMethod::paper and unused otherwise. Throws
 /// InputError when some triangle cannot be covered by any valid box even after refinement,
-/// naming where.
+/// naming where. `counter`, when given, counts the faces covered so far.
 Candidates grow_candidates(const Mesh& mesh, const GrowOptions& options,
                            const std::vector<Vec3>& deep_points = {},
-                           const FieldSet* fields = nullptr);
+                           const FieldSet* fields = nullptr, WorkCounter* counter = nullptr);
 
 }  // namespace hfb

@@ -237,7 +237,7 @@ void check_options(const ValidateOptions& o) {
 ValidationReport validate_decomposition(const Mesh& input_solid,
                                         const std::vector<BlockInput>& inputs,
                                         const ValidateOptions& options,
-                                        const Eigen::Matrix3d& rotation) {
+                                        const Eigen::Matrix3d& rotation, WorkCounter* counter) {
   check_options(options);
   require_rotation(rotation);
   require_well_formed(input_solid, "the solid");
@@ -258,22 +258,27 @@ ValidationReport validate_decomposition(const Mesh& input_solid,
       components.push_back({std::move(parts[k]), i, k});
   }
   report.blocks.resize(components.size());
+  count_start(counter, static_cast<std::int64_t>(components.size()) + 3, "checks");
   const double plane_tolerance = options.plane_tolerance * report.diagonal;
   tbb::parallel_for(std::size_t{0}, components.size(), [&](std::size_t i) {
     const Component& c = components[i];
     report.blocks[i] =
         check_block(c, inputs[c.input], plane_tolerance, options.angle_tolerance_deg);
+    count_add(counter);
   });
   fill_overlaps(components, report);
+  count_add(counter);
 
   std::vector<Mesh> meshes;
   meshes.reserve(components.size());
   for (const Component& c : components) meshes.push_back(c.mesh);
   report.coverage = check_coverage(solid, meshes, options.coverage_tolerance * report.diagonal,
                                    {options.coverage_samples, options.seed});
+  count_add(counter);
   report.containment =
       check_containment(solid, meshes, options.containment_tolerance * report.diagonal,
                         {options.containment_samples, options.seed});
+  count_add(counter);
   for (std::size_t i = 0; i < components.size(); ++i)
     report.blocks[i].containment = report.containment.blocks[i];
   fill_volume_figures(report);

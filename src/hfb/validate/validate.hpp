@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "hfb/core/geometry.hpp"
+#include "hfb/core/progress.hpp"
 #include "hfb/core/units.hpp"
 #include "hfb/mesh/mesh.hpp"
 #include "hfb/validate/checks.hpp"
@@ -121,9 +122,11 @@ struct ValidationReport {
 /// solid and every block first. Throws InputError when the solid is not a closed, manifold,
 /// outward, self-intersection-free mesh or `rotation` is not a rotation; UsageError for
 /// options out of range. Runs in parallel; the report does not depend on the thread count.
+/// `counter`, when given, counts the checks done (one per block, then overlap, coverage and
+/// containment).
 ValidationReport validate_decomposition(
     const Mesh& solid, const std::vector<BlockInput>& blocks, const ValidateOptions& options = {},
-    const Eigen::Matrix3d& rotation = Eigen::Matrix3d::Identity());
+    const Eigen::Matrix3d& rotation = Eigen::Matrix3d::Identity(), WorkCounter* counter = nullptr);
 
 /// A readable table: one row per block, the global figures, the failures and the verdict.
 std::string to_text(const ValidationReport& report);

@@ -1,0 +1,79 @@
+// OUTDIR/report.html and OUTDIR/preview.png from `hfblocks decompose` (docs/report.md): the
+// page embeds the decomposition and one mesh per block, and works in a headless browser
+// (viewer/test/report.test.mjs, Debian's Chromium with SwiftShader's WebGL).
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "support/support.hpp"
+
+namespace fs = std::filesystem;
+
+namespace hfb {
+namespace {
+
+// One decomposition shared by the tests: a torus needs blocks of several directions.
+const fs::path& decomposed() {
+  static const fs::path outdir = [] {
+    const fs::path dir = test::scratch_dir("cli-report");
+    const test::CliResult generated =
+        test::run_cli({"generate", "torus", "-o", (dir / "torus.obj").string()});
+    EXPECT_EQ(generated.exit_code, 0) << generated.err;
+    const test::CliResult run =
+        test::run_cli({"decompose", (dir / "torus.obj").string(), "-o", (dir / "out").string(),
+                       "--orientation", "none", "--quiet"});
+    EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
+    return dir / "out";
+  }();
+  return outdir;
+}
+
+// The JSON inside <script type="application/json" id="hfb-data">.
+nlohmann::json page_data(const std::string& html) {
+  const std::string open = "<script type=\"application/json\" id=\"hfb-data\">";
+  const std::size_t start = html.find(open);
+  if (start == std::string::npos) return nullptr;
+  const std::size_t end = html.find("</script>", start);
+  return nlohmann::json::parse(html.substr(start + open.size(), end - start - open.size()));
+}
+
+TEST(CliReport, PageEmbedsTheDecompositionAndItsBlocks) {
+  const nlohmann::json manifest =
+      nlohmann::json::parse(test::read_file(decomposed() / "decomposition.json"));
+  const std::string html = test::read_file(decomposed() / "report.html");
+  ASSERT_FALSE(html.empty());
+  const nlohmann::json data = page_data(html);
+  ASSERT_TRUE(data.is_object());
+  EXPECT_EQ(data["decomposition"], manifest);
+  EXPECT_EQ(data["meshes"].size(), manifest["blocks"].size());
+  EXPECT_GE(manifest["blocks"].size(), 2u);
+  EXPECT_EQ(data["colours"].size(), 6u);
+  EXPECT_NE(html.find("id=\"three-core\""), std::string::npos);
+  EXPECT_NE(html.find("id=\"hfb-report\""), std::string::npos);
+}
+
+TEST(CliReport, PreviewIsAPng) {
+  const std::string png = test::read_file(decomposed() / "preview.png");
+  ASSERT_GT(png.size(), 24u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  const auto be32 = [&](std::size_t at) {
+    return (static_cast<unsigned char>(png[at]) << 24) |
+           (static_cast<unsigned char>(png[at + 1]) << 16) |
+           (static_cast<unsigned char>(png[at + 2]) << 8) | static_cast<unsigned char>(png[at + 3]);
+  };
+  EXPECT_EQ(be32(16), 1200);  // IHDR width
+  EXPECT_EQ(be32(20), 900);   // and height
+}
+
+TEST(CliReport, PageWorksInAHeadlessBrowser) {
+  if (!test::in_path("node")) GTEST_SKIP() << "node is not installed (scripts/setup installs it)";
+  const fs::path script = fs::path(HFB_SOURCE_DIR) / "viewer" / "test" / "report.test.mjs";
+  const fs::path screenshot = decomposed().parent_path() / "report-screenshot.png";
+  const test::CliResult run = test::run_program(
+      {"node", script.string(), decomposed().string(), "--screenshot", screenshot.string()});
+  if (run.exit_code == 77) GTEST_SKIP() << run.out;
+  EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
+  std::cout << run.out;
+}
+
+}  // namespace
+}  // namespace hfb
