@@ -5,6 +5,7 @@
 // and uint32, milling frame), colours: {"+x": "#rrggbb", ...}, validation_text, three_version}.
 
 const AXES = ['x', 'y', 'z'];
+const DIRECTIONS = ['+x', '-x', '+y', '-y', '+z', '-z'];
 // At the slider's end, every block is moved out by this fraction of its distance from the
 // model's centre.
 const EXPLODE_MAX = 0.8;
@@ -243,7 +244,8 @@ function table(headers, rows) {
 
 function legend(data, counts, view) {
   const list = element('ul', {id: 'legend'});
-  for (const [direction, colour] of Object.entries(data.colours)) {
+  for (const direction of DIRECTIONS) {
+    const colour = data.colours[direction];
     if (!counts[direction]) continue;
     const box = element('input', {type: 'checkbox', 'data-direction': direction});
     box.checked = true;
