@@ -11,20 +11,19 @@ namespace fs = std::filesystem;
 namespace hfb {
 namespace {
 
-// One decomposition shared by the tests: a torus needs blocks of several directions.
-const fs::path& decomposed() {
-  static const fs::path outdir = [] {
-    const fs::path dir = test::scratch_dir("cli-report");
-    const test::CliResult generated =
-        test::run_cli({"generate", "torus", "-o", (dir / "torus.obj").string()});
-    EXPECT_EQ(generated.exit_code, 0) << generated.err;
-    const test::CliResult run =
-        test::run_cli({"decompose", (dir / "torus.obj").string(), "-o", (dir / "out").string(),
-                       "--orientation", "none", "--quiet"});
-    EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
-    return dir / "out";
-  }();
-  return outdir;
+// A decomposed torus (it needs blocks of two directions) in a folder of the running test's
+// own: ctest runs the tests of this file in parallel processes.
+fs::path decomposed() {
+  const fs::path dir = test::scratch_dir(
+      std::string("cli-report-") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  const test::CliResult generated =
+      test::run_cli({"generate", "torus", "-o", (dir / "torus.obj").string()});
+  EXPECT_EQ(generated.exit_code, 0) << generated.err;
+  const test::CliResult run =
+      test::run_cli({"decompose", (dir / "torus.obj").string(), "-o", (dir / "out").string(),
+                     "--orientation", "none", "--quiet"});
+  EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
+  return dir / "out";
 }
 
 // The JSON inside <script type="application/json" id="hfb-data">.
@@ -37,9 +36,10 @@ nlohmann::json page_data(const std::string& html) {
 }
 
 TEST(CliReport, PageEmbedsTheDecompositionAndItsBlocks) {
+  const fs::path outdir = decomposed();
   const nlohmann::json manifest =
-      nlohmann::json::parse(test::read_file(decomposed() / "decomposition.json"));
-  const std::string html = test::read_file(decomposed() / "report.html");
+      nlohmann::json::parse(test::read_file(outdir / "decomposition.json"));
+  const std::string html = test::read_file(outdir / "report.html");
   ASSERT_FALSE(html.empty());
   const nlohmann::json data = page_data(html);
   ASSERT_TRUE(data.is_object());
@@ -67,9 +67,10 @@ TEST(CliReport, PreviewIsAPng) {
 TEST(CliReport, PageWorksInAHeadlessBrowser) {
   if (!test::in_path("node")) GTEST_SKIP() << "node is not installed (scripts/setup installs it)";
   const fs::path script = fs::path(HFB_SOURCE_DIR) / "viewer" / "test" / "report.test.mjs";
-  const fs::path screenshot = decomposed().parent_path() / "report-screenshot.png";
+  const fs::path outdir = decomposed();
+  const fs::path screenshot = outdir.parent_path() / "report-screenshot.png";
   const test::CliResult run = test::run_program(
-      {"node", script.string(), decomposed().string(), "--screenshot", screenshot.string()});
+      {"node", script.string(), outdir.string(), "--screenshot", screenshot.string()});
   if (run.exit_code == 77) GTEST_SKIP() << run.out;
   EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
   std::cout << run.out;
