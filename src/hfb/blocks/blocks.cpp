@@ -180,11 +180,15 @@ RegionResult region_blocks(const RegionClipper& clipper, const std::vector<Resol
 
 }  // namespace
 
-BlocksResult build_blocks(const Mesh& solid, const std::vector<ResolvedBox>& order) {
+BlocksResult build_blocks(const Mesh& solid, const std::vector<ResolvedBox>& order,
+                          WorkCounter* counter) {
+  count_start(counter, static_cast<std::int64_t>(order.size()), "regions");
   const RegionClipper clipper(solid);
   std::vector<RegionResult> results(order.size());
-  tbb::parallel_for(0, static_cast<int>(order.size()),
-                    [&](int i) { results[i] = region_blocks(clipper, order, i); });
+  tbb::parallel_for(0, static_cast<int>(order.size()), [&](int i) {
+    results[i] = region_blocks(clipper, order, i);
+    count_add(counter);
+  });
   BlocksResult result;
   for (RegionResult& r : results) {
     for (Block& b : r.blocks) result.blocks.push_back(std::move(b));

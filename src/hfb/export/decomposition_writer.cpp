@@ -8,6 +8,8 @@
 #include "hfb/core/error.hpp"
 #include "hfb/core/staged_output.hpp"
 #include "hfb/export/fabrication.hpp"
+#include "hfb/export/preview.hpp"
+#include "hfb/export/report.hpp"
 #include "hfb/mesh/io.hpp"
 #include "hfb/validate/decomposition_format.hpp"
 
@@ -173,6 +175,8 @@ std::vector<std::string> write_decomposition(const Decomposition& d,
   json manifest = decomposition_json(d, options, input);
   std::vector<std::string> warnings = write_fabrication(d, options, staged.path(), manifest);
   write_json(manifest, staged.path() / decomposition_file_name);
+  write_report(d, manifest, staged.path() / "report.html");
+  write_png(render_preview(d.blocks.blocks), staged.path() / "preview.png");
   staged.commit();
   return warnings;
 }
