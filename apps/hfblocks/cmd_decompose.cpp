@@ -117,6 +117,13 @@ void add_decompose_command(CLI::App& root, int& exit_status) {
                    "none: keep the input's frame")
       ->check(CLI::IsMember({"auto", "none"}))
       ->default_str("auto");
+  command
+      ->add_option("--orientations", args->options.orientations,
+                   "K: run the whole pipeline for the K best distinct orientations of the "
+                   "alignment objective and the input's own frame, and keep the valid result "
+                   "with the fewest blocks, then the largest smallest block; 1..13 (with "
+                   "--orientation auto); 1 = the best orientation only")
+      ->default_str("1");
   command->add_option("--rotation", args->rotation,
                       "Rotation into the milling frame, by hand: rx,ry,rz in degrees (about x, "
                       "then y, then z) or 9 numbers of a row-major rotation matrix");

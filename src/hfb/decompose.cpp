@@ -1,8 +1,11 @@
 #include "hfb/decompose.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <exception>
 #include <sstream>
 
+#include "hfb/core/error.hpp"
 #include "hfb/cover/cover.hpp"
 #include "hfb/field/depth.hpp"
 #include "hfb/orient/rotation.hpp"
@@ -42,25 +45,42 @@ bool is_identity(const Eigen::Matrix3d& r) {
   return r == Eigen::Matrix3d::Identity();
 }
 
-// The rotation into the milling frame (paper 4.1), with the objective before and after.
-std::string orient_stage(const Mesh& input, const DecomposeOptions& options, Decomposition& d) {
-  d.objective_before = alignment_objective(input, Eigen::Matrix3d::Identity());
+// The orientations to try, best objective first (paper 4.1; several with orientations > 1).
+std::vector<Orientation> orientations_to_try(const Mesh& input, const DecomposeOptions& options) {
   switch (options.orientation) {
     case OrientationMode::automatic: {
-      const OrientationResult oriented = orient(input, options.orient);
-      d.rotation = oriented.rotation;
-      break;
+      OrientOptions orient_options = options.orient;
+      orient_options.candidate_count =
+          std::max(orient_options.candidate_count, options.orientations);
+      const OrientationResult oriented = orient(input, orient_options);
+      if (options.orientations == 1) return {{oriented.rotation, oriented.objective_after}};
+      std::vector<Orientation> tried = oriented.candidates;
+      if (static_cast<int>(tried.size()) > options.orientations) tried.resize(options.orientations);
+      const bool has_identity = std::any_of(
+          tried.begin(), tried.end(), [](const Orientation& o) { return is_identity(o.rotation); });
+      if (!has_identity) tried.push_back({Eigen::Matrix3d::Identity(), oriented.objective_before});
+      return tried;
     }
     case OrientationMode::none:
-      d.rotation = Eigen::Matrix3d::Identity();
-      break;
+      return {
+          {Eigen::Matrix3d::Identity(), alignment_objective(input, Eigen::Matrix3d::Identity())}};
     case OrientationMode::given:
-      d.rotation = options.rotation;
-      break;
+      return {{options.rotation, alignment_objective(input, options.rotation)}};
   }
-  d.objective_after = alignment_objective(input, d.rotation);
-  return concat("objective ", d.objective_before, " -> ", d.objective_after,
-                is_identity(d.rotation) ? " (input frame kept)" : "");
+  return {};
+}
+
+void check_orientations(const DecomposeOptions& options) {
+  const int most = options.orient.refinement_starts + 1;
+  if (options.orientations < 1 || options.orientations > most) {
+    throw UsageError(concat("orientations = ", options.orientations, " is outside its range 1..",
+                            most, " (orientation refinement_starts + 1)"));
+  }
+  if (options.orientations > 1 && options.orientation != OrientationMode::automatic) {
+    throw UsageError(concat("trying ", options.orientations,
+                            " orientations needs automatic orientation (not none or a given "
+                            "rotation)"));
+  }
 }
 
 GrowOptions growth_options(const DecomposeOptions& options, double spacing) {
@@ -82,20 +102,14 @@ std::vector<BlockInput> validation_inputs(const Decomposition& d) {
   return inputs;
 }
 
-}  // namespace
-
-Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
-                        const Progress& progress) {
+// The pipeline after the orientation stage, in the milling frame given by `rotation`.
+Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientation,
+                                 const DecomposeOptions& options, const Progress& progress) {
   Decomposition d;
+  d.rotation = orientation.rotation;
+  d.objective_after = orientation.objective;
   Stages stages(d, progress);
-
-  Mesh working;
-  stages.run("orient", [&] {
-    const std::string summary = orient_stage(input, options, d);
-    working = is_identity(d.rotation) ? input : apply_rotation(input, d.rotation);
-    return summary;
-  });
-
+  const Mesh working = is_identity(d.rotation) ? input : apply_rotation(input, d.rotation);
   // The grid, the deep points of a height limit, the material grid that estimates block
   // volumes, and the direction fields when the paper's growth needs them.
   std::optional<FieldSet> fields;
@@ -164,6 +178,100 @@ Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
                   " blocks, ", d.validation->failures.size(), " failures");
   });
   return d;
+}
+
+// Progress messages prefixed with the orientation they are about.
+Progress trial_progress(const Progress& progress, std::size_t trial, std::size_t trials) {
+  if (!progress || trials == 1) return progress;
+  const std::string prefix = concat("orientation ", trial + 1, " of ", trials, ": ");
+  return [=](const std::string& stage, const std::string& message, double seconds) {
+    progress(stage, message.empty() ? message : prefix + message, seconds);
+  };
+}
+
+OrientationTrial summarise(const Orientation& orientation, const Decomposition& d, double seconds) {
+  OrientationTrial trial;
+  trial.rotation = orientation.rotation;
+  trial.objective = orientation.objective;
+  trial.completed = true;
+  trial.valid = d.validation && d.validation->valid;
+  trial.blocks = static_cast<int>(d.blocks.blocks.size());
+  if (d.validation) trial.smallest_block_relative = d.validation->smallest_block_relative;
+  trial.seconds = seconds;
+  return trial;
+}
+
+// Valid beats invalid; then fewer blocks; then the larger smallest block.
+bool better(const OrientationTrial& a, const OrientationTrial& b) {
+  if (a.valid != b.valid) return a.valid;
+  if (!a.valid) return false;
+  if (a.blocks != b.blocks) return a.blocks < b.blocks;
+  return a.smallest_block_relative > b.smallest_block_relative;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Adds each stage's time to the stage of the same name in `total` (appended when new).
+void add_timings(std::vector<StageTiming>& total, const std::vector<StageTiming>& more) {
+  for (const StageTiming& t : more) {
+    const auto same = std::find_if(total.begin(), total.end(),
+                                   [&](const StageTiming& s) { return s.stage == t.stage; });
+    if (same == total.end()) {
+      total.push_back(t);
+    } else {
+      same->seconds += t.seconds;
+    }
+  }
+}
+
+}  // namespace
+
+Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
+                        const Progress& progress) {
+  check_orientations(options);
+  Decomposition orient_record;
+  std::vector<Orientation> tried;
+  Stages(orient_record, progress).run("orient", [&] {
+    orient_record.objective_before = alignment_objective(input, Eigen::Matrix3d::Identity());
+    tried = orientations_to_try(input, options);
+    if (options.stop_after_boxes) tried.resize(1);
+    return concat("objective ", orient_record.objective_before, " -> ", tried.front().objective,
+                  is_identity(tried.front().rotation) ? " (input frame kept)" : "",
+                  tried.size() > 1 ? concat(", ", tried.size(), " orientations to try") : "");
+  });
+
+  std::optional<Decomposition> best;
+  std::vector<OrientationTrial> trials;
+  std::vector<StageTiming> timings = orient_record.timings;
+  std::exception_ptr first_error;
+  for (std::size_t i = 0; i < tried.size(); ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    try {
+      Decomposition d =
+          decompose_in_frame(input, tried[i], options, trial_progress(progress, i, tried.size()));
+      trials.push_back(summarise(tried[i], d, seconds_since(start)));
+      add_timings(timings, d.timings);
+      if (!best || better(trials.back(), trials[best->chosen_trial])) {
+        best = std::move(d);
+        best->chosen_trial = static_cast<int>(i);
+      }
+    } catch (const InputError& error) {
+      if (!first_error) first_error = std::current_exception();
+      trials.push_back({tried[i].rotation, tried[i].objective, false, false, 0, 0.0,
+                        seconds_since(start), error.what()});
+    } catch (const SolverError& error) {
+      if (!first_error) first_error = std::current_exception();
+      trials.push_back({tried[i].rotation, tried[i].objective, false, false, 0, 0.0,
+                        seconds_since(start), error.what()});
+    }
+  }
+  if (!best) std::rethrow_exception(first_error);
+  best->objective_before = orient_record.objective_before;
+  best->timings = std::move(timings);
+  best->orientation_trials = std::move(trials);
+  return std::move(*best);
 }
 
 }  // namespace hfb

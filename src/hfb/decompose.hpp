@@ -33,6 +33,15 @@ struct DecomposeOptions {
   /// Input frame to milling frame (p' = R p), with OrientationMode::given; a rotation.
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
   OrientOptions orient;
+  /// K, the orientations tried with OrientationMode::automatic. 1: the best rotation of the
+  /// orientation objective only (paper 4.1). K > 1: the whole pipeline runs for the K best
+  /// distinct local minima of the objective (OrientationResult::candidates) and for the input's
+  /// own frame when it is not among them; of the valid results, the one with the fewest blocks
+  /// is kept, then the one with the largest smallest block, then the better objective. Only a
+  /// valid result is chosen over an invalid one. Count, 1..orient.refinement_starts + 1
+  /// (13 with the default OrientOptions); default 1. K > 1 needs OrientationMode::automatic;
+  /// with stop_after_boxes only the best orientation is grown.
+  int orientations = 1;
   /// Grid spacing, height limit and overhang (the overhang is passed on to growth and to the
   /// validator, which then accepts faces overhanging less than it).
   FieldOptions field;
@@ -51,6 +60,18 @@ struct StageTiming {
   double seconds = 0.0;  ///< wall-clock
 };
 
+/// One orientation the pipeline ran for (DecomposeOptions::orientations).
+struct OrientationTrial {
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< input -> milling frame
+  double objective = 0.0;                ///< orientation objective of `rotation` (paper 4.1)
+  bool completed = false;                ///< the pipeline ran without error (else `error`)
+  bool valid = false;                    ///< the validator accepted the blocks
+  int blocks = 0;                        ///< blocks made (when completed)
+  double smallest_block_relative = 0.0;  ///< smallest block volume / solid volume
+  double seconds = 0.0;                  ///< wall-clock of fields..validate for it
+  std::string error;                     ///< why it stopped (InputError, SolverError)
+};
+
 struct Decomposition {
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< input -> milling frame
   double objective_before = 0.0;  ///< orientation objective in the input frame (paper 4.1)
@@ -62,16 +83,24 @@ struct Decomposition {
   BlocksResult blocks;                         ///< meshes in the milling frame
   std::vector<Mesh> input_frame_blocks;        ///< the same blocks in the input's frame
   std::optional<ValidationReport> validation;  ///< absent when stopped after the boxes
+  /// Per stage, summed over all orientations tried (so "grow" is the time of every growth).
   std::vector<StageTiming> timings;
+  /// Every orientation tried, in the order tried (best objective first; the input's frame
+  /// last when added); one entry unless DecomposeOptions::orientations > 1.
+  std::vector<OrientationTrial> orientation_trials;
+  int chosen_trial = 0;  ///< index of the result returned in orientation_trials
 };
 
 /// Called when a stage starts ("grow", empty message) and ends (a summary of its result).
 using Progress =
     std::function<void(const std::string& stage, const std::string& message, double seconds)>;
 
-/// Runs the pipeline. Throws InputError when the mesh cannot be decomposed (e.g. a sharp edge
-/// no axis can mill), UsageError for options out of range, SolverError when a solver fails.
-/// A result whose validation fails is returned as is: the caller decides (the CLI exits 4).
+/// Runs the pipeline (for several orientations with DecomposeOptions::orientations > 1; an
+/// orientation whose pipeline throws InputError or SolverError is then recorded and skipped,
+/// and the first such error is rethrown only when every orientation failed). Throws InputError when
+/// the mesh cannot be decomposed (e.g. a sharp edge no axis can mill), UsageError for options out
+/// of range, SolverError when a solver fails. A result whose validation fails is returned as is:
+/// the caller decides (the CLI exits 4).
 Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
                         const Progress& progress = {});
 

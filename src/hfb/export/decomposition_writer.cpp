@@ -56,6 +56,7 @@ json options_json(const DecomposeOptions& o) {
       {"orientation", o.orientation == OrientationMode::automatic ? "auto"
                       : o.orientation == OrientationMode::none    ? "none"
                                                                   : "given"},
+      {"orientations", o.orientations},
       {"grid_spacing_scale", o.field.grid.spacing_scale},
       {"overhang_degrees", o.field.overhang_degrees},
       {"growth", o.grow.method == GrowthMethod::paper ? "paper" : "exact"},
@@ -122,6 +123,24 @@ json figures_json(const Decomposition& d) {
   return figures;
 }
 
+json orientation_trials_json(const Decomposition& d) {
+  json trials = json::array();
+  for (std::size_t i = 0; i < d.orientation_trials.size(); ++i) {
+    const OrientationTrial& t = d.orientation_trials[i];
+    json trial = {{"rotation", matrix_json(t.rotation)},
+                  {"objective", t.objective},
+                  {"completed", t.completed},
+                  {"valid", t.valid},
+                  {"blocks", t.blocks},
+                  {"smallest_block_relative", t.smallest_block_relative},
+                  {"seconds", t.seconds},
+                  {"chosen", static_cast<int>(i) == d.chosen_trial}};
+    if (!t.error.empty()) trial["error"] = t.error;
+    trials.push_back(trial);
+  }
+  return trials;
+}
+
 void write_json(const json& content, const fs::path& path) {
   std::ofstream file(path);
   file << content.dump(2) << '\n';
@@ -154,6 +173,7 @@ json decomposition_json(const Decomposition& d, const DecomposeOptions& options,
                  {"options", options_json(options)},
                  {"blocks", blocks_json(d)},
                  {"figures", figures_json(d)},
+                 {"orientation_candidates", orientation_trials_json(d)},
                  {"timings_seconds", timings}};
   if (d.validation) result["validation"] = json::parse(to_json(*d.validation));
   return result;
