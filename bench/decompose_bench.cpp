@@ -1,0 +1,468 @@
+// The whole pipeline on every shared model (with the paper's settings, ../shared/models/
+// paper.csv) and on every generated shape: speed (time per stage, wall time, peak memory),
+// quality (blocks, smallest and total block volume, validator's verdict) and robustness (exit
+// class of every run under a time limit). Each run is `hfblocks decompose` in a child process,
+// killed at the time limit; its figures are read from OUTDIR/decomposition.json. Writes
+// bench/results/<date>-<label>.md and .csv. Usage and columns: docs/bench.md.
+#include <cctype>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <signal.h>
+#include <sstream>
+#include <string>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "hfb/core/error.hpp"
+#include "hfb/mesh/load.hpp"
+#include "hfb/shapes/registry.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+struct Settings {
+  std::string label = "run";
+  double time_limit_seconds = 120.0;     ///< per run, > 0; a run is killed after it
+  std::vector<std::string> filters;      ///< run names must contain one of them; empty: all
+  std::string orientation = "auto";      ///< --orientation of decompose: auto or none
+  int orientations = 1;                  ///< --orientations of decompose, 1..13
+  fs::path hfblocks = HFB_CLI_PATH;      ///< the CLI binary
+  fs::path source_dir = HFB_SOURCE_DIR;  ///< the repository root
+  fs::path work_dir = HFB_BENCH_WORK_DIR;
+};
+
+// The paper's figures for one model (paper.csv); absent for generated shapes.
+struct PaperFigures {
+  int blocks = 0;
+  double growth = 0.0, cover = 0.0, resolve = 0.0, csg = 0.0;  ///< seconds, paper's machine
+};
+
+struct Job {
+  std::string name;
+  fs::path input;
+  std::optional<double> max_height;  ///< fraction of the bounding-box diagonal
+  std::optional<PaperFigures> paper;
+};
+
+struct ChildResult {
+  int exit_code = -1;  ///< when it exited
+  int signal = 0;      ///< when a signal ended it
+  bool timed_out = false;
+  double wall_seconds = 0.0;
+  double peak_megabytes = 0.0;
+};
+
+struct RunResult {
+  Job job;
+  std::optional<std::size_t> faces;
+  ChildResult child;
+  std::optional<json> decomposition;  ///< decomposition.json when written
+};
+
+const std::vector<std::string> stages = {"orient",  "fields", "grow",    "cover",
+                                         "resolve", "blocks", "validate"};
+
+std::vector<std::string> split(const std::string& line, char separator) {
+  std::vector<std::string> parts;
+  std::stringstream stream(line);
+  std::string part;
+  while (std::getline(stream, part, separator)) parts.push_back(part);
+  if (!line.empty() && line.back() == separator) parts.emplace_back();
+  return parts;
+}
+
+// Runs `args` (argv[0] a path) with stdout and stderr to `log`, in its own process group;
+// kills the group at the time limit. Peak memory is the child's maximum resident set.
+ChildResult run_child(const std::vector<std::string>& args, const fs::path& log,
+                      double time_limit_seconds) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const auto start = std::chrono::steady_clock::now();
+  const pid_t pid = fork();
+  if (pid < 0) throw hfb::IoError("cannot start '" + args[0] + "': fork failed");
+  if (pid == 0) {
+    setpgid(0, 0);
+    if (!std::freopen(log.c_str(), "w", stdout) || dup2(fileno(stdout), 2) < 0) _exit(127);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  setpgid(pid, pid);
+  ChildResult result;
+  int status = 0;
+  rusage usage{};
+  const auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  while (wait4(pid, &status, WNOHANG, &usage) == 0) {
+    if (elapsed() > time_limit_seconds) {
+      result.timed_out = true;
+      kill(-pid, SIGKILL);
+      wait4(pid, &status, 0, &usage);
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  result.wall_seconds = elapsed();
+  result.peak_megabytes = static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux: kilobytes
+  if (WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) result.signal = WTERMSIG(status);
+  return result;
+}
+
+std::string exit_class(const ChildResult& c) {
+  if (c.timed_out) return "timeout";
+  if (c.signal != 0) return "signal " + std::to_string(c.signal);
+  switch (c.exit_code) {
+    case 0:
+      return "ok";
+    case 1:
+      return "internal error";
+    case 2:
+      return "usage";
+    case 3:
+      return "unusable input";
+    case 4:
+      return "invalid result";
+    case 5:
+      return "i/o error";
+    case 6:
+      return "solver error";
+    default:
+      return "exit " + std::to_string(c.exit_code);
+  }
+}
+
+std::optional<double> number_field(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  return std::stod(text);
+}
+
+// paper.csv: one job per row; the smoothed file when the paper decomposed that one.
+std::vector<Job> paper_jobs(const fs::path& models) {
+  std::ifstream csv(models / "paper.csv");
+  std::string line;
+  if (!std::getline(csv, line))
+    throw hfb::IoError("cannot read " + (models / "paper.csv").string());
+  std::map<std::string, std::size_t> column;
+  const std::vector<std::string> header = split(line, ',');
+  for (std::size_t i = 0; i < header.size(); ++i) column[header[i]] = i;
+  std::vector<Job> jobs;
+  while (std::getline(csv, line)) {
+    if (line.empty()) continue;
+    const std::vector<std::string> cells = split(line, ',');
+    const auto cell = [&](const std::string& name) { return cells.at(column.at(name)); };
+    const std::string file = cell("smooth_file").empty() ? cell("file") : cell("smooth_file");
+    PaperFigures paper{std::stoi(cell("paper_blocks")), std::stod(cell("paper_s_growth")),
+                       std::stod(cell("paper_s_cover")), std::stod(cell("paper_s_resolve")),
+                       std::stod(cell("paper_s_csg"))};
+    jobs.push_back(
+        {cell("model"), models / file, number_field(cell("max_height_diag_fraction")), paper});
+  }
+  return jobs;
+}
+
+bool selected(const Settings& s, const std::string& name) {
+  if (s.filters.empty()) return true;
+  for (const std::string& f : s.filters) {
+    if (name.find(f) != std::string::npos) return true;
+  }
+  return false;
+}
+
+// Every generated shape with its default parameters, written by `hfblocks generate`.
+std::vector<Job> shape_jobs(const Settings& s) {
+  const fs::path folder = s.work_dir / "shapes";
+  fs::create_directories(folder);
+  std::vector<Job> jobs;
+  for (const hfb::shapes::ShapeInfo& shape : hfb::shapes::list_shapes()) {
+    if (!selected(s, "shape " + shape.name)) continue;
+    const fs::path file = folder / (shape.name + ".obj");
+    const ChildResult made =
+        run_child({s.hfblocks.string(), "generate", shape.name, "-o", file.string()},
+                  folder / (shape.name + ".log"), s.time_limit_seconds);
+    if (made.exit_code != 0) {
+      std::cerr << "decompose_bench: 'hfblocks generate " << shape.name << "' failed ("
+                << exit_class(made) << "); skipped\n";
+      continue;
+    }
+    jobs.push_back({"shape " + shape.name, file, std::nullopt, std::nullopt});
+  }
+  return jobs;
+}
+
+std::optional<std::size_t> face_count(const fs::path& input) {
+  try {
+    return hfb::load_solid(input).mesh.faces.size();
+  } catch (const hfb::Error& error) {
+    std::cerr << "decompose_bench: " << error.what() << '\n';
+    return std::nullopt;
+  }
+}
+
+RunResult run_job(const Settings& s, const Job& job) {
+  const std::string folder_name = split(job.name, ' ').back();
+  const fs::path outdir = s.work_dir / "out" / folder_name;
+  fs::remove_all(outdir);
+  fs::create_directories(outdir.parent_path());
+  std::vector<std::string> args = {s.hfblocks.string(),
+                                   "decompose",
+                                   job.input.string(),
+                                   "-o",
+                                   outdir.string(),
+                                   "--orientation",
+                                   s.orientation,
+                                   "--orientations",
+                                   std::to_string(s.orientations)};
+  if (job.max_height) {
+    std::ostringstream value;
+    value << *job.max_height;
+    args.insert(args.end(), {"--max-height", value.str()});
+  }
+  RunResult result;
+  result.job = job;
+  result.faces = face_count(job.input);
+  std::cerr << "decompose_bench: " << job.name << " ... " << std::flush;
+  result.child = run_child(args, s.work_dir / "out" / (folder_name + ".log"), s.time_limit_seconds);
+  std::cerr << exit_class(result.child) << " after " << result.child.wall_seconds << " s\n";
+  const fs::path manifest = outdir / "decomposition.json";
+  if (!result.child.timed_out && fs::exists(manifest)) {
+    std::ifstream file(manifest);
+    result.decomposition = json::parse(file);
+  }
+  return result;
+}
+
+// --- Formatting ---------------------------------------------------------------------------
+
+std::string fixed(double value, int digits) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", digits, value);
+  return text;
+}
+
+std::string general(double value) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.3g", value);
+  return text;
+}
+
+std::optional<double> figure(const RunResult& r, const std::string& name) {
+  if (!r.decomposition) return std::nullopt;
+  const json& figures = (*r.decomposition)["figures"];
+  if (!figures.contains(name)) return std::nullopt;
+  return figures[name].get<double>();
+}
+
+std::optional<double> stage_seconds(const RunResult& r, const std::string& stage) {
+  if (!r.decomposition) return std::nullopt;
+  const json& timings = (*r.decomposition)["timings_seconds"];
+  if (!timings.contains(stage)) return std::nullopt;
+  return timings[stage].get<double>();
+}
+
+std::string verdict(const RunResult& r) {
+  if (!r.decomposition || !r.decomposition->contains("validation")) return "-";
+  return (*r.decomposition)["validation"]["valid"].get<bool>() ? "valid" : "INVALID";
+}
+
+std::string or_dash(const std::optional<double>& value, int digits = -1) {
+  if (!value) return "-";
+  return digits < 0 ? general(*value) : fixed(*value, digits);
+}
+
+std::string tried_orientations(const RunResult& r) {
+  if (!r.decomposition || !r.decomposition->contains("orientation_candidates")) return "-";
+  std::string text;
+  for (const json& c : (*r.decomposition)["orientation_candidates"]) {
+    if (!text.empty()) text += " ";
+    text += !c["completed"].get<bool>()
+                ? "error"
+                : std::to_string(c["blocks"].get<int>()) + (c["valid"].get<bool>() ? "" : "!");
+    if (c["chosen"].get<bool>()) text += "*";
+  }
+  return text;
+}
+
+std::optional<double> paper_seconds(const RunResult& r, const std::string& stage) {
+  if (!r.job.paper) return std::nullopt;
+  if (stage == "grow") return r.job.paper->growth;
+  if (stage == "cover") return r.job.paper->cover;
+  if (stage == "resolve") return r.job.paper->resolve;
+  if (stage == "blocks") return r.job.paper->csg;
+  return std::nullopt;
+}
+
+std::string today() {
+  const std::time_t now = std::time(nullptr);
+  char text[16];
+  std::strftime(text, sizeof text, "%Y-%m-%d", std::localtime(&now));
+  return text;
+}
+
+std::string source_commit(const Settings& s) {
+  const std::string command = "git -C '" + s.source_dir.string() + "' rev-parse --short HEAD";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return "unknown";
+  char text[64] = {};
+  const bool read = std::fgets(text, sizeof text, pipe) != nullptr;
+  pclose(pipe);
+  std::string commit = read ? text : "unknown";
+  while (!commit.empty() && std::isspace(static_cast<unsigned char>(commit.back())))
+    commit.pop_back();
+  return commit;
+}
+
+void write_markdown(const Settings& s, const std::vector<RunResult>& runs, const fs::path& path,
+                    const std::string& models_note) {
+  std::ofstream md(path);
+  md << "# decompose benchmark: " << s.label << ", " << today() << "\n\n"
+     << "Commit " << source_commit(s) << "; `hfblocks decompose --orientation " << s.orientation
+     << " --orientations " << s.orientations << "` per run, time limit "
+     << general(s.time_limit_seconds) << " s. " << models_note
+     << " Machine: README.md. Columns: docs/bench.md. Paper figures (in parentheses) are "
+        "from its Table 1, on a 4-core i7-4790K.\n\n";
+
+  md << "## Quality\n\n"
+     << "| run | input | faces | max height | blocks | paper blocks | smallest block | total "
+        "block volume | orientations tried (blocks) | verdict |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const RunResult& r : runs) {
+    const std::optional<double> blocks = figure(r, "blocks");
+    md << "| " << r.job.name << " | " << r.job.input.filename().string() << " | "
+       << (r.faces ? std::to_string(*r.faces) : "-") << " | "
+       << (r.job.max_height ? general(*r.job.max_height) : "none") << " | "
+       << (blocks ? std::to_string(static_cast<int>(*blocks)) : "-") << " | "
+       << (r.job.paper ? std::to_string(r.job.paper->blocks) : "-") << " | "
+       << or_dash(figure(r, "smallest_block_relative")) << " | "
+       << or_dash(figure(r, "total_block_relative"), 4) << " | " << tried_orientations(r) << " | "
+       << verdict(r) << " |\n";
+  }
+
+  md << "\n## Speed\n\nSeconds; ours (paper).\n\n| run |";
+  for (const std::string& stage : stages) md << ' ' << stage << " |";
+  md << " stages total | wall | peak memory (MB) |\n|---|";
+  for (std::size_t i = 0; i < stages.size() + 3; ++i) md << "---|";
+  md << '\n';
+  for (const RunResult& r : runs) {
+    md << "| " << r.job.name << " |";
+    for (const std::string& stage : stages) {
+      const std::optional<double> paper = paper_seconds(r, stage);
+      md << ' ' << or_dash(stage_seconds(r, stage), 2)
+         << (paper ? " (" + general(*paper) + ")" : "") << " |";
+    }
+    md << ' ' << or_dash(stage_seconds(r, "total"), 2) << " | " << fixed(r.child.wall_seconds, 2)
+       << " | " << fixed(r.child.peak_megabytes, 0) << " |\n";
+  }
+
+  md << "\n## Robustness\n\n| run | exit code | class | wall (s) |\n|---|---|---|---|\n";
+  std::map<std::string, int> classes;
+  for (const RunResult& r : runs) {
+    ++classes[exit_class(r.child)];
+    md << "| " << r.job.name << " | "
+       << (r.child.exit_code >= 0 ? std::to_string(r.child.exit_code) : "-") << " | "
+       << exit_class(r.child) << " | " << fixed(r.child.wall_seconds, 2) << " |\n";
+  }
+  md << "\nRuns: " << runs.size();
+  for (const auto& [name, count] : classes) md << "; " << name << ": " << count;
+  md << ".\n";
+}
+
+void write_csv(const Settings& s, const std::vector<RunResult>& runs, const fs::path& path) {
+  std::ofstream csv(path);
+  csv << "run,input,faces,max_height_diag_fraction,orientation,orientations,exit_code,exit_class,"
+         "verdict,blocks,paper_blocks,smallest_block_relative,total_block_relative,"
+         "orientations_tried";
+  for (const std::string& stage : stages) csv << ",s_" << stage;
+  csv << ",s_stages_total,paper_s_growth,paper_s_cover,paper_s_resolve,paper_s_csg,wall_seconds,"
+         "peak_memory_mb\n";
+  const auto cell = [](const std::optional<double>& v) {
+    if (!v) return std::string();
+    std::ostringstream text;
+    text.precision(6);
+    text << *v;
+    return text.str();
+  };
+  for (const RunResult& r : runs) {
+    csv << r.job.name << ',' << r.job.input.filename().string() << ','
+        << (r.faces ? std::to_string(*r.faces) : "") << ',' << cell(r.job.max_height) << ','
+        << s.orientation << ',' << s.orientations << ','
+        << (r.child.exit_code >= 0 ? std::to_string(r.child.exit_code) : "") << ','
+        << exit_class(r.child) << ',' << verdict(r) << ',' << cell(figure(r, "blocks")) << ','
+        << (r.job.paper ? std::to_string(r.job.paper->blocks) : "") << ','
+        << cell(figure(r, "smallest_block_relative")) << ','
+        << cell(figure(r, "total_block_relative")) << ',' << tried_orientations(r);
+    for (const std::string& stage : stages) csv << ',' << cell(stage_seconds(r, stage));
+    csv << ',' << cell(stage_seconds(r, "total"));
+    for (const char* stage : {"grow", "cover", "resolve", "blocks"})
+      csv << ',' << cell(paper_seconds(r, stage));
+    csv << ',' << cell(r.child.wall_seconds) << ',' << cell(r.child.peak_megabytes) << '\n';
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Settings s;
+  CLI::App app{
+      "Runs hfblocks decompose on the shared models and the generated shapes and "
+      "writes bench/results/<date>-<label>.md and .csv (docs/bench.md)."};
+  app.add_option("--label", s.label, "Name of this run in the result file names")
+      ->default_str("run");
+  app.add_option("--time-limit", s.time_limit_seconds, "Seconds per run before it is killed, > 0")
+      ->check(CLI::PositiveNumber)
+      ->default_str("120");
+  app.add_option("--models", s.filters,
+                 "Run only names containing one of these (e.g. moai,shape), comma-separated")
+      ->delimiter(',');
+  app.add_option("--orientation", s.orientation, "decompose --orientation: auto or none")
+      ->check(CLI::IsMember({"auto", "none"}))
+      ->default_str("auto");
+  app.add_option("--orientations", s.orientations, "decompose --orientations K, 1..13")
+      ->check(CLI::Range(1, 13))
+      ->default_str("1");
+  app.add_option("--hfblocks", s.hfblocks, "The hfblocks binary")->default_str(HFB_CLI_PATH);
+  CLI11_PARSE(app, argc, argv);
+  s.work_dir /= s.label;  // runs with different labels may go on at the same time
+
+  const fs::path models = s.source_dir.parent_path() / "shared" / "models";
+  std::vector<Job> jobs;
+  std::string models_note;
+  if (fs::exists(models / "paper.csv")) {
+    jobs = paper_jobs(models);
+    models_note =
+        "Models: " + fs::weakly_canonical(models).string() + " with paper.csv's settings.";
+  } else {
+    std::cerr << "decompose_bench: " << models.string()
+              << "/paper.csv not found: the shared models are skipped\n";
+    models_note = "The shared models were not found and are skipped.";
+  }
+  for (Job& job : shape_jobs(s)) jobs.push_back(std::move(job));
+
+  std::vector<RunResult> runs;
+  for (const Job& job : jobs) {
+    if (selected(s, job.name)) runs.push_back(run_job(s, job));
+  }
+  const fs::path results = s.source_dir / "bench" / "results";
+  fs::create_directories(results);
+  const std::string stem = today() + "-" + s.label;
+  write_markdown(s, runs, results / (stem + ".md"), models_note);
+  write_csv(s, runs, results / (stem + ".csv"));
+  std::cout << "wrote " << (results / (stem + ".md")).string() << " and .csv\n";
+  return 0;
+}
