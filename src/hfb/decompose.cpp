@@ -241,7 +241,7 @@ void add_timings(std::vector<StageTiming>& total, const std::vector<StageTiming>
 }  // namespace
 
 Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
-                        const Progress& progress) {
+                        const Progress& progress, WorkCounter* counter) {
   check_orientations(options);
   Decomposition orient_record;
   std::vector<Orientation> tried;
