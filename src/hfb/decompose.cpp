@@ -142,12 +142,13 @@ Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
                             growth_options(options, spacing).chamber};
     const CoverageIndex coverage(d.candidates.mesh);
     const SnapContext snap{d.candidates.mesh, d.candidates.obstacles, limits, coverage};
-    ResolveOptions resolve = options.resolve;
-    if (resolve.snap.distance < 0.0) resolve.snap.distance = spacing;
+    const ResolveOptions resolve = options.resolve.with_grid_defaults(spacing);
     d.resolve = resolve_overlaps(placed, material, volume, resolve, &snap);
     return concat(d.resolve.stats.snap.snapped, " faces snapped, ", d.resolve.stats.snap.shrunk,
                   " overlaps shrunk away, ", d.resolve.stats.conflict_edges, " conflicts, ",
-                  d.resolve.stats.cycles, " cycles, ", d.resolve.stats.splits, " splits");
+                  d.resolve.stats.cycles, " cycles, ", d.resolve.stats.splits, " splits, ",
+                  d.resolve.stats.reordered, " moved ahead, ", d.resolve.stats.merged, " merged, ",
+                  d.resolve.stats.poor_blocks, " poor blocks left");
   });
 
   stages.run("blocks", [&] {

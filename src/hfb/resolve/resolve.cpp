@@ -83,36 +83,29 @@ void break_one_cycle(std::vector<WorkingBox>& boxes, const std::vector<std::pair
   }
 }
 
+// Paper 4.4 after the order is found: poor blocks ahead, merges, poor blocks ahead again (a
+// merge changes its neighbours' blocks).
+void improve_order(ResolveResult& result, const MaterialProbe& material,
+                   const MaterialVolume& volume, const ResolveOptions& options,
+                   const SnapContext* snap) {
+  const ImproveContext context{
+      material, volume, {std::max(options.tiny_volume, 0.0), std::max(options.narrow_width, 0.0)}};
+  if (options.reorder) result.stats.reordered += raise_poor_blocks(result.order, context);
+  if (options.merge && snap != nullptr) {
+    result.stats.merged = merge_same_direction(result.order, context, *snap);
+    if (options.reorder) result.stats.reordered += raise_poor_blocks(result.order, context);
+  }
+  result.stats.poor_blocks = count_poor_blocks(result.order, context);
+}
+
 }  // namespace
 
-double region_material_volume(const Box& box, const std::vector<Box>& removed,
-                              const MaterialVolume& volume) {
-  // Cells of the arrangement of the removed boxes' planes inside the box.
-  std::array<std::vector<double>, 3> planes;
-  for (int a = 0; a < 3; ++a) {
-    planes[a] = {box.lo[a], box.hi[a]};
-    for (const Box& r : removed) {
-      for (double p : {r.lo[a], r.hi[a]}) {
-        if (box.lo[a] < p && p < box.hi[a]) planes[a].push_back(p);
-      }
-    }
-    std::sort(planes[a].begin(), planes[a].end());
-    planes[a].erase(std::unique(planes[a].begin(), planes[a].end()), planes[a].end());
-  }
-  double total = 0.0;
-  for (std::size_t i = 0; i + 1 < planes[0].size(); ++i) {
-    for (std::size_t j = 0; j + 1 < planes[1].size(); ++j) {
-      for (std::size_t k = 0; k + 1 < planes[2].size(); ++k) {
-        const Box cell{Vec3(planes[0][i], planes[1][j], planes[2][k]),
-                       Vec3(planes[0][i + 1], planes[1][j + 1], planes[2][k + 1])};
-        const Vec3 centre = cell.center();
-        const bool kept = std::none_of(removed.begin(), removed.end(),
-                                       [&](const Box& r) { return r.contains(centre); });
-        if (kept) total += volume(cell);
-      }
-    }
-  }
-  return total;
+ResolveOptions ResolveOptions::with_grid_defaults(double spacing) const {
+  ResolveOptions filled = *this;
+  if (filled.snap.distance < 0.0) filled.snap.distance = spacing;
+  if (filled.tiny_volume < 0.0) filled.tiny_volume = 8.0 * spacing * spacing * spacing;
+  if (filled.narrow_width < 0.0) filled.narrow_width = 2.0 * spacing;
+  return filled;
 }
 
 ResolveResult resolve_overlaps(const std::vector<PlacedBox>& input, const MaterialProbe& material,
@@ -143,16 +136,13 @@ ResolveResult resolve_overlaps(const std::vector<PlacedBox>& input, const Materi
   // Kahn's order; "smallest" is the material the box would get after the boxes before it.
   const auto remaining_volume = [&](int v, const std::vector<int>& before) {
     std::vector<Box> removed;
-    for (int u : before) {
-      if (boxes[u].placed.box.overlaps_interior(boxes[v].placed.box)) {
-        removed.push_back(boxes[u].placed.box);
-      }
-    }
-    return region_material_volume(boxes[v].placed.box, removed, volume);
+    for (int u : before) removed.push_back(boxes[u].placed.box);
+    return measure_region(boxes[v].placed.box, removed, volume).volume;
   };
   for (int v : reverse_topological_order(graph, remaining_volume)) {
     result.order.push_back({boxes[v].placed.box, boxes[v].placed.direction, boxes[v].source});
   }
+  improve_order(result, material, volume, options, snap);
   return result;
 }
 

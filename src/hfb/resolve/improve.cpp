@@ -1,0 +1,196 @@
+#include "hfb/resolve/improve.hpp"
+
+#include <algorithm>
+#include <optional>
+
+namespace hfb {
+namespace {
+
+PlacedBox placed(const ResolvedBox& b) {
+  return {b.box, b.direction};
+}
+
+RegionMeasure measure_at(const std::vector<ResolvedBox>& order, int p,
+                         const MaterialVolume& volume) {
+  std::vector<Box> removed;
+  for (int k = 0; k < p; ++k) {
+    if (order[k].box.overlaps_interior(order[p].box)) removed.push_back(order[k].box);
+  }
+  return measure_region(order[p].box, removed, volume);
+}
+
+// Blocks, poor blocks and the smallest block over some positions of an order.
+struct Tally {
+  int pieces = 0;
+  int poor = 0;
+  double smallest = std::numeric_limits<double>::infinity();
+
+  void add(const RegionMeasure& m, const QualityThresholds& t) {
+    pieces += m.pieces;
+    poor += is_poor(m, t) ? 1 : 0;
+    if (m.pieces > 0) smallest = std::min(smallest, m.volume);
+  }
+  // Fewer blocks without more poor ones, or fewer poor ones without more blocks.
+  [[nodiscard]] bool improves_on(const Tally& before) const {
+    return (pieces < before.pieces && poor <= before.poor) ||
+           (poor < before.poor && pieces <= before.pieces);
+  }
+};
+
+// Over the positions from `first` on whose boxes overlap `near` (the others keep their block).
+Tally tally_near(const std::vector<ResolvedBox>& order, int first, const Box& near,
+                 const ImproveContext& context) {
+  Tally t;
+  for (int k = first; k < static_cast<int>(order.size()); ++k) {
+    if (order[k].box.overlaps_interior(near)) {
+      t.add(measure_at(order, k, context.volume), context.thresholds);
+    }
+  }
+  return t;
+}
+
+// Whether the box at p may stay where it is after a change of it: no earlier box conflicts
+// with it and it conflicts with no later box.
+bool valid_at(const std::vector<ResolvedBox>& order, int p, const MaterialProbe& material) {
+  for (int k = 0; k < static_cast<int>(order.size()); ++k) {
+    if (k < p && conflicts(placed(order[k]), placed(order[p]), material)) return false;
+    if (k > p && conflicts(placed(order[p]), placed(order[k]), material)) return false;
+  }
+  return true;
+}
+
+// A changed order with the tallies, before and after, of the positions the change affects.
+struct Candidate {
+  Tally before, after;
+  std::vector<ResolvedBox> order;
+
+  // More blocks saved, then more poor blocks saved, then the larger smallest block.
+  [[nodiscard]] bool better_than(const Candidate& other) const {
+    const int saved = before.pieces - after.pieces;
+    const int other_saved = other.before.pieces - other.after.pieces;
+    if (saved != other_saved) return saved > other_saved;
+    const int mended = before.poor - after.poor;
+    const int other_mended = other.before.poor - other.after.poor;
+    if (mended != other_mended) return mended > other_mended;
+    return after.smallest > other.after.smallest;
+  }
+};
+
+// The best kept move of the poor block at p ahead of an earlier box it overlaps.
+std::optional<Candidate> best_raise(const std::vector<ResolvedBox>& order, int p,
+                                    const ImproveContext& context) {
+  const PlacedBox v = placed(order[p]);
+  std::optional<Candidate> best;
+  for (int q = p - 1; q >= 0; --q) {
+    if (!order[q].box.overlaps_interior(v.box)) continue;
+    // Moving v ahead of q subtracts v from q: not allowed when q minus v is no valid block,
+    // and then not ahead of anything earlier either.
+    if (conflicts(v, placed(order[q]), context.material)) break;
+    std::vector<ResolvedBox> moved = order;
+    std::rotate(moved.begin() + q, moved.begin() + p, moved.begin() + p + 1);
+    const Tally before = tally_near(order, q, v.box, context);
+    const Tally after = tally_near(moved, q, v.box, context);
+    Candidate c{before, after, std::move(moved)};
+    if (after.improves_on(before) && (!best || c.better_than(*best))) best = std::move(c);
+  }
+  return best;
+}
+
+bool contains(const Box& outer, const Box& inner) {
+  return (outer.lo.array() <= inner.lo.array()).all() &&
+         (outer.hi.array() >= inner.hi.array()).all();
+}
+
+// Closed boxes that share a patch of positive area (or more).
+bool touch(const Box& a, const Box& b) {
+  const Box common = a.intersection(b);
+  if (common.empty()) return false;
+  int thick = 0;
+  for (int axis = 0; axis < 3; ++axis) thick += common.lo[axis] < common.hi[axis] ? 1 : 0;
+  return thick >= 2;
+}
+
+Box hull(const Box& a, const Box& b) {
+  return {a.lo.cwiseMin(b.lo), a.hi.cwiseMax(b.hi)};
+}
+
+// A valid height-field box for d: inside the domain and the chamber, no obstacle inside.
+bool valid_box(const Box& box, Direction d, const SnapContext& checks) {
+  return contains(checks.limits.domain, box) && checks.limits.admits(box, d) &&
+         !checks.obstacles[static_cast<int>(d)].meets_open_box(box);
+}
+
+// Boxes i < j replaced by their hull, at i's place or at j's.
+std::optional<Candidate> best_merge_of(const std::vector<ResolvedBox>& order, int i, int j,
+                                       const ImproveContext& context) {
+  const Box merged = hull(order[i].box, order[j].box);
+  const Tally before = tally_near(order, i, merged, context);
+  std::optional<Candidate> best;
+  for (int at : {i, j - 1}) {
+    std::vector<ResolvedBox> candidate = order;
+    candidate.erase(candidate.begin() + j);
+    candidate[i].box = merged;
+    std::rotate(candidate.begin() + i, candidate.begin() + i + 1, candidate.begin() + at + 1);
+    if (!valid_at(candidate, at, context.material)) continue;
+    const Tally after = tally_near(candidate, i, merged, context);
+    Candidate c{before, after, std::move(candidate)};
+    if (after.improves_on(before) && (!best || c.better_than(*best))) best = std::move(c);
+  }
+  return best;
+}
+
+std::optional<std::vector<ResolvedBox>> best_merge(const std::vector<ResolvedBox>& order,
+                                                   const ImproveContext& context,
+                                                   const SnapContext& checks) {
+  std::optional<Candidate> best;
+  for (int i = 0; i < static_cast<int>(order.size()); ++i) {
+    for (int j = i + 1; j < static_cast<int>(order.size()); ++j) {
+      if (order[i].direction != order[j].direction || !touch(order[i].box, order[j].box)) {
+        continue;
+      }
+      if (!valid_box(hull(order[i].box, order[j].box), order[i].direction, checks)) continue;
+      std::optional<Candidate> c = best_merge_of(order, i, j, context);
+      if (c && (!best || c->better_than(*best))) best = std::move(c);
+    }
+  }
+  if (!best) return std::nullopt;
+  return std::move(best->order);
+}
+
+}  // namespace
+
+int count_poor_blocks(const std::vector<ResolvedBox>& order, const ImproveContext& context) {
+  Tally t;
+  for (int p = 0; p < static_cast<int>(order.size()); ++p) {
+    t.add(measure_at(order, p, context.volume), context.thresholds);
+  }
+  return t.poor;
+}
+
+int raise_poor_blocks(std::vector<ResolvedBox>& order, const ImproveContext& context) {
+  int moves = 0;
+  for (bool moved = true; moved;) {
+    moved = false;
+    for (int p = 0; p < static_cast<int>(order.size()); ++p) {
+      if (!is_poor(measure_at(order, p, context.volume), context.thresholds)) continue;
+      if (std::optional<Candidate> c = best_raise(order, p, context)) {
+        order = std::move(c->order);
+        ++moves;
+        moved = true;
+      }
+    }
+  }
+  return moves;
+}
+
+int merge_same_direction(std::vector<ResolvedBox>& order, const ImproveContext& context,
+                         const SnapContext& checks) {
+  int merges = 0;
+  while (std::optional<std::vector<ResolvedBox>> merged = best_merge(order, context, checks)) {
+    order = std::move(*merged);
+    ++merges;
+  }
+  return merges;
+}
+
+}  // namespace hfb

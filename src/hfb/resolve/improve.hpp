@@ -1,0 +1,44 @@
+// Improving the blocks of a processing order (paper 4.4), keeping it valid (no box conflicts
+// with a box before it):
+// - modified processing order: a box whose block would be tiny or have a narrow feature is
+//   moved ahead of the boxes it overlaps, and the move is rolled back unless it makes fewer
+//   poor blocks or fewer blocks;
+// - post-processing: two boxes with the same direction whose blocks touch are replaced by
+//   their bounding box (the higher block's base lowered to the lower's), when that box is
+//   still a valid height-field box and the order stays valid, and the blocks get fewer.
+#pragma once
+
+#include <vector>
+
+#include "hfb/resolve/conflict.hpp"
+#include "hfb/resolve/measure.hpp"
+#include "hfb/resolve/snap.hpp"
+
+namespace hfb {
+
+/// A box in processing order: block i is the solid inside box i minus boxes 0..i-1.
+struct ResolvedBox {
+  Box box;
+  Direction direction = Direction::pos_z;
+  /// Index of the input box it is (a piece of); for a merged box, that of its earlier part.
+  int source = -1;
+};
+
+struct ImproveContext {
+  const MaterialProbe& material;
+  const MaterialVolume& volume;
+  QualityThresholds thresholds;
+};
+
+/// Blocks of the order estimated tiny or narrow.
+int count_poor_blocks(const std::vector<ResolvedBox>& order, const ImproveContext& context);
+
+/// Modified processing order; returns the moves kept. Assumes and keeps a valid order.
+int raise_poor_blocks(std::vector<ResolvedBox>& order, const ImproveContext& context);
+
+/// Merges of same-direction boxes, best first; returns how many. `checks` gives the obstacles
+/// and size limits a merged box must respect (coverage only grows). Keeps a valid order.
+int merge_same_direction(std::vector<ResolvedBox>& order, const ImproveContext& context,
+                         const SnapContext& checks);
+
+}  // namespace hfb
