@@ -84,7 +84,8 @@ bool meets_open_rectangle(const Corners& triangle, int axis, double value, const
   if (polygon.empty()) return false;
   for (int other = 0; other < 3; ++other) {
     if (other == axis) continue;
-    if (lies_in_plane(polygon, other, rect.lo[other]) || lies_in_plane(polygon, other, rect.hi[other])) {
+    if (lies_in_plane(polygon, other, rect.lo[other]) ||
+        lies_in_plane(polygon, other, rect.hi[other])) {
       return false;
     }
   }
@@ -170,9 +171,8 @@ bool triangle_meets_open_box(const Corners& triangle, const Box& box) {
 
 bool triangle_meets_open_rectangle(const Corners& triangle, int axis, double value,
                                    const Box& rect) {
-  return filtered<bool>([&](auto ft) {
-    return meets_open_rectangle<decltype(ft)>(triangle, axis, value, rect);
-  });
+  return filtered<bool>(
+      [&](auto ft) { return meets_open_rectangle<decltype(ft)>(triangle, axis, value, rect); });
 }
 
 std::optional<double> advance_limit(const Corners& triangle, const Box& box, int axis, int side,
@@ -188,10 +188,16 @@ ObstacleSet::ObstacleSet(std::vector<Corners> obstacles) : obstacles_(std::move(
 }
 
 bool ObstacleSet::meets_open_box(const Box& box) const {
+  return meets_open_box(box, [](const Corners&) { return false; });
+}
+
+bool ObstacleSet::meets_open_box(const Box& box,
+                                 const std::function<bool(const Corners&)>& excused) const {
   bool found = false;
   const auto open = [&](const Box& b) { return b.overlaps_interior(box); };
   tree_.traverse(open, [&](std::int32_t i) {
-    found = bounds_[i].overlaps_interior(box) && triangle_meets_open_box(obstacles_[i], box);
+    found = bounds_[i].overlaps_interior(box) && !excused(obstacles_[i]) &&
+            triangle_meets_open_box(obstacles_[i], box);
     return !found;
   });
   return found;

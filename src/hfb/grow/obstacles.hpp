@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -41,6 +42,9 @@ class ObstacleSet {
   [[nodiscard]] std::size_t size() const { return obstacles_.size(); }
   /// Exact: does any obstacle meet the open interior of `box`?
   [[nodiscard]] bool meets_open_box(const Box& box) const;
+  /// The same, ignoring the obstacles for which `excused` returns true.
+  [[nodiscard]] bool meets_open_box(const Box& box,
+                                    const std::function<bool(const Corners&)>& excused) const;
   /// Exact: how far the face of `box` on (`axis`, `side`) can move towards `bound` with the
   /// box staying valid (`bound` itself when nothing is in the way). Assumes `box` is valid.
   [[nodiscard]] double advance_limit(const Box& box, int axis, int side, double bound) const;

@@ -49,12 +49,53 @@ Tally tally_near(const std::vector<ResolvedBox>& order, int first, const Box& ne
   return t;
 }
 
-// Whether the box at p may stay where it is after a change of it: no earlier box conflicts
-// with it and it conflicts with no later box.
-bool valid_at(const std::vector<ResolvedBox>& order, int p, const MaterialProbe& material) {
+bool contains(const Box& outer, const Box& inner) {
+  return (outer.lo.array() <= inner.lo.array()).all() &&
+         (outer.hi.array() >= inner.hi.array()).all();
+}
+
+// An obstacle inside the closed box, not in its face looking along d: cut away with the box,
+// and not at the bottom of what lies beyond that face.
+bool swallowed(const Corners& obstacle, const Box& box, Direction d) {
+  const int axis = axis_of(d);
+  const double face = sign_of(d) > 0 ? box.hi[axis] : box.lo[axis];
+  bool in_face = true;
+  for (const Vec3& c : obstacle) {
+    if (!box.contains(c)) return false;
+    in_face = in_face && c[axis] == face;
+  }
+  return !in_face;
+}
+
+// The block of the box at p is a valid height field apart from the faces of earlier boxes
+// (which the conflicts check): the box is inside the domain and the chamber, and every
+// obstacle of its direction inside it is swallowed by an earlier box.
+bool box_valid_at(const std::vector<ResolvedBox>& order, int p, const SnapContext& checks) {
+  const ResolvedBox& b = order[p];
+  if (!contains(checks.limits.domain, b.box) || !checks.limits.admits(b.box, b.direction)) {
+    return false;
+  }
+  const auto excused = [&](const Corners& obstacle) {
+    for (int k = 0; k < p; ++k) {
+      if (swallowed(obstacle, order[k].box, b.direction)) return true;
+    }
+    return false;
+  };
+  return !checks.obstacles[static_cast<int>(b.direction)].meets_open_box(b.box, excused);
+}
+
+// Whether the order stays valid after the box at p changed or moved: no earlier box conflicts
+// with it, it conflicts with no later box, and (with checks) every box from `first` on, whose
+// earlier boxes may have changed, is still valid where it stands.
+bool valid_after_change(const std::vector<ResolvedBox>& order, int p, int first,
+                        const ImproveContext& context) {
   for (int k = 0; k < static_cast<int>(order.size()); ++k) {
-    if (k < p && conflicts(placed(order[k]), placed(order[p]), material)) return false;
-    if (k > p && conflicts(placed(order[p]), placed(order[k]), material)) return false;
+    if (k < p && conflicts(placed(order[k]), placed(order[p]), context.material)) return false;
+    if (k > p && conflicts(placed(order[p]), placed(order[k]), context.material)) return false;
+  }
+  if (context.checks == nullptr) return true;
+  for (int k = first; k < static_cast<int>(order.size()); ++k) {
+    if (!box_valid_at(order, k, *context.checks)) return false;
   }
   return true;
 }
@@ -88,17 +129,14 @@ std::optional<Candidate> best_raise(const std::vector<ResolvedBox>& order, int p
     if (conflicts(v, placed(order[q]), context.material)) break;
     std::vector<ResolvedBox> moved = order;
     std::rotate(moved.begin() + q, moved.begin() + p, moved.begin() + p + 1);
+    // v now has fewer boxes before it; the others only more.
+    if (context.checks != nullptr && !box_valid_at(moved, q, *context.checks)) continue;
     const Tally before = tally_near(order, q, v.box, context);
     const Tally after = tally_near(moved, q, v.box, context);
     Candidate c{before, after, std::move(moved)};
     if (after.improves_on(before) && (!best || c.better_than(*best))) best = std::move(c);
   }
   return best;
-}
-
-bool contains(const Box& outer, const Box& inner) {
-  return (outer.lo.array() <= inner.lo.array()).all() &&
-         (outer.hi.array() >= inner.hi.array()).all();
 }
 
 // Closed boxes that share a patch of positive area (or more).
@@ -114,12 +152,6 @@ Box hull(const Box& a, const Box& b) {
   return {a.lo.cwiseMin(b.lo), a.hi.cwiseMax(b.hi)};
 }
 
-// A valid height-field box for d: inside the domain and the chamber, no obstacle inside.
-bool valid_box(const Box& box, Direction d, const SnapContext& checks) {
-  return contains(checks.limits.domain, box) && checks.limits.admits(box, d) &&
-         !checks.obstacles[static_cast<int>(d)].meets_open_box(box);
-}
-
 // Boxes i < j replaced by their hull, at i's place or at j's.
 std::optional<Candidate> best_merge_of(const std::vector<ResolvedBox>& order, int i, int j,
                                        const ImproveContext& context) {
@@ -131,7 +163,7 @@ std::optional<Candidate> best_merge_of(const std::vector<ResolvedBox>& order, in
     candidate.erase(candidate.begin() + j);
     candidate[i].box = merged;
     std::rotate(candidate.begin() + i, candidate.begin() + i + 1, candidate.begin() + at + 1);
-    if (!valid_at(candidate, at, context.material)) continue;
+    if (!valid_after_change(candidate, at, i, context)) continue;
     const Tally after = tally_near(candidate, i, merged, context);
     Candidate c{before, after, std::move(candidate)};
     if (after.improves_on(before) && (!best || c.better_than(*best))) best = std::move(c);
@@ -140,15 +172,13 @@ std::optional<Candidate> best_merge_of(const std::vector<ResolvedBox>& order, in
 }
 
 std::optional<std::vector<ResolvedBox>> best_merge(const std::vector<ResolvedBox>& order,
-                                                   const ImproveContext& context,
-                                                   const SnapContext& checks) {
+                                                   const ImproveContext& context) {
   std::optional<Candidate> best;
   for (int i = 0; i < static_cast<int>(order.size()); ++i) {
     for (int j = i + 1; j < static_cast<int>(order.size()); ++j) {
       if (order[i].direction != order[j].direction || !touch(order[i].box, order[j].box)) {
         continue;
       }
-      if (!valid_box(hull(order[i].box, order[j].box), order[i].direction, checks)) continue;
       std::optional<Candidate> c = best_merge_of(order, i, j, context);
       if (c && (!best || c->better_than(*best))) best = std::move(c);
     }
@@ -183,10 +213,10 @@ int raise_poor_blocks(std::vector<ResolvedBox>& order, const ImproveContext& con
   return moves;
 }
 
-int merge_same_direction(std::vector<ResolvedBox>& order, const ImproveContext& context,
-                         const SnapContext& checks) {
+int merge_same_direction(std::vector<ResolvedBox>& order, const ImproveContext& context) {
+  if (context.checks == nullptr) return 0;
   int merges = 0;
-  while (std::optional<std::vector<ResolvedBox>> merged = best_merge(order, context, checks)) {
+  while (std::optional<std::vector<ResolvedBox>> merged = best_merge(order, context)) {
     order = std::move(*merged);
     ++merges;
   }

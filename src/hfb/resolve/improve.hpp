@@ -4,8 +4,8 @@
 //   moved ahead of the boxes it overlaps, and the move is rolled back unless it makes fewer
 //   poor blocks or fewer blocks;
 // - post-processing: two boxes with the same direction whose blocks touch are replaced by
-//   their bounding box (the higher block's base lowered to the lower's), when that box is
-//   still a valid height-field box and the order stays valid, and the blocks get fewer.
+//   their bounding box (the higher block's base lowered to the lower's), when the block of that
+//   box is still a valid height field and the order stays valid, and the blocks get fewer.
 #pragma once
 
 #include <vector>
@@ -28,6 +28,8 @@ struct ImproveContext {
   const MaterialProbe& material;
   const MaterialVolume& volume;
   QualityThresholds thresholds;
+  /// Obstacles and size limits a merged box must respect; nullptr: no merges.
+  const SnapContext* checks = nullptr;
 };
 
 /// Blocks of the order estimated tiny or narrow.
@@ -36,9 +38,10 @@ int count_poor_blocks(const std::vector<ResolvedBox>& order, const ImproveContex
 /// Modified processing order; returns the moves kept. Assumes and keeps a valid order.
 int raise_poor_blocks(std::vector<ResolvedBox>& order, const ImproveContext& context);
 
-/// Merges of same-direction boxes, best first; returns how many. `checks` gives the obstacles
-/// and size limits a merged box must respect (coverage only grows). Keeps a valid order.
-int merge_same_direction(std::vector<ResolvedBox>& order, const ImproveContext& context,
-                         const SnapContext& checks);
+/// Merges of same-direction boxes, best first; returns how many (none without
+/// `context.checks`). A merged box may hold obstacles of its direction only inside earlier boxes
+/// (they are cut away with them), which later moves respect. Coverage only grows. Keeps a valid
+/// order.
+int merge_same_direction(std::vector<ResolvedBox>& order, const ImproveContext& context);
 
 }  // namespace hfb

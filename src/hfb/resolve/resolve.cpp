@@ -89,10 +89,13 @@ void improve_order(ResolveResult& result, const MaterialProbe& material,
                    const MaterialVolume& volume, const ResolveOptions& options,
                    const SnapContext* snap) {
   const ImproveContext context{
-      material, volume, {std::max(options.tiny_volume, 0.0), std::max(options.narrow_width, 0.0)}};
+      material,
+      volume,
+      {std::max(options.tiny_volume, 0.0), std::max(options.narrow_width, 0.0)},
+      snap};
   if (options.reorder) result.stats.reordered += raise_poor_blocks(result.order, context);
   if (options.merge && snap != nullptr) {
-    result.stats.merged = merge_same_direction(result.order, context, *snap);
+    result.stats.merged = merge_same_direction(result.order, context);
     if (options.reorder) result.stats.reordered += raise_poor_blocks(result.order, context);
   }
   result.stats.poor_blocks = count_poor_blocks(result.order, context);
