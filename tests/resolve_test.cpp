@@ -332,3 +332,162 @@ TEST(Snap, ShrinkingRemovesOverlapsAndKeepsCoverage) {
 
 }  // namespace
 }  // namespace hfb
+
+namespace hfb {
+namespace {
+
+// Every box of the order is free of conflicts with the boxes before it.
+void expect_valid_order(const std::vector<ResolvedBox>& order, const MaterialProbe& material) {
+  for (std::size_t j = 0; j < order.size(); ++j) {
+    for (std::size_t i = 0; i < j; ++i) {
+      EXPECT_FALSE(conflicts({order[i].box, order[i].direction}, {order[j].box, order[j].direction},
+                             material))
+          << i << " before " << j;
+    }
+  }
+}
+
+TEST(Measure, PiecesVolumeAndNarrowFeaturesOfARegion) {
+  const Box whole{Vec3(0, 0, 0), Vec3(10, 1, 1)};
+  const MaterialVolume volume = [&](const Box& b) { return b.intersection(whole).volume(); };
+  // A middle box cut out: two pieces; a box cut out near the end leaves a narrow strip.
+  const RegionMeasure halves = measure_region(whole, {{Vec3(4, 0, 0), Vec3(6, 1, 1)}}, volume);
+  EXPECT_EQ(halves.pieces, 2);
+  EXPECT_DOUBLE_EQ(halves.volume, 8.0);
+  EXPECT_DOUBLE_EQ(halves.smallest_piece, 4.0);
+  EXPECT_DOUBLE_EQ(halves.narrowest, 4.0);
+  const RegionMeasure strip = measure_region(whole, {{Vec3(0.25, 0, 0), Vec3(10, 1, 1)}}, volume);
+  EXPECT_EQ(strip.pieces, 1);
+  EXPECT_DOUBLE_EQ(strip.narrowest, 0.25);
+  EXPECT_TRUE(is_poor(strip, {.tiny_volume = 0.0, .narrow_width = 0.5}));
+  EXPECT_FALSE(is_poor(halves, {.tiny_volume = 1.0, .narrow_width = 0.5}));
+  EXPECT_TRUE(is_poor(halves, {.tiny_volume = 5.0, .narrow_width = 0.0}));
+  // The box's own thinness is not a feature of the subtraction.
+  EXPECT_EQ(measure_region(whole, {}, volume).narrowest, std::numeric_limits<double>::infinity());
+}
+
+TEST(Resolve, ACycleThroughThreeBoxesCostsASplit) {  // Fig. 8
+  // A pinwheel: each box's face reaches into the next one's milling range, around the cycle
+  // x -> y -> z; no pair conflicts both ways, yet no order avoids a split.
+  const Mesh solid = shapes::box({.size_x = 4, .size_y = 4, .size_z = 4});
+  const MaterialProbe material(solid);
+  const Box bb = bounding_box(solid);
+  const MaterialVolume volume = [&](const Box& b) { return b.intersection(bb).volume(); };
+  const PlacedBox a{{Vec3(0, 0, 1), Vec3(4, 2, 4)}, Direction::pos_x};
+  const PlacedBox b{{Vec3(1, 0, 0), Vec3(4, 4, 2)}, Direction::pos_y};
+  const PlacedBox c{{Vec3(0, 1, 0), Vec3(2, 4, 4)}, Direction::pos_z};
+  EXPECT_TRUE(conflicts(a, b, material));
+  EXPECT_TRUE(conflicts(b, c, material));
+  EXPECT_TRUE(conflicts(c, a, material));
+  EXPECT_FALSE(conflicts(b, a, material));
+  EXPECT_FALSE(conflicts(c, b, material));
+  EXPECT_FALSE(conflicts(a, c, material));
+  const ResolveResult result = resolve_overlaps({a, b, c}, material, volume);
+  EXPECT_EQ(result.stats.cycles, 1u);
+  EXPECT_EQ(result.stats.splits, 1);
+  EXPECT_GT(result.order.size(), 3u);
+  expect_valid_order(result.order, material);
+}
+
+// Fig. 10: b0 and b2 side by side, b1 across the gap between them and deeper along y.
+struct Figure10 {
+  explicit Figure10(double b0_from, double b2_to)
+      : solid(shapes::box({.size_x = 10, .size_y = 3, .size_z = 1})),
+        material(solid),
+        boxes{{{Vec3(b0_from, 0, 0), Vec3(4.9, 1, 1)}, Direction::pos_z},
+              {{Vec3(4, 0, 0), Vec3(6, 3, 1)}, Direction::pos_z},
+              {{Vec3(5.1, 0, 0), Vec3(b2_to, 1, 1)}, Direction::pos_z}} {}
+  ResolveResult resolve(bool reorder) const {
+    const Box bb = bounding_box(solid);
+    const MaterialVolume volume = [bb](const Box& b) { return b.intersection(bb).volume(); };
+    ResolveOptions options;
+    options.tiny_volume = 0.0;
+    options.narrow_width = 0.5;
+    options.reorder = reorder;
+    return resolve_overlaps(boxes, material, volume, options);
+  }
+  Mesh solid;
+  MaterialProbe material;
+  std::vector<PlacedBox> boxes;
+};
+
+std::vector<int> sources(const ResolveResult& r) {
+  std::vector<int> s;
+  for (const ResolvedBox& b : r.order) s.push_back(b.source);
+  return s;
+}
+
+TEST(Reorder, ANarrowBlockIsMovedAheadOfTheBoxesThatNarrowIt) {  // Fig. 10
+  const Figure10 fig(0.0, 10.0);
+  // Smallest first puts b1 last, where it keeps only a strip 0.2 wide between b0 and b2.
+  const ResolveResult plain = fig.resolve(false);
+  EXPECT_EQ(sources(plain), (std::vector<int>{0, 2, 1}));
+  EXPECT_EQ(plain.stats.poor_blocks, 1);
+  const ResolveResult modified = fig.resolve(true);
+  EXPECT_EQ(modified.stats.reordered, 1);
+  EXPECT_EQ(modified.stats.poor_blocks, 0);
+  EXPECT_NE(modified.order.back().source, 1);
+  expect_valid_order(modified.order, fig.material);
+}
+
+TEST(Reorder, AMoveAheadOfOneBoxSufficesWhenMovingAheadOfAllNarrowsAnother) {
+  // b0 is short: ahead of it, b1 would leave b0 a strip of 0.2; ahead of b2 only, all is well.
+  const Figure10 fig(3.8, 10.0);
+  const ResolveResult r = fig.resolve(true);
+  EXPECT_EQ(sources(r), (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(r.stats.poor_blocks, 0);
+}
+
+TEST(Reorder, AMoveThatOnlyShiftsTheNarrowFeatureIsRolledBack) {
+  // Both neighbours short: any move of b1 ahead narrows one of them instead.
+  const Figure10 fig(3.8, 6.2);
+  const ResolveResult r = fig.resolve(true);
+  EXPECT_EQ(r.stats.reordered, 0);
+  EXPECT_EQ(r.order.back().source, 1);
+  EXPECT_EQ(r.stats.poor_blocks, 1);
+}
+
+TEST(Merge, TwoAdjacentBoxesWithTheSameDirectionBecomeOne) {  // 4.4, post-processing
+  const SnapSetup s(shapes::box({.size_x = 4, .size_y = 1, .size_z = 1}));
+  const MaterialProbe material(s.mesh);
+  const Box bb = s.limits.domain;
+  const MaterialVolume volume = [&](const Box& b) { return b.intersection(bb).volume(); };
+  const std::vector<PlacedBox> boxes = {{part(bb, {0, 0, 0}, {0.5, 1, 1}), Direction::pos_z},
+                                        {part(bb, {0.5, 0, 0}, {1, 1, 1}), Direction::pos_z},
+                                        {part(bb, {0.75, 0, 0}, {1, 1, 1}), Direction::pos_x}};
+  ResolveOptions options;
+  options.snap.distance = 0.0;
+  options.snap.shrink = false;
+  const ResolveResult r = resolve_overlaps(boxes, material, volume, options, &s.context);
+  EXPECT_EQ(r.stats.merged, 1);
+  ASSERT_EQ(r.order.size(), 2u);
+  const auto merged = std::find_if(r.order.begin(), r.order.end(), [](const ResolvedBox& b) {
+    return b.direction == Direction::pos_z;
+  });
+  ASSERT_NE(merged, r.order.end());
+  EXPECT_EQ(merged->box, bb);
+  expect_valid_order(r.order, material);
+  options.merge = false;
+  EXPECT_EQ(resolve_overlaps(boxes, material, volume, options, &s.context).order.size(), 3u);
+}
+
+TEST(Merge, AMergeThatWouldSwallowAnOverhangIsRefused) {
+  // Mushroom with a flat cap: the column over the stem and the cap's right part, both +z;
+  // their bounding box would hold the cap's underside, which faces down.
+  const SnapSetup s(shapes::mushroom({.dome_height = 0.0}));
+  const MaterialProbe material(s.mesh);
+  const MaterialVolume volume = [&](const Box& b) {
+    return b.intersection(s.limits.domain).volume();
+  };
+  const PlacedBox column{{Vec3(-0.3, -0.3, 0), Vec3(0.3, 0.3, 1.5)}, Direction::pos_z};
+  const PlacedBox cap{{Vec3(0.3, -0.8, 1), Vec3(0.8, 0.8, 1.5)}, Direction::pos_z};
+  ResolveOptions options;
+  options.snap.distance = 0.0;
+  options.snap.shrink = false;
+  const ResolveResult r = resolve_overlaps({column, cap}, material, volume, options, &s.context);
+  EXPECT_EQ(r.stats.merged, 0);
+  EXPECT_EQ(r.order.size(), 2u);
+}
+
+}  // namespace
+}  // namespace hfb

@@ -28,7 +28,7 @@ struct Tally {
   void add(const RegionMeasure& m, const QualityThresholds& t) {
     pieces += m.pieces;
     poor += is_poor(m, t) ? 1 : 0;
-    if (m.pieces > 0) smallest = std::min(smallest, m.volume);
+    if (m.pieces > 0) smallest = std::min(smallest, m.smallest_piece);
   }
   // Fewer blocks without more poor ones, or fewer poor ones without more blocks.
   [[nodiscard]] bool improves_on(const Tally& before) const {

@@ -54,8 +54,8 @@ Cells arrangement(const Box& box, const std::vector<Box>& removed, const Materia
   return cells;
 }
 
-// Connected groups of full cells (union-find over face neighbours).
-int count_pieces(const Cells& cells) {
+// Material volume of each connected group of full cells (union-find over face neighbours).
+std::vector<double> piece_volumes(const Cells& cells) {
   std::vector<int> parent(cells.kept.size());
   std::iota(parent.begin(), parent.end(), 0);
   const auto find = [&](int c) {
@@ -78,9 +78,15 @@ int count_pieces(const Cells& cells) {
       }
     }
   }
-  int pieces = 0;
-  for (int c = 0; c < static_cast<int>(parent.size()); ++c) pieces += cells.full(c) && find(c) == c;
-  return pieces;
+  std::vector<double> by_root(parent.size(), 0.0);
+  for (int c = 0; c < static_cast<int>(parent.size()); ++c) {
+    if (cells.full(c)) by_root[find(c)] += cells.material[c];
+  }
+  std::vector<double> volumes;
+  for (int c = 0; c < static_cast<int>(parent.size()); ++c) {
+    if (cells.full(c) && find(c) == c) volumes.push_back(by_root[c]);
+  }
+  return volumes;
 }
 
 // Along each axis, the runs of kept cells that hold material and end on a removed cell.
@@ -124,13 +130,15 @@ RegionMeasure measure_region(const Box& box, const std::vector<Box>& removed,
   const Cells cells = arrangement(box, removed, volume);
   RegionMeasure m;
   for (std::size_t c = 0; c < cells.kept.size(); ++c) m.volume += cells.material[c];
-  m.pieces = count_pieces(cells);
+  const std::vector<double> pieces = piece_volumes(cells);
+  m.pieces = static_cast<int>(pieces.size());
+  if (!pieces.empty()) m.smallest_piece = *std::min_element(pieces.begin(), pieces.end());
   m.narrowest = narrowest_run(cells);
   return m;
 }
 
 bool is_poor(const RegionMeasure& m, const QualityThresholds& t) {
-  return m.pieces > 0 && (m.volume < t.tiny_volume || m.narrowest < t.narrow_width);
+  return m.pieces > 0 && (m.smallest_piece < t.tiny_volume || m.narrowest < t.narrow_width);
 }
 
 }  // namespace hfb

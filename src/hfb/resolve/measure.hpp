@@ -15,6 +15,8 @@ struct RegionMeasure {
   double volume = 0.0;  ///< estimated material volume, model units cubed
   /// Groups of face-adjacent cells holding material: an estimate of the blocks it gives.
   int pieces = 0;
+  /// Estimated material volume of the smallest piece, model units cubed (0 without pieces).
+  double smallest_piece = 0.0;
   /// Smallest width, along any axis, of a run of the region's cells holding material that ends
   /// on the face of a removed box (a feature the subtraction made); model units, infinity when
   /// there is none.
@@ -31,7 +33,7 @@ struct QualityThresholds {
   double narrow_width = 0.0;  ///< model units
 };
 
-/// A block with material that is tiny or has a narrow feature.
+/// A region with material whose smallest piece is tiny or that has a narrow feature.
 bool is_poor(const RegionMeasure& m, const QualityThresholds& t);
 
 }  // namespace hfb
