@@ -491,3 +491,44 @@ TEST(Merge, AMergeThatWouldSwallowAnOverhangIsRefused) {
 
 }  // namespace
 }  // namespace hfb
+
+namespace hfb {
+namespace {
+
+TEST(Merge, ALowerBaseIsRaisedWhenWhatItGivesUpCarriesNoUncoveredSurface) {
+  // Flat-capped mushroom: the column over the stem and the cap's right part, milled along +z;
+  // the rest of the cap in three boxes milled along -z, +y and -y. The bounding box of the two +z
+  // boxes would hold the cap's underside, so the column's base must be raised to the cap's.
+  const SnapSetup s(shapes::mushroom({.dome_height = 0.0}));
+  const MaterialProbe material(s.mesh);
+  const MaterialVolume volume = [&](const Box& b) {
+    return b.intersection(s.limits.domain).volume();
+  };
+  const auto box = [](Vec3 lo, Vec3 hi, Direction d) { return PlacedBox{{lo, hi}, d}; };
+  std::vector<PlacedBox> boxes = {box({-0.3, -0.3, 0}, {0.3, 0.3, 1.5}, Direction::pos_z),
+                                  box({0.3, -0.8, 1}, {0.8, 0.8, 1.5}, Direction::pos_z),
+                                  box({-0.8, -0.8, 1}, {-0.3, 0.8, 1.5}, Direction::neg_z),
+                                  box({-0.3, 0.3, 1}, {0.3, 0.8, 1.5}, Direction::pos_y),
+                                  box({-0.3, -0.8, 1}, {0.3, -0.3, 1.5}, Direction::neg_y)};
+  ResolveOptions options;
+  options.snap.distance = 0.0;
+  options.snap.shrink = false;
+  const auto column_kept = [](const ResolveResult& r) {
+    return std::any_of(r.order.begin(), r.order.end(), [](const ResolvedBox& b) {
+      return b.direction == Direction::pos_z && b.box.lo.z() == 0.0;
+    });
+  };
+  // Without a box for the stem, raising the column's base would give up the stem's sides.
+  EXPECT_TRUE(column_kept(resolve_overlaps(boxes, material, volume, options, &s.context)));
+  boxes.push_back(box({-0.3, -0.3, 0}, {0.3, 0.3, 1}, Direction::neg_x));
+  const ResolveResult r = resolve_overlaps(boxes, material, volume, options, &s.context);
+  EXPECT_FALSE(column_kept(r));
+  const Box raised{Vec3(-0.3, -0.8, 1), Vec3(0.8, 0.8, 1.5)};
+  EXPECT_TRUE(std::any_of(r.order.begin(), r.order.end(), [&](const ResolvedBox& b) {
+    return b.direction == Direction::pos_z && b.box == raised;
+  }));
+  expect_valid_order(r.order, material);
+}
+
+}  // namespace
+}  // namespace hfb

@@ -152,21 +152,64 @@ Box hull(const Box& a, const Box& b) {
   return {a.lo.cwiseMin(b.lo), a.hi.cwiseMax(b.hi)};
 }
 
-// Boxes i < j replaced by their hull, at i's place or at j's.
+// The bounding box of two boxes milled along d with its base raised to the higher of theirs.
+Box raised_hull(const Box& a, const Box& b, Direction d) {
+  Box h = hull(a, b);
+  const int axis = axis_of(d);
+  if (sign_of(d) > 0) {
+    h.lo[axis] = std::max(a.lo[axis], b.lo[axis]);
+  } else {
+    h.hi[axis] = std::min(a.hi[axis], b.hi[axis]);
+  }
+  return h;
+}
+
+// Raising the base gives up what boxes i and j held below it: allowed when every triangle near
+// the parts given up is covered by the merged box or by another box of the order.
+bool keeps_coverage(const std::vector<ResolvedBox>& order, int i, int j, const Box& merged,
+                    const SnapContext& checks) {
+  const Direction d = order[i].direction;
+  const int axis = axis_of(d);
+  for (int k : {i, j}) {
+    Box lost = order[k].box;
+    (sign_of(d) > 0 ? lost.hi : lost.lo)[axis] = sign_of(d) > 0 ? merged.lo[axis] : merged.hi[axis];
+    if (!(lost.lo[axis] < lost.hi[axis])) continue;
+    for (int f : checks.coverage.faces_meeting(lost)) {
+      if (covers(checks.mesh, f, merged)) continue;
+      bool elsewhere = false;
+      for (int m = 0; m < static_cast<int>(order.size()) && !elsewhere; ++m) {
+        elsewhere = m != i && m != j && covers(checks.mesh, f, order[m].box);
+      }
+      if (!elsewhere) return false;
+    }
+  }
+  return true;
+}
+
+// Boxes i < j replaced, at i's place or at j's, by their bounding box (the higher base lowered)
+// or by that box with the lower base raised (paper 4.4, post-processing).
 std::optional<Candidate> best_merge_of(const std::vector<ResolvedBox>& order, int i, int j,
                                        const ImproveContext& context) {
-  const Box merged = hull(order[i].box, order[j].box);
-  const Tally before = tally_near(order, i, merged, context);
+  const Box lowered = hull(order[i].box, order[j].box);
+  const Box raised = raised_hull(order[i].box, order[j].box, order[i].direction);
+  const Tally before = tally_near(order, i, lowered, context);
   std::optional<Candidate> best;
-  for (int at : {i, j - 1}) {
-    std::vector<ResolvedBox> candidate = order;
-    candidate.erase(candidate.begin() + j);
-    candidate[i].box = merged;
-    std::rotate(candidate.begin() + i, candidate.begin() + i + 1, candidate.begin() + at + 1);
-    if (!valid_after_change(candidate, at, i, context)) continue;
-    const Tally after = tally_near(candidate, i, merged, context);
-    Candidate c{before, after, std::move(candidate)};
-    if (after.improves_on(before) && (!best || c.better_than(*best))) best = std::move(c);
+  std::vector<Box> shapes = {lowered};
+  if (raised != lowered && (raised.extent().array() > 0.0).all() &&
+      keeps_coverage(order, i, j, raised, *context.checks)) {
+    shapes.push_back(raised);
+  }
+  for (const Box& merged : shapes) {
+    for (int at : {i, j - 1}) {
+      std::vector<ResolvedBox> candidate = order;
+      candidate.erase(candidate.begin() + j);
+      candidate[i].box = merged;
+      std::rotate(candidate.begin() + i, candidate.begin() + i + 1, candidate.begin() + at + 1);
+      if (!valid_after_change(candidate, at, i, context)) continue;
+      const Tally after = tally_near(candidate, i, lowered, context);
+      Candidate c{before, after, std::move(candidate)};
+      if (after.improves_on(before) && (!best || c.better_than(*best))) best = std::move(c);
+    }
   }
   return best;
 }
