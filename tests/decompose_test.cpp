@@ -15,7 +15,8 @@ namespace hfb {
 namespace {
 
 // A torus about z: the best orientation of the objective tilts it (more blocks), the input's
-// own frame mills it as two halves.
+// own frame mills it as two halves. The tilt gains under 1% of the objective, so the default
+// identity tolerance would keep the input's frame first; these tests take any gain.
 Mesh torus() {
   return shapes::torus();
 }
@@ -23,6 +24,7 @@ Mesh torus() {
 DecomposeOptions with_orientations(int k) {
   DecomposeOptions options;
   options.orientations = k;
+  options.orient.identity_tolerance = 1e-6;
   return options;
 }
 
@@ -32,7 +34,7 @@ TEST(OrientationSearch, SeveralOrientationsChooseAValidResultWithNoMoreBlocks) {
   const Decomposition several = decompose(mesh, with_orientations(3));
 
   ASSERT_EQ(one.orientation_trials.size(), 1u);
-  EXPECT_TRUE(one.rotation.isApprox(orient(mesh).rotation, 0.0));
+  EXPECT_TRUE(one.rotation.isApprox(orient(mesh, with_orientations(1).orient).rotation, 0.0));
   // The candidates of the objective, then the input's frame (not among them here).
   ASSERT_GE(several.orientation_trials.size(), 2u);
   EXPECT_TRUE(several.orientation_trials.back().rotation == Eigen::Matrix3d::Identity());
