@@ -28,6 +28,7 @@ struct DecomposeArguments {
   std::string growth = "exact";
   bool no_pruning = false;
   std::string stop_after;
+  std::string smooth_mesh;
   int threads = 0;
   bool quiet = false;
 };
@@ -79,8 +80,9 @@ void run_decompose(DecomposeArguments& args, int& exit_status) {
     threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                     args.threads);
   }
-  const Decomposition d = decompose_file(args.input, args.outdir, options,
-                                         args.quiet ? Progress{} : Progress{print_progress});
+  const Decomposition d =
+      decompose_file(args.input, args.outdir, options,
+                     args.quiet ? Progress{} : Progress{print_progress}, args.smooth_mesh);
   if (options.stop_after_boxes) {
     std::cout << "wrote " << d.candidates.boxes.size() << " candidate boxes to " << args.outdir
               << "/boxes.json and boxes.obj\n";
@@ -97,6 +99,31 @@ void run_decompose(DecomposeArguments& args, int& exit_status) {
   std::cout << "wrote " << d.blocks.blocks.size() << " valid height-field blocks to " << args.outdir
             << '\n';
   exit_status = 0;
+}
+
+// Paper 4.5: decompose a smoothed copy, then restore the details within the blocks.
+void add_smooth_options(CLI::App& command, DecomposeArguments& args) {
+  CLI::Option* smooth =
+      command
+          .add_option("--smooth", args.options.smooth.iterations,
+                      "Decompose a Taubin-smoothed copy (ITER lambda|mu pairs, [1, 10000]) for "
+                      "fewer blocks, then restore the details as far as the blocks allow; the "
+                      "deviation from the input is reported (docs/smooth.md, docs/restore.md)")
+          ->check(CLI::Range(1, 10000));
+  command
+      .add_option("--smooth-lambda", args.options.smooth.lambda,
+                  "Taubin's shrinking factor, (0, 1)")
+      ->needs(smooth)
+      ->default_str("0.5");
+  command
+      .add_option("--smooth-mu", args.options.smooth.mu, "Taubin's inflating factor, (-1, -lambda)")
+      ->needs(smooth)
+      ->default_str("-0.53");
+  command
+      .add_option("--smooth-mesh", args.smooth_mesh,
+                  "Decompose this smoothed copy of INPUT instead (same vertices in the same "
+                  "order and same faces, e.g. a *-smooth.obj), then restore the details")
+      ->excludes(smooth);
 }
 
 void add_decompose_command(CLI::App& root, int& exit_status) {
@@ -157,6 +184,7 @@ void add_decompose_command(CLI::App& root, int& exit_status) {
                    "boxes: stop after growing the candidate boxes and write OUTDIR/boxes.json "
                    "and OUTDIR/boxes.obj (their outlines) to look at")
       ->check(CLI::IsMember({"boxes"}));
+  add_smooth_options(*command, *args);
   command->add_option("--threads", args->threads, "Worker threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
   command->add_flag("-q,--quiet", args->quiet, "No progress on standard error");

@@ -3,9 +3,12 @@
 #include <chrono>
 #include <sstream>
 
+#include "hfb/core/error.hpp"
 #include "hfb/cover/cover.hpp"
 #include "hfb/field/depth.hpp"
+#include "hfb/mesh/check.hpp"
 #include "hfb/orient/rotation.hpp"
+#include "hfb/smooth/laplacian.hpp"
 
 namespace hfb {
 namespace {
@@ -73,19 +76,137 @@ GrowOptions growth_options(const DecomposeOptions& options, double spacing) {
   return grow;
 }
 
-std::vector<BlockInput> validation_inputs(const Decomposition& d) {
+Mesh to_input_frame(const Mesh& mesh, const Eigen::Matrix3d& rotation) {
+  return is_identity(rotation) ? mesh : apply_inverse_rotation(mesh, rotation);
+}
+
+std::vector<Mesh> input_frame_blocks(const BlocksResult& blocks, const Eigen::Matrix3d& rotation) {
+  std::vector<Mesh> meshes;
+  for (const Block& b : blocks.blocks) meshes.push_back(to_input_frame(b.mesh, rotation));
+  return meshes;
+}
+
+std::vector<BlockInput> validation_inputs(const BlocksResult& blocks,
+                                          const std::vector<Mesh>& input_frame) {
   std::vector<BlockInput> inputs;
-  for (std::size_t i = 0; i < d.blocks.blocks.size(); ++i) {
-    const Block& b = d.blocks.blocks[i];
-    inputs.push_back({d.input_frame_blocks[i], b.direction, concat("block ", i), b.base});
+  for (std::size_t i = 0; i < blocks.blocks.size(); ++i) {
+    const Block& b = blocks.blocks[i];
+    inputs.push_back({input_frame[i], b.direction, concat("block ", i), b.base});
   }
   return inputs;
+}
+
+ValidationReport validate_blocks(const Mesh& solid, const BlocksResult& blocks,
+                                 const std::vector<Mesh>& input_frame,
+                                 const DecomposeOptions& options, const Eigen::Matrix3d& rotation) {
+  ValidateOptions validate = options.validate;
+  validate.unit = options.unit;
+  validate.angle_tolerance_deg =
+      std::max(validate.angle_tolerance_deg, options.field.overhang_degrees);
+  return validate_decomposition(solid, validation_inputs(blocks, input_frame), validate, rotation);
+}
+
+// The smoothed copy the decomposition is computed on, in the milling frame (paper 4.5).
+Mesh smoothed_copy(const Mesh& working, const Mesh* given, const DecomposeOptions& options,
+                   const Eigen::Matrix3d& rotation) {
+  if (given == nullptr) return taubin_smooth(working, options.smooth);
+  if (!same_connectivity(working, *given)) {
+    throw InputError(concat(
+        "the smoothed mesh has ", given->vertices.size(), " vertices and ", given->faces.size(),
+        " faces, the input ", working.vertices.size(), " vertices and ", working.faces.size(),
+        " faces", given->faces.size() == working.faces.size() ? " (the faces differ)" : "",
+        ": it must be the input with moved vertices (same vertices in the same order, same "
+        "faces); give one made from this input, or use --smooth instead"));
+  }
+  return is_identity(rotation) ? *given : apply_rotation(*given, rotation);
+}
+
+// Blocks per region (processing order index) of a blocks result.
+std::vector<int> blocks_per_region(const BlocksResult& blocks, std::size_t regions) {
+  std::vector<int> count(regions, 0);
+  for (const Block& b : blocks.blocks) ++count[b.order];
+  return count;
+}
+
+// Regions whose restored blocks are worse than the smoothed ones: more blocks (a region cut
+// into boxes or a new piece) or a validation failure of one of their blocks. A failure of the
+// whole decomposition (overlap, coverage) blames every region.
+std::vector<char> failing_regions(const BlocksResult& restored, const std::vector<int>& reference,
+                                  const ValidationReport& report) {
+  std::vector<char> failing(reference.size(), 0);
+  const std::vector<int> count = blocks_per_region(restored, reference.size());
+  for (std::size_t r = 0; r < reference.size(); ++r) failing[r] = count[r] > reference[r];
+  for (const Failure& f : report.failures) {
+    if (f.block < 0) {
+      std::fill(failing.begin(), failing.end(), 1);
+      break;
+    }
+    failing[restored.blocks[report.blocks[f.block].input].order] = 1;
+  }
+  return failing;
+}
+
+struct RestoreContext {
+  const Mesh& detailed;  // milling frame
+  const Mesh& smoothed;  // milling frame, the input's connectivity
+  const Mesh& input;     // input frame
+};
+
+// Restores the details, cuts and validates the blocks, and pulls back the regions whose
+// blocks fail, for up to restore_rounds rounds; the accepted round replaces the smoothed
+// blocks in `d`. Returns a summary for the progress report.
+std::string restore_stage(const RestoreContext& c, const DecomposeOptions& options,
+                          Decomposition& d) {
+  Faithfulness& f = *d.faithfulness;
+  f.smoothed_blocks = static_cast<int>(d.blocks.blocks.size());
+  f.smoothed_deviation =
+      surface_deviation(to_input_frame(c.smoothed, d.rotation), c.input, options.deviation);
+  const std::vector<int> reference = blocks_per_region(d.blocks, d.resolve.order.size());
+  std::vector<double> limits(c.detailed.vertices.size(), 1.0);
+  for (f.rounds = 1; f.rounds <= options.restore_rounds; ++f.rounds) {
+    RestoreResult restored =
+        restore_details(c.detailed, c.smoothed, d.resolve.order, options.restore, limits);
+    BlocksResult blocks = build_blocks(restored.surface, d.resolve.order);
+    const std::vector<Mesh> frame_blocks = input_frame_blocks(blocks, d.rotation);
+    Mesh solid = to_input_frame(restored.surface, d.rotation);
+    ValidationReport report = validate_blocks(solid, blocks, frame_blocks, options, d.rotation);
+    const std::vector<char> failing = failing_regions(blocks, reference, report);
+    if (report.valid && std::count(failing.begin(), failing.end(), 1) == 0) {
+      f.restored = true;
+      f.restore = restored.stats;
+      f.deviation = surface_deviation(solid, c.input, options.deviation);
+      d.blocks = std::move(blocks);
+      d.input_frame_blocks = frame_blocks;
+      d.solid = std::move(solid);
+      d.validation = std::move(report);
+      break;
+    }
+    const bool last_but_one = f.rounds + 1 == options.restore_rounds;
+    for (std::size_t v = 0; v < limits.size(); ++v) {
+      const int r = restored.vertex_region[v];
+      if (r >= 0 && failing[r]) limits[v] = last_but_one ? 0.0 : 0.5 * limits[v];
+    }
+  }
+  if (!f.restored) {
+    f.rounds = options.restore_rounds;
+    f.deviation = f.smoothed_deviation;
+    return concat("no round gave valid blocks: the ", f.smoothed_blocks,
+                  " blocks of the smoothed surface are kept; deviation mean ",
+                  f.deviation.mean_relative, ", max ", f.deviation.max_relative,
+                  " of the diagonal");
+  }
+  return concat(
+      d.blocks.blocks.size(), " blocks (", f.smoothed_blocks, " on the smoothed surface) in ",
+      f.rounds, " rounds; deviation from the input: mean ", f.deviation.mean_relative, ", max ",
+      f.deviation.max_relative, " of the diagonal (smoothed: mean ",
+      f.smoothed_deviation.mean_relative, ", max ", f.smoothed_deviation.max_relative, "); ",
+      100.0 * f.restore.not_restored_fraction(), " % of the vertices not fully restored");
 }
 
 }  // namespace
 
 Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
-                        const Progress& progress) {
+                        const Progress& progress, const Mesh* smoothed_input) {
   Decomposition d;
   Stages stages(d, progress);
 
@@ -95,6 +216,39 @@ Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
     working = is_identity(d.rotation) ? input : apply_rotation(input, d.rotation);
     return summary;
   });
+
+  // With smoothing, `working` becomes the smoothed copy and `detailed` keeps the details.
+  const bool smoothing = smoothed_input != nullptr || options.smooth.iterations > 0;
+  Mesh detailed;
+  if (smoothing) {
+    if (options.restore_rounds < 1 || options.restore_rounds > 20) {
+      throw UsageError(concat("restore_rounds = ", options.restore_rounds, " is outside [1, 20]"));
+    }
+    check_options(options.restore);
+    stages.run("smooth", [&] {
+      d.faithfulness.emplace();
+      d.faithfulness->source = smoothed_input != nullptr ? "given" : "taubin";
+      detailed = std::move(working);
+      working = smoothed_copy(detailed, smoothed_input, options, d.rotation);
+      const SolidCheck check = check_solid(working);
+      if (!check.usable()) {
+        throw InputError("the smoothed mesh is not a usable solid: " + describe_problems(check) +
+                         (smoothed_input != nullptr ? "" : "; use fewer --smooth iterations"));
+      }
+      return concat(
+          d.faithfulness->source == "given"
+              ? "smoothed mesh given"
+              : concat(options.smooth.iterations, " Taubin iterations"),
+          ", moved the vertices by up to ",
+          [&] {
+            double most = 0.0;
+            for (std::size_t v = 0; v < working.vertices.size(); ++v)
+              most = std::max(most, (working.vertices[v] - detailed.vertices[v]).norm());
+            return most;
+          }(),
+          " model units");
+    });
+  }
 
   // The grid, the deep points of a height limit, the material grid that estimates block
   // volumes, and the direction fields when the paper's growth needs them.
@@ -145,21 +299,21 @@ Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
 
   stages.run("blocks", [&] {
     d.blocks = build_blocks(d.candidates.mesh, d.resolve.order);
-    for (const Block& b : d.blocks.blocks) {
-      d.input_frame_blocks.push_back(
-          is_identity(d.rotation) ? b.mesh : apply_inverse_rotation(b.mesh, d.rotation));
-    }
+    d.input_frame_blocks = input_frame_blocks(d.blocks, d.rotation);
     return concat(d.blocks.blocks.size(), " blocks, ", d.blocks.stats.inner_pieces,
                   " inner pieces dropped, ", d.blocks.stats.partitioned_regions,
                   " regions partitioned");
   });
+  d.solid = smoothing ? to_input_frame(working, d.rotation) : input;
+
+  if (smoothing) {
+    stages.run("restore", [&] { return restore_stage({detailed, working, input}, options, d); });
+  }
 
   stages.run("validate", [&] {
-    ValidateOptions validate = options.validate;
-    validate.unit = options.unit;
-    validate.angle_tolerance_deg =
-        std::max(validate.angle_tolerance_deg, options.field.overhang_degrees);
-    d.validation = validate_decomposition(input, validation_inputs(d), validate, d.rotation);
+    if (!d.validation) {
+      d.validation = validate_blocks(d.solid, d.blocks, d.input_frame_blocks, options, d.rotation);
+    }
     return concat(d.validation->valid ? "valid" : "INVALID", ": ", d.validation->block_count,
                   " blocks, ", d.validation->failures.size(), " failures");
   });

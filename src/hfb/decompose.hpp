@@ -1,6 +1,8 @@
 // hfblocks' one entry point: a closed triangle mesh in, non-overlapping height-field blocks
 // out, each stage in order (docs/pipeline.md):
-//   orient -> fields -> grow -> cover -> resolve -> blocks -> validate
+//   orient -> [smooth] -> fields -> grow -> cover -> resolve -> blocks -> [restore] -> validate
+// (smooth and restore, paper 4.5, only when a smoothed copy is decomposed: docs/smooth.md,
+// docs/restore.md)
 #pragma once
 
 #include <functional>
@@ -17,6 +19,9 @@
 #include "hfb/grow/grow.hpp"
 #include "hfb/orient/orient.hpp"
 #include "hfb/resolve/resolve.hpp"
+#include "hfb/restore/deviation.hpp"
+#include "hfb/restore/restore.hpp"
+#include "hfb/smooth/taubin.hpp"
 #include "hfb/validate/validate.hpp"
 
 namespace hfb {
@@ -33,6 +38,17 @@ struct DecomposeOptions {
   /// Input frame to milling frame (p' = R p), with OrientationMode::given; a rotation.
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
   OrientOptions orient;
+  /// Taubin smoothing of the oriented input before the decomposition (paper 4.5); with
+  /// smooth.iterations = 0 (default) and no smoothed mesh given, the input is decomposed as is.
+  SmoothOptions smooth;
+  /// Detail restoration after resolve, when a smoothed copy was decomposed.
+  RestoreOptions restore;
+  /// Rounds of restore -> blocks -> validate; after a failing round the regions whose blocks
+  /// failed may move half as far (nothing in the last round). Count, [1, 20], default 4. When
+  /// every round fails, the blocks of the smoothed surface are kept (validity first).
+  int restore_rounds = 4;
+  /// How the restored surface's deviation from the input is measured.
+  DeviationOptions deviation;
   /// Grid spacing, height limit and overhang (the overhang is passed on to growth and to the
   /// validator, which then accepts faces overhanging less than it).
   FieldOptions field;
@@ -51,6 +67,17 @@ struct StageTiming {
   double seconds = 0.0;  ///< wall-clock
 };
 
+/// What smoothing and restoration did (paper 4.5).
+struct Faithfulness {
+  std::string source;            ///< "taubin" or "given" (a smoothed mesh from the user)
+  int smoothed_blocks = 0;       ///< blocks cut from the smoothed surface
+  int rounds = 0;                ///< restore rounds run
+  bool restored = false;         ///< false: every round failed, the smoothed blocks are kept
+  RestoreStats restore;          ///< of the accepted round
+  Deviation deviation;           ///< of the block solid (restored surface) from the input
+  Deviation smoothed_deviation;  ///< of the smoothed surface from the input
+};
+
 struct Decomposition {
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< input -> milling frame
   double objective_before = 0.0;  ///< orientation objective in the input frame (paper 4.1)
@@ -59,7 +86,11 @@ struct Decomposition {
   std::vector<int> chosen;        ///< candidate boxes kept by the minimal covering
   CoverResult cover;
   ResolveResult resolve;
-  BlocksResult blocks;                         ///< meshes in the milling frame
+  BlocksResult blocks;  ///< meshes in the milling frame
+  /// The solid the blocks are cut from and validated against, in the input's frame: the
+  /// input, or the restored surface when a smoothed copy was decomposed.
+  Mesh solid;
+  std::optional<Faithfulness> faithfulness;    ///< present when a smoothed copy was decomposed
   std::vector<Mesh> input_frame_blocks;        ///< the same blocks in the input's frame
   std::optional<ValidationReport> validation;  ///< absent when stopped after the boxes
   std::vector<StageTiming> timings;
@@ -72,7 +103,10 @@ using Progress =
 /// Runs the pipeline. Throws InputError when the mesh cannot be decomposed (e.g. a sharp edge
 /// no axis can mill), UsageError for options out of range, SolverError when a solver fails.
 /// A result whose validation fails is returned as is: the caller decides (the CLI exits 4).
+/// `smoothed_input`, when given, is a smoothed copy of `input` with its connectivity (e.g. a
+/// user's *-smooth.obj), decomposed instead of a Taubin-smoothed one; InputError when its
+/// connectivity differs or it is not a usable solid.
 Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
-                        const Progress& progress = {});
+                        const Progress& progress = {}, const Mesh* smoothed_input = nullptr);
 
 }  // namespace hfb

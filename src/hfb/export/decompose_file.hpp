@@ -10,14 +10,18 @@ namespace hfb {
 /// Reads `input` (harmless defects fixed, InputError when unusable), decomposes it and writes
 /// `outdir` (see write_decomposition; with stop_after_boxes, write_candidate_boxes). The
 /// folder is written even when validation fails, so that the failure can be inspected; the
-/// returned Decomposition's validation says whether the blocks may be used.
+/// returned Decomposition's validation says whether the blocks may be used. `smooth_mesh`,
+/// when not empty, is read the same way and decomposed instead of the input (paper 4.5; it
+/// must have the input's connectivity, InputError otherwise).
 Decomposition decompose_file(const std::filesystem::path& input,
                              const std::filesystem::path& outdir, const DecomposeOptions& options,
-                             const Progress& progress = {});
+                             const Progress& progress = {},
+                             const std::filesystem::path& smooth_mesh = {});
 
 /// The same for a mesh in memory; `input_label` is recorded as the input's name.
 Decomposition decompose_to_folder(const Mesh& mesh, const std::string& input_label,
                                   const std::filesystem::path& outdir,
-                                  const DecomposeOptions& options, const Progress& progress = {});
+                                  const DecomposeOptions& options, const Progress& progress = {},
+                                  const Mesh* smoothed = nullptr);
 
 }  // namespace hfb

@@ -71,6 +71,10 @@ json options_json(const DecomposeOptions& o) {
                                           : "model units"}};
   }
   if (o.chamber_mm) options["chamber_mm"] = vector_json(*o.chamber_mm);
+  if (o.smooth.iterations > 0) {
+    options["smooth"] = {
+        {"iterations", o.smooth.iterations}, {"lambda", o.smooth.lambda}, {"mu", o.smooth.mu}};
+  }
   return options;
 }
 
@@ -122,6 +126,29 @@ json figures_json(const Decomposition& d) {
   return figures;
 }
 
+json deviation_json(const Deviation& deviation) {
+  return {{"mean_relative", deviation.mean_relative},
+          {"max_relative", deviation.max_relative},
+          {"diagonal", deviation.diagonal}};
+}
+
+// Paper 4.5: what smoothing cost and what restoration gave back.
+json faithfulness_json(const Faithfulness& f) {
+  return {{"smoothed_mesh", f.source},
+          {"smoothed_blocks", f.smoothed_blocks},
+          {"restored", f.restored},
+          {"restore_rounds", f.rounds},
+          {"vertices", f.restore.vertices},
+          {"not_fully_restored_vertices", f.restore.not_fully_restored},
+          {"not_fully_restored_fraction", f.restore.not_restored_fraction()},
+          {"frozen_vertices", f.restore.frozen_vertices},
+          {"intersecting_face_pairs_pulled_back", f.restore.intersecting_pairs},
+          {"laplacian_energy_smoothed", f.restore.energy_smoothed},
+          {"laplacian_energy_restored", f.restore.energy_restored},
+          {"deviation", deviation_json(f.deviation)},
+          {"smoothed_deviation", deviation_json(f.smoothed_deviation)}};
+}
+
 void write_json(const json& content, const fs::path& path) {
   std::ofstream file(path);
   file << content.dump(2) << '\n';
@@ -155,6 +182,7 @@ json decomposition_json(const Decomposition& d, const DecomposeOptions& options,
                  {"blocks", blocks_json(d)},
                  {"figures", figures_json(d)},
                  {"timings_seconds", timings}};
+  if (d.faithfulness) result["faithfulness"] = faithfulness_json(*d.faithfulness);
   if (d.validation) result["validation"] = json::parse(to_json(*d.validation));
   return result;
 }
@@ -168,6 +196,9 @@ void write_decomposition(const Decomposition& d, const DecomposeOptions& options
   const int count = static_cast<int>(d.input_frame_blocks.size());
   for (int i = 0; i < count; ++i)
     write_mesh(d.input_frame_blocks[i], blocks / block_file_name(i, count));
+  // With smoothing the blocks are cut from the restored surface, not the input: it is the
+  // solid to validate them against (hfblocks validate OUTDIR/restored.obj OUTDIR).
+  if (d.faithfulness) write_mesh(d.solid, staged.path() / restored_file_name);
   write_json(decomposition_json(d, options, input), staged.path() / decomposition_file_name);
   staged.commit();
 }

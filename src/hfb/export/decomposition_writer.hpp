@@ -13,6 +13,10 @@
 
 namespace hfb {
 
+/// With smoothing (paper 4.5): the restored surface the blocks were cut from and validated
+/// against, in the input's frame.
+inline constexpr const char* restored_file_name = "restored.obj";
+
 /// The file name of block i ("block-07.obj"; three digits from 100 blocks on).
 std::string block_file_name(int index, int block_count);
 

@@ -169,6 +169,17 @@ const std::vector<Entry>& entries() {
                                 {field("radius", &SphereOptions::radius, "model units, (0, 1e6]"),
                                  field("subdivisions", &SphereOptions::subdivisions, "[0, 9]")},
                                 &sphere),
+      make_entry<NoisySphereOptions>(
+          "noisy-sphere",
+          "icosphere with every vertex moved along its normal by a random amount (high-frequency "
+          "detail for --smooth)",
+          {field("radius", &NoisySphereOptions::radius, "model units, (0, 1e6]"),
+           field("subdivisions", &NoisySphereOptions::subdivisions, "[0, 9]"),
+           field("amplitude", &NoisySphereOptions::amplitude,
+                 "displacement, fraction of the mean edge length, [0, 0.3]"),
+           field("seed", &NoisySphereOptions::seed,
+                 "of the displacements; same seed, same mesh, [0, 2^64)")},
+          &noisy_sphere),
       make_entry<TorusOptions>("torus", "torus (genus 1) around the z axis, centred at the origin",
                                {field("major_radius", &TorusOptions::major_radius,
                                       "tube centre to z axis, model units, (0, 1e6]"),

@@ -109,4 +109,22 @@ struct BlobOptions {
 };
 Mesh blob(const BlobOptions& options = {});
 
+/// High-frequency detail for the smoothing tests (paper 4.5): every vertex moved along its
+/// (area-weighted) normal by amplitude * mean edge length * u, u uniform in [-1, 1] from a
+/// fixed random sequence in vertex order.
+struct NoiseOptions {
+  double amplitude = 0.2;  ///< fraction of the mean edge length, [0, 0.3] (more may fold faces)
+  std::uint64_t seed = 1;  ///< of the displacements; same seed, same mesh, [0, 2^64)
+};
+Mesh add_noise(const Mesh& mesh, const NoiseOptions& options = {});
+
+/// The icosphere with noise: a smooth shape that needs few blocks, made detailed.
+struct NoisySphereOptions {
+  double radius = 1.0;     ///< model units, (0, 1e6]
+  int subdivisions = 3;    ///< [0, 9]
+  double amplitude = 0.2;  ///< NoiseOptions::amplitude, [0, 0.3]
+  std::uint64_t seed = 1;  ///< NoiseOptions::seed, [0, 2^64)
+};
+Mesh noisy_sphere(const NoisySphereOptions& options = {});
+
 }  // namespace hfb::shapes
