@@ -118,7 +118,9 @@ Mesh smoothed_copy(const Mesh& working, const Mesh* given, const DecomposeOption
         ": it must be the input with moved vertices (same vertices in the same order, same "
         "faces); give one made from this input, or use --smooth instead"));
   }
-  return is_identity(rotation) ? *given : apply_rotation(*given, rotation);
+  // The input's faces on the given positions: the faces may be listed differently.
+  Mesh smoothed{given->vertices, working.faces};
+  return is_identity(rotation) ? smoothed : apply_rotation(smoothed, rotation);
 }
 
 // Blocks per region (processing order index) of a blocks result.

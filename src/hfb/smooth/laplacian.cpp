@@ -45,8 +45,21 @@ std::vector<Vec3> differential_coordinates(const Mesh& mesh,
   return delta;
 }
 
+namespace {
+
+// The faces, each rotated to start at its smallest index (same orientation), sorted.
+std::vector<Triangle> canonical_faces(const Mesh& mesh) {
+  std::vector<Triangle> faces = mesh.faces;
+  for (Triangle& t : faces) std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+  std::sort(faces.begin(), faces.end());
+  return faces;
+}
+
+}  // namespace
+
 bool same_connectivity(const Mesh& mesh, const Mesh& other) {
-  return mesh.vertices.size() == other.vertices.size() && mesh.faces == other.faces;
+  return mesh.vertices.size() == other.vertices.size() && mesh.faces.size() == other.faces.size() &&
+         (mesh.faces == other.faces || canonical_faces(mesh) == canonical_faces(other));
 }
 
 }  // namespace hfb

@@ -20,8 +20,9 @@ Eigen::SparseMatrix<double> uniform_laplacian(const std::vector<std::vector<int>
 std::vector<Vec3> differential_coordinates(const Mesh& mesh,
                                            const std::vector<std::vector<int>>& neighbours);
 
-/// True when `other` has exactly the faces of `mesh` (same vertex indices in the same order)
-/// and as many vertices: the same connectivity, whatever the positions.
+/// True when `other` has as many vertices and the same oriented faces as `mesh` (in any
+/// order, each starting at any of its corners): the same connectivity, whatever the
+/// positions.
 bool same_connectivity(const Mesh& mesh, const Mesh& other);
 
 }  // namespace hfb

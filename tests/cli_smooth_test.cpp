@@ -1,0 +1,95 @@
+// hfblocks decompose --smooth / --smooth-mesh end to end (paper 4.5).
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "hfb/mesh/io.hpp"
+#include "hfb/shapes/shapes.hpp"
+
+#include "support/support.hpp"
+
+namespace fs = std::filesystem;
+
+namespace hfb {
+namespace {
+
+using test::run_cli;
+
+struct Inputs {
+  fs::path noisy;
+  fs::path smoothed;  // the same connectivity
+  fs::path other;     // a different mesh
+};
+
+Inputs write_inputs(const std::string& name) {
+  const fs::path dir = test::scratch_dir(name);
+  Inputs in{dir / "noisy.obj", dir / "smoothed.obj", dir / "other.obj"};
+  const Mesh noisy = shapes::noisy_sphere({1.0, 3, 0.2, 1});
+  write_mesh(noisy, in.noisy);
+  write_mesh(shapes::sphere({1.0, 3}), in.smoothed);  // the sphere the noise was added to
+  write_mesh(shapes::sphere({1.0, 2}), in.other);
+  return in;
+}
+
+TEST(CliSmooth, TaubinSmoothingReportsTheDeviationAndValidates) {
+  const Inputs in = write_inputs("cli_smooth_taubin");
+  const fs::path out = in.noisy.parent_path() / "out";
+  const auto run =
+      run_cli({"decompose", in.noisy.string(), "-o", out.string(), "--orientation", "none",
+               "--smooth", "20", "--smooth-lambda", "0.5", "--smooth-mu", "-0.53"});
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_NE(run.err.find("deviation from the input: mean"), std::string::npos) << run.err;
+  const auto json = nlohmann::json::parse(test::read_file(out / "decomposition.json"));
+  const auto& f = json.at("faithfulness");
+  EXPECT_EQ(f.at("smoothed_mesh"), "taubin");
+  EXPECT_TRUE(f.at("restored").get<bool>());
+  EXPECT_GT(f.at("deviation").at("mean_relative").get<double>(), 0.0);
+  EXPECT_LT(f.at("deviation").at("mean_relative").get<double>(),
+            f.at("smoothed_deviation").at("mean_relative").get<double>());
+  EXPECT_GE(f.at("not_fully_restored_fraction").get<double>(), 0.0);
+  EXPECT_EQ(json.at("options").at("smooth").at("iterations"), 20);
+  // The blocks are a valid decomposition of the restored surface written next to them.
+  const auto check = run_cli({"validate", (out / "restored.obj").string(), out.string()});
+  EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+}
+
+TEST(CliSmooth, AGivenSmoothedMeshIsUsed) {
+  const Inputs in = write_inputs("cli_smooth_given");
+  const fs::path out = in.noisy.parent_path() / "out";
+  const auto run = run_cli({"decompose", in.noisy.string(), "-o", out.string(), "--orientation",
+                            "none", "--smooth-mesh", in.smoothed.string()});
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  const auto json = nlohmann::json::parse(test::read_file(out / "decomposition.json"));
+  EXPECT_EQ(json.at("faithfulness").at("smoothed_mesh"), "given");
+}
+
+TEST(CliSmooth, ASmoothedMeshWithOtherConnectivityExitsThreeWithCounts) {
+  const Inputs in = write_inputs("cli_smooth_mismatch");
+  const auto run =
+      run_cli({"decompose", in.noisy.string(), "-o", (in.noisy.parent_path() / "out").string(),
+               "--smooth-mesh", in.other.string()});
+  EXPECT_EQ(run.exit_code, 3) << run.err;
+  EXPECT_NE(run.err.find("162 vertices and 320 faces"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("642 vertices and 1280 faces"), std::string::npos) << run.err;
+  EXPECT_FALSE(fs::exists(in.noisy.parent_path() / "out"));
+}
+
+TEST(CliSmooth, OptionsThatMakeNoSenseTogetherExitTwo) {
+  const Inputs in = write_inputs("cli_smooth_usage");
+  const std::string out = (in.noisy.parent_path() / "out").string();
+  EXPECT_EQ(
+      run_cli({"decompose", in.noisy.string(), "-o", out, "--smooth-lambda", "0.4"}).exit_code, 2);
+  EXPECT_EQ(run_cli({"decompose", in.noisy.string(), "-o", out, "--smooth", "5", "--smooth-mesh",
+                     in.smoothed.string()})
+                .exit_code,
+            2);
+  EXPECT_EQ(
+      run_cli({"decompose", in.noisy.string(), "-o", out, "--smooth", "5", "--smooth-mu", "-0.3"})
+          .exit_code,
+      2);
+  EXPECT_EQ(run_cli({"decompose", in.noisy.string(), "-o", out, "--smooth", "0"}).exit_code, 2);
+}
+
+}  // namespace
+}  // namespace hfb
