@@ -119,8 +119,35 @@ Mesh smoothed_copy(const Mesh& working, const Mesh* given, const DecomposeOption
         "faces); give one made from this input, or use --smooth instead"));
   }
   // The input's faces on the given positions: the faces may be listed differently.
-  Mesh smoothed{given->vertices, working.faces};
+  const Mesh smoothed{given->vertices, working.faces};
   return is_identity(rotation) ? smoothed : apply_rotation(smoothed, rotation);
+}
+
+// Smoothing can fold a thin part onto itself; the decomposition needs a proper solid.
+Mesh usable_smoothed_copy(const Mesh& working, const Mesh* given, const DecomposeOptions& options,
+                          const Eigen::Matrix3d& rotation) {
+  Mesh smoothed = smoothed_copy(working, given, options, rotation);
+  const SolidCheck check = check_solid(smoothed);
+  if (!check.usable()) {
+    throw InputError("the smoothed mesh is not a usable solid: " + describe_problems(check) +
+                     (given != nullptr ? "" : "; use fewer --smooth iterations"));
+  }
+  return smoothed;
+}
+
+void check_smoothing_options(const DecomposeOptions& options) {
+  check_options(options.smooth);
+  check_options(options.restore);
+  if (options.restore_rounds < 1 || options.restore_rounds > 20) {
+    throw UsageError(concat("restore_rounds = ", options.restore_rounds, " is outside [1, 20]"));
+  }
+}
+
+double largest_move(const Mesh& from, const Mesh& to) {
+  double most = 0.0;
+  for (std::size_t v = 0; v < from.vertices.size(); ++v)
+    most = std::max(most, (to.vertices[v] - from.vertices[v]).norm());
+  return most;
 }
 
 // Blocks per region (processing order index) of a blocks result.
@@ -223,32 +250,16 @@ Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
   const bool smoothing = smoothed_input != nullptr || options.smooth.iterations > 0;
   Mesh detailed;
   if (smoothing) {
-    if (options.restore_rounds < 1 || options.restore_rounds > 20) {
-      throw UsageError(concat("restore_rounds = ", options.restore_rounds, " is outside [1, 20]"));
-    }
-    check_options(options.restore);
+    check_smoothing_options(options);
     stages.run("smooth", [&] {
       d.faithfulness.emplace();
       d.faithfulness->source = smoothed_input != nullptr ? "given" : "taubin";
       detailed = std::move(working);
-      working = smoothed_copy(detailed, smoothed_input, options, d.rotation);
-      const SolidCheck check = check_solid(working);
-      if (!check.usable()) {
-        throw InputError("the smoothed mesh is not a usable solid: " + describe_problems(check) +
-                         (smoothed_input != nullptr ? "" : "; use fewer --smooth iterations"));
-      }
-      return concat(
-          d.faithfulness->source == "given"
-              ? "smoothed mesh given"
-              : concat(options.smooth.iterations, " Taubin iterations"),
-          ", moved the vertices by up to ",
-          [&] {
-            double most = 0.0;
-            for (std::size_t v = 0; v < working.vertices.size(); ++v)
-              most = std::max(most, (working.vertices[v] - detailed.vertices[v]).norm());
-            return most;
-          }(),
-          " model units");
+      working = usable_smoothed_copy(detailed, smoothed_input, options, d.rotation);
+      return concat(smoothed_input != nullptr
+                        ? std::string("smoothed mesh given")
+                        : concat(options.smooth.iterations, " Taubin iterations"),
+                    ", vertices moved by up to ", largest_move(detailed, working), " model units");
     });
   }
 
