@@ -18,26 +18,27 @@ namespace {
 using DirectionMask = std::uint8_t;  // bit k: all_directions[k]
 
 // The largest t in [0, 1] such that the box spanned by s and s + t step stays in region i
-// (box i minus the interiors of the earlier boxes), for s in that region.
+// (box i minus the interiors of the earlier boxes) and at least `margin` away from the planes
+// it would cross, for s in that region.
 double reach_in_region(const Vec3& s, const Vec3& step, const std::vector<ResolvedBox>& order,
-                       int i) {
+                       int i, double margin) {
   double t = 1.0;
   const Box& own = order[i].box;
   for (int a = 0; a < 3; ++a) {
-    if (step[a] > 0.0) t = std::min(t, (own.hi[a] - s[a]) / step[a]);
-    if (step[a] < 0.0) t = std::min(t, (own.lo[a] - s[a]) / step[a]);
+    if (step[a] > 0.0) t = std::min(t, (own.hi[a] - margin - s[a]) / step[a]);
+    if (step[a] < 0.0) t = std::min(t, (own.lo[a] + margin - s[a]) / step[a]);
   }
-  // The growing box first shares interior points with an earlier box when its interval has
-  // entered the box's open interval on every axis.
+  // The growing box first comes within the margin of an earlier box when its interval has
+  // reached the box's interval, widened by the margin, on every axis.
   for (int j = 0; j < i; ++j) {
-    const Box& b = order[j].box;
+    const Vec3 lo = order[j].box.lo.array() - margin, hi = order[j].box.hi.array() + margin;
     double enters = 0.0;
     for (int a = 0; a < 3 && enters <= t; ++a) {
-      if (s[a] > b.lo[a] && s[a] < b.hi[a]) continue;
-      if (step[a] > 0.0 && s[a] <= b.lo[a] && s[a] + step[a] > b.lo[a]) {
-        enters = std::max(enters, (b.lo[a] - s[a]) / step[a]);
-      } else if (step[a] < 0.0 && s[a] >= b.hi[a] && s[a] + step[a] < b.hi[a]) {
-        enters = std::max(enters, (b.hi[a] - s[a]) / step[a]);
+      if (s[a] > lo[a] && s[a] < hi[a]) continue;
+      if (step[a] > 0.0 && s[a] <= lo[a] && s[a] + step[a] > lo[a]) {
+        enters = std::max(enters, (lo[a] - s[a]) / step[a]);
+      } else if (step[a] < 0.0 && s[a] >= hi[a] && s[a] + step[a] < hi[a]) {
+        enters = std::max(enters, (hi[a] - s[a]) / step[a]);
       } else {
         enters = 2.0;  // never on this axis
       }
@@ -45,20 +46,6 @@ double reach_in_region(const Vec3& s, const Vec3& step, const std::vector<Resolv
     t = std::min(t, enters);
   }
   return std::max(t, 0.0);
-}
-
-// Moves box bounds that lie within a rounding error of a region plane onto it, so that
-// clamped vertices lie exactly in the plane instead of a hair off it (which the exact
-// clipping would turn into slivers and, once rounded, degenerate faces).
-void snap_to_planes(Box& allowed, const std::vector<ResolvedBox>& order, int i, double epsilon) {
-  for (int j = 0; j <= i; ++j) {
-    for (int a = 0; a < 3; ++a) {
-      for (double plane : {order[j].box.lo[a], order[j].box.hi[a]}) {
-        if (std::abs(allowed.lo[a] - plane) <= epsilon) allowed.lo[a] = plane;
-        if (std::abs(allowed.hi[a] - plane) <= epsilon) allowed.hi[a] = plane;
-      }
-    }
-  }
 }
 
 // Whether region i may share interior points with the box: box i does, and no single earlier
@@ -111,8 +98,11 @@ bool faces_ok_around(const Problem& pb, const std::vector<Vec3>& p, int v) {
 
 // The first region whose box holds the smoothed vertex, and the largest box from the smoothed
 // towards the input position (scaled by the vertex's limit) that stays inside that region.
+// Vertices that move keep a margin from the region planes: a vertex a rounding error off a
+// clipping plane becomes a sliver in the exact clip and a degenerate face once rounded, and
+// one exactly in it makes degenerate configurations for the clipper.
 void assign_regions(Problem& pb, const std::vector<ResolvedBox>& order,
-                    const std::vector<double>& limits) {
+                    const std::vector<double>& limits, double margin) {
   const int n = static_cast<int>(pb.smoothed.vertices.size());
   pb.vertex_region.assign(n, -1);
   pb.allowed.resize(n);
@@ -128,12 +118,7 @@ void assign_regions(Problem& pb, const std::vector<ResolvedBox>& order,
     const int r = pb.vertex_region[v];
     if (r < 0) continue;
     const Vec3 step = (limits.empty() ? 1.0 : limits[v]) * (pb.detailed.vertices[v] - s);
-    const double t = reach_in_region(s, step, order, r);
-    Box allowed = segment_box(s, s + t * step);
-    if (t < 1.0) snap_to_planes(allowed, order, r, 1e-9 * step.norm());
-    // The smoothed point itself must stay allowed (it is the fallback position).
-    allowed.extend(s);
-    pb.allowed[v] = allowed;
+    pb.allowed[v] = segment_box(s, s + reach_in_region(s, step, order, r, margin) * step);
   }
 }
 
@@ -379,6 +364,8 @@ void check_options(const RestoreOptions& o) {
     fail("sweeps = " + std::to_string(o.sweeps) + " is outside [0, 100000]");
   if (o.intersection_rounds < 1 || o.intersection_rounds > 100)
     fail("intersection_rounds = " + std::to_string(o.intersection_rounds) + " is outside [1, 100]");
+  if (!(o.plane_margin >= 1e-12 && o.plane_margin <= 1e-3))
+    fail("plane_margin = " + std::to_string(o.plane_margin) + " is outside [1e-12, 1e-3]");
   if (!(o.restored_tolerance >= 0.0 && o.restored_tolerance <= 1e-2))
     fail("restored_tolerance = " + std::to_string(o.restored_tolerance) + " is outside [0, 1e-2]");
 }
@@ -401,7 +388,7 @@ RestoreResult restore_details(const Mesh& detailed, const Mesh& smoothed,
     for (int v : detailed.faces[f]) pb.faces_of_vertex[v].push_back(f);
   }
   pb.delta = differential_coordinates(detailed, pb.neighbours);
-  assign_regions(pb, order, vertex_limits);
+  assign_regions(pb, order, vertex_limits, options.plane_margin * bounding_box_diagonal(detailed));
   assign_facing(pb, order);
 
   RestoreResult result;

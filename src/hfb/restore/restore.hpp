@@ -32,6 +32,10 @@ struct RestoreOptions {
   /// Rounds of pulling back the vertices of self-intersecting faces before they are put back
   /// on the smoothed surface. Count, [1, 100], default 8.
   int intersection_rounds = 8;
+  /// Distance restored vertices keep from the planes of the regions they are not allowed to
+  /// cross (vertices closer to them on the smoothed surface stay there). Fraction of the
+  /// bounding-box diagonal, [1e-12, 1e-3], default 1e-7.
+  double plane_margin = 1e-7;
   /// A vertex counts as fully restored when it is this close to its input position.
   /// Fraction of the bounding-box diagonal, [0, 1e-2], default 1e-6.
   double restored_tolerance = 1e-6;
