@@ -219,6 +219,8 @@ std::string restore_stage(const RestoreContext& c, const DecomposeOptions& optio
   if (!f.restored) {
     f.rounds = options.restore_rounds;
     f.deviation = f.smoothed_deviation;
+    f.restore.vertices = f.restore.not_fully_restored =
+        static_cast<int>(c.detailed.vertices.size());
     return concat("no round gave valid blocks: the ", f.smoothed_blocks,
                   " blocks of the smoothed surface are kept; deviation mean ",
                   f.deviation.mean_relative, ", max ", f.deviation.max_relative,
