@@ -330,9 +330,10 @@ TEST(Registry, ListsEveryShapeWithItsDefaults) {
     EXPECT_FALSE(info.description.empty());
     EXPECT_FALSE(info.parameters.empty()) << info.name;
   }
-  EXPECT_EQ(names, (std::vector<std::string>{"box", "l-shape", "stairs", "mushroom", "holed-slab",
-                                             "spiky-cube", "sphere", "torus", "blob"}));
-  const auto torus = shapes::list_shapes()[7];
+  EXPECT_EQ(names,
+            (std::vector<std::string>{"box", "l-shape", "stairs", "mushroom", "holed-slab",
+                                      "spiky-cube", "sphere", "noisy-sphere", "torus", "blob"}));
+  const auto torus = shapes::list_shapes()[8];
   ASSERT_EQ(torus.parameters.size(), 4u);
   EXPECT_EQ(torus.parameters[1].name, "minor_radius");
   EXPECT_EQ(torus.parameters[1].default_value, "0.35");

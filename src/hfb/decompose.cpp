@@ -181,6 +181,25 @@ struct RestoreContext {
   const Mesh& input;     // input frame
 };
 
+// Halves (or, in the last round, zeroes) how far the vertices that can reach a failing
+// region may move: those whose motion, widened by a mean edge length (their faces), meets
+// the region's box. A vertex of a neighbouring region can put a bump into it.
+void pull_back(const std::vector<char>& failing, const RestoreContext& c,
+               const std::vector<ResolvedBox>& order, bool last, std::vector<double>& limits) {
+  const double edge = mean_edge_length(c.smoothed);
+  for (std::size_t v = 0; v < limits.size(); ++v) {
+    const Vec3& s = c.smoothed.vertices[v];
+    const Vec3& o = c.detailed.vertices[v];
+    const Box motion{s.cwiseMin(o).array() - edge, s.cwiseMax(o).array() + edge};
+    for (std::size_t r = 0; r < failing.size(); ++r) {
+      if (failing[r] && motion.intersects(order[r].box)) {
+        limits[v] = last ? 0.0 : 0.5 * limits[v];
+        break;
+      }
+    }
+  }
+}
+
 // Restores the details, cuts and validates the blocks, and pulls back the regions whose
 // blocks fail, for up to restore_rounds rounds; the accepted round replaces the smoothed
 // blocks in `d`. Returns a summary for the progress report.
@@ -192,6 +211,7 @@ std::string restore_stage(const RestoreContext& c, const DecomposeOptions& optio
       surface_deviation(to_input_frame(c.smoothed, d.rotation), c.input, options.deviation);
   const std::vector<int> reference = blocks_per_region(d.blocks, d.resolve.order.size());
   std::vector<double> limits(c.detailed.vertices.size(), 1.0);
+  std::string rounds_note;  // why rounds failed, for the report
   for (f.rounds = 1; f.rounds <= options.restore_rounds; ++f.rounds) {
     RestoreResult restored =
         restore_details(c.detailed, c.smoothed, d.resolve.order, options.restore, limits);
@@ -200,6 +220,10 @@ std::string restore_stage(const RestoreContext& c, const DecomposeOptions& optio
     Mesh solid = to_input_frame(restored.surface, d.rotation);
     ValidationReport report = validate_blocks(solid, blocks, frame_blocks, options, d.rotation);
     const std::vector<char> failing = failing_regions(blocks, reference, report);
+    rounds_note += concat(
+        "; round ", f.rounds, ": ", blocks.blocks.size(), " blocks, ", report.failures.size(),
+        " failures", report.failures.empty() ? "" : " (" + report.failures[0].message + ")", ", ",
+        std::count(failing.begin(), failing.end(), 1), " regions pulled back");
     if (report.valid && std::count(failing.begin(), failing.end(), 1) == 0) {
       f.restored = true;
       f.restore = restored.stats;
@@ -210,11 +234,7 @@ std::string restore_stage(const RestoreContext& c, const DecomposeOptions& optio
       d.validation = std::move(report);
       break;
     }
-    const bool last_but_one = f.rounds + 1 == options.restore_rounds;
-    for (std::size_t v = 0; v < limits.size(); ++v) {
-      const int r = restored.vertex_region[v];
-      if (r >= 0 && failing[r]) limits[v] = last_but_one ? 0.0 : 0.5 * limits[v];
-    }
+    pull_back(failing, c, d.resolve.order, f.rounds + 1 == options.restore_rounds, limits);
   }
   if (!f.restored) {
     f.rounds = options.restore_rounds;
@@ -223,15 +243,16 @@ std::string restore_stage(const RestoreContext& c, const DecomposeOptions& optio
         static_cast<int>(c.detailed.vertices.size());
     return concat("no round gave valid blocks: the ", f.smoothed_blocks,
                   " blocks of the smoothed surface are kept; deviation mean ",
-                  f.deviation.mean_relative, ", max ", f.deviation.max_relative,
-                  " of the diagonal");
+                  f.deviation.mean_relative, ", max ", f.deviation.max_relative, " of the diagonal",
+                  rounds_note);
   }
-  return concat(
-      d.blocks.blocks.size(), " blocks (", f.smoothed_blocks, " on the smoothed surface) in ",
-      f.rounds, " rounds; deviation from the input: mean ", f.deviation.mean_relative, ", max ",
-      f.deviation.max_relative, " of the diagonal (smoothed: mean ",
-      f.smoothed_deviation.mean_relative, ", max ", f.smoothed_deviation.max_relative, "); ",
-      100.0 * f.restore.not_restored_fraction(), " % of the vertices not fully restored");
+  return concat(d.blocks.blocks.size(), " blocks (", f.smoothed_blocks,
+                " on the smoothed surface) in ", f.rounds,
+                " rounds; deviation from the input: mean ", f.deviation.mean_relative, ", max ",
+                f.deviation.max_relative, " of the diagonal (smoothed: mean ",
+                f.smoothed_deviation.mean_relative, ", max ", f.smoothed_deviation.max_relative,
+                "); ", 100.0 * f.restore.not_restored_fraction(),
+                " % of the vertices not fully restored", f.rounds > 1 ? rounds_note : "");
 }
 
 }  // namespace
