@@ -32,6 +32,7 @@ struct DecomposeArguments {
   std::string growth = "exact";
   bool no_pruning = false;
   std::string stop_after;
+  std::string smooth_mesh;
   int threads = 0;
   bool quiet = false;
 };
@@ -83,7 +84,7 @@ void run_decompose(DecomposeArguments& args, int& exit_status) {
   if (!args.quiet) display.emplace(isatty(fileno(stderr)) != 0);
   const Decomposition d =
       decompose_file(args.input, args.outdir, options, display ? display->callback() : Progress{},
-                     display ? &display->counter() : nullptr);
+                     display ? &display->counter() : nullptr, args.smooth_mesh);
   display.reset();
   if (options.stop_after_boxes) {
     std::cout << "wrote " << d.candidates.boxes.size() << " candidate boxes to " << args.outdir
@@ -103,6 +104,31 @@ void run_decompose(DecomposeArguments& args, int& exit_status) {
   std::cout << "wrote " << d.blocks.blocks.size() << " valid height-field blocks to " << args.outdir
             << '\n';
   exit_status = 0;
+}
+
+// Paper 4.5: decompose a smoothed copy, then restore the details within the blocks.
+void add_smooth_options(CLI::App& command, DecomposeArguments& args) {
+  CLI::Option* smooth =
+      command
+          .add_option("--smooth", args.options.smooth.iterations,
+                      "Decompose a Taubin-smoothed copy (ITER lambda|mu pairs, [1, 10000]) for "
+                      "fewer blocks, then restore the details as far as the blocks allow; the "
+                      "deviation from the input is reported (docs/smooth.md, docs/restore.md)")
+          ->check(CLI::Range(1, 10000));
+  command
+      .add_option("--smooth-lambda", args.options.smooth.lambda,
+                  "Taubin's shrinking factor, (0, 1)")
+      ->needs(smooth)
+      ->default_str("0.5");
+  command
+      .add_option("--smooth-mu", args.options.smooth.mu, "Taubin's inflating factor, (-1, -lambda)")
+      ->needs(smooth)
+      ->default_str("-0.53");
+  command
+      .add_option("--smooth-mesh", args.smooth_mesh,
+                  "Decompose this smoothed copy of INPUT instead (same vertices in the same "
+                  "order and same faces, e.g. a *-smooth.obj), then restore the details")
+      ->excludes(smooth);
 }
 
 void add_decompose_command(CLI::App& root, int& exit_status) {
@@ -136,12 +162,14 @@ void add_decompose_command(CLI::App& root, int& exit_status) {
   command->add_option("--rotation", args->rotation,
                       "Rotation into the milling frame, by hand: rx,ry,rz in degrees (about x, "
                       "then y, then z) or 9 numbers of a row-major rotation matrix");
-  command->add_option("--max-height", args->max_height,
-                      "Maximal block height (depth of material below the surface), as a fraction "
-                      "of the bounding-box diagonal (paper Table 1), > 0; default: unlimited")
+  command
+      ->add_option("--max-height", args->max_height,
+                   "Maximal block height (depth of material below the surface), as a fraction "
+                   "of the bounding-box diagonal (paper Table 1), > 0; default: unlimited")
       ->check(CLI::PositiveNumber);
-  command->add_option("--max-height-mm", args->max_height_mm,
-                      "The same in millimetres (see --unit), > 0")
+  command
+      ->add_option("--max-height-mm", args->max_height_mm,
+                   "The same in millimetres (see --unit), > 0")
       ->check(CLI::PositiveNumber);
   command->add_option("--chamber", args->chamber,
                       "Machine work volume X,Y,Z in millimetres: a block's extent along its "
@@ -180,6 +208,7 @@ void add_decompose_command(CLI::App& root, int& exit_status) {
                    "boxes: stop after growing the candidate boxes and write OUTDIR/boxes.json "
                    "and OUTDIR/boxes.obj (their outlines) to look at")
       ->check(CLI::IsMember({"boxes"}));
+  add_smooth_options(*command, *args);
   command->add_option("--threads", args->threads, "Worker threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
   command->add_flag("-q,--quiet", args->quiet,

@@ -8,7 +8,9 @@
 #include "hfb/core/error.hpp"
 #include "hfb/cover/cover.hpp"
 #include "hfb/field/depth.hpp"
+#include "hfb/mesh/check.hpp"
 #include "hfb/orient/rotation.hpp"
+#include "hfb/smooth/laplacian.hpp"
 
 namespace hfb {
 namespace {
@@ -96,24 +98,214 @@ GrowOptions growth_options(const DecomposeOptions& options, double spacing) {
   return grow;
 }
 
-std::vector<BlockInput> validation_inputs(const Decomposition& d) {
+Mesh to_input_frame(const Mesh& mesh, const Eigen::Matrix3d& rotation) {
+  return is_identity(rotation) ? mesh : apply_inverse_rotation(mesh, rotation);
+}
+
+std::vector<Mesh> input_frame_blocks(const BlocksResult& blocks, const Eigen::Matrix3d& rotation) {
+  std::vector<Mesh> meshes;
+  for (const Block& b : blocks.blocks) meshes.push_back(to_input_frame(b.mesh, rotation));
+  return meshes;
+}
+
+std::vector<BlockInput> validation_inputs(const BlocksResult& blocks,
+                                          const std::vector<Mesh>& input_frame) {
   std::vector<BlockInput> inputs;
-  for (std::size_t i = 0; i < d.blocks.blocks.size(); ++i) {
-    const Block& b = d.blocks.blocks[i];
-    inputs.push_back({d.input_frame_blocks[i], b.direction, concat("block ", i), b.base});
+  for (std::size_t i = 0; i < blocks.blocks.size(); ++i) {
+    const Block& b = blocks.blocks[i];
+    inputs.push_back({input_frame[i], b.direction, concat("block ", i), b.base});
   }
   return inputs;
+}
+
+ValidationReport validate_blocks(const Mesh& solid, const BlocksResult& blocks,
+                                 const std::vector<Mesh>& input_frame,
+                                 const DecomposeOptions& options, const Eigen::Matrix3d& rotation,
+                                 WorkCounter* counter = nullptr) {
+  ValidateOptions validate = options.validate;
+  validate.unit = options.unit;
+  validate.angle_tolerance_deg =
+      std::max(validate.angle_tolerance_deg, options.field.overhang_degrees);
+  return validate_decomposition(solid, validation_inputs(blocks, input_frame), validate, rotation,
+                                counter);
+}
+
+// The smoothed copy the decomposition is computed on, in the milling frame (paper 4.5).
+Mesh smoothed_copy(const Mesh& working, const Mesh* given, const DecomposeOptions& options,
+                   const Eigen::Matrix3d& rotation) {
+  if (given == nullptr) return taubin_smooth(working, options.smooth);
+  if (!same_connectivity(working, *given)) {
+    throw InputError(concat(
+        "the smoothed mesh has ", given->vertices.size(), " vertices and ", given->faces.size(),
+        " faces, the input ", working.vertices.size(), " vertices and ", working.faces.size(),
+        " faces", given->faces.size() == working.faces.size() ? " (the faces differ)" : "",
+        ": it must be the input with moved vertices (same vertices in the same order, same "
+        "faces); give one made from this input, or use --smooth instead"));
+  }
+  // The input's faces on the given positions: the faces may be listed differently.
+  const Mesh smoothed{given->vertices, working.faces};
+  return is_identity(rotation) ? smoothed : apply_rotation(smoothed, rotation);
+}
+
+// Smoothing can fold a thin part onto itself; the decomposition needs a proper solid.
+Mesh usable_smoothed_copy(const Mesh& working, const Mesh* given, const DecomposeOptions& options,
+                          const Eigen::Matrix3d& rotation) {
+  Mesh smoothed = smoothed_copy(working, given, options, rotation);
+  const SolidCheck check = check_solid(smoothed);
+  if (!check.usable()) {
+    throw InputError("the smoothed mesh is not a usable solid: " + describe_problems(check) +
+                     (given != nullptr ? "" : "; use fewer --smooth iterations"));
+  }
+  return smoothed;
+}
+
+void check_smoothing_options(const DecomposeOptions& options) {
+  check_options(options.smooth);
+  check_options(options.restore);
+  if (options.restore_rounds < 1 || options.restore_rounds > 20) {
+    throw UsageError(concat("restore_rounds = ", options.restore_rounds, " is outside [1, 20]"));
+  }
+}
+
+double largest_move(const Mesh& from, const Mesh& to) {
+  double most = 0.0;
+  for (std::size_t v = 0; v < from.vertices.size(); ++v)
+    most = std::max(most, (to.vertices[v] - from.vertices[v]).norm());
+  return most;
+}
+
+// Blocks per region (processing order index) of a blocks result.
+std::vector<int> blocks_per_region(const BlocksResult& blocks, std::size_t regions) {
+  std::vector<int> count(regions, 0);
+  for (const Block& b : blocks.blocks) ++count[b.order];
+  return count;
+}
+
+// Regions whose restored blocks are worse than the smoothed ones: more blocks (a region cut
+// into boxes or a new piece) or a validation failure of one of their blocks. A failure of the
+// whole decomposition (overlap, coverage) blames every region.
+std::vector<char> failing_regions(const BlocksResult& restored, const std::vector<int>& reference,
+                                  const ValidationReport& report) {
+  std::vector<char> failing(reference.size(), 0);
+  const std::vector<int> count = blocks_per_region(restored, reference.size());
+  for (std::size_t r = 0; r < reference.size(); ++r) failing[r] = count[r] > reference[r];
+  for (const Failure& f : report.failures) {
+    if (f.block < 0) {
+      std::fill(failing.begin(), failing.end(), 1);
+      break;
+    }
+    failing[restored.blocks[report.blocks[f.block].input].order] = 1;
+  }
+  return failing;
+}
+
+struct RestoreContext {
+  const Mesh& detailed;  // milling frame
+  const Mesh& smoothed;  // milling frame, the input's connectivity
+  const Mesh& input;     // input frame
+};
+
+// Halves (or, in the last round, zeroes) how far the vertices that can reach a failing
+// region may move: those whose motion, widened by a mean edge length (their faces), meets
+// the region's box. A vertex of a neighbouring region can put a bump into it.
+void pull_back(const std::vector<char>& failing, const RestoreContext& c,
+               const std::vector<ResolvedBox>& order, bool last, std::vector<double>& limits) {
+  const double edge = mean_edge_length(c.smoothed);
+  for (std::size_t v = 0; v < limits.size(); ++v) {
+    const Vec3& s = c.smoothed.vertices[v];
+    const Vec3& o = c.detailed.vertices[v];
+    const Box motion{s.cwiseMin(o).array() - edge, s.cwiseMax(o).array() + edge};
+    for (std::size_t r = 0; r < failing.size(); ++r) {
+      if (failing[r] && motion.intersects(order[r].box)) {
+        limits[v] = last ? 0.0 : 0.5 * limits[v];
+        break;
+      }
+    }
+  }
+}
+
+// Restores the details, cuts and validates the blocks, and pulls back the regions whose
+// blocks fail, for up to restore_rounds rounds; the accepted round replaces the smoothed
+// blocks in `d`. Returns a summary for the progress report.
+std::string restore_stage(const RestoreContext& c, const DecomposeOptions& options,
+                          Decomposition& d) {
+  Faithfulness& f = *d.faithfulness;
+  f.smoothed_blocks = static_cast<int>(d.blocks.blocks.size());
+  f.smoothed_deviation =
+      surface_deviation(to_input_frame(c.smoothed, d.rotation), c.input, options.deviation);
+  const std::vector<int> reference = blocks_per_region(d.blocks, d.resolve.order.size());
+  std::vector<double> limits(c.detailed.vertices.size(), 1.0);
+  std::string rounds_note;  // why rounds failed, for the report
+  for (f.rounds = 1; f.rounds <= options.restore_rounds; ++f.rounds) {
+    RestoreResult restored =
+        restore_details(c.detailed, c.smoothed, d.resolve.order, options.restore, limits);
+    BlocksResult blocks = build_blocks(restored.surface, d.resolve.order);
+    const std::vector<Mesh> frame_blocks = input_frame_blocks(blocks, d.rotation);
+    Mesh solid = to_input_frame(restored.surface, d.rotation);
+    ValidationReport report = validate_blocks(solid, blocks, frame_blocks, options, d.rotation);
+    const std::vector<char> failing = failing_regions(blocks, reference, report);
+    rounds_note += concat(
+        "; round ", f.rounds, ": ", blocks.blocks.size(), " blocks, ", report.failures.size(),
+        " failures", report.failures.empty() ? "" : " (" + report.failures[0].message + ")", ", ",
+        std::count(failing.begin(), failing.end(), 1), " regions pulled back");
+    if (report.valid && std::count(failing.begin(), failing.end(), 1) == 0) {
+      f.restored = true;
+      f.restore = restored.stats;
+      f.deviation = surface_deviation(solid, c.input, options.deviation);
+      d.blocks = std::move(blocks);
+      d.input_frame_blocks = frame_blocks;
+      d.solid = std::move(solid);
+      d.validation = std::move(report);
+      break;
+    }
+    pull_back(failing, c, d.resolve.order, f.rounds + 1 == options.restore_rounds, limits);
+  }
+  if (!f.restored) {
+    f.rounds = options.restore_rounds;
+    f.deviation = f.smoothed_deviation;
+    f.restore.vertices = f.restore.not_fully_restored =
+        static_cast<int>(c.detailed.vertices.size());
+    return concat("no round gave valid blocks: the ", f.smoothed_blocks,
+                  " blocks of the smoothed surface are kept; deviation mean ",
+                  f.deviation.mean_relative, ", max ", f.deviation.max_relative, " of the diagonal",
+                  rounds_note);
+  }
+  return concat(d.blocks.blocks.size(), " blocks (", f.smoothed_blocks,
+                " on the smoothed surface) in ", f.rounds,
+                " rounds; deviation from the input: mean ", f.deviation.mean_relative, ", max ",
+                f.deviation.max_relative, " of the diagonal (smoothed: mean ",
+                f.smoothed_deviation.mean_relative, ", max ", f.smoothed_deviation.max_relative,
+                "); ", 100.0 * f.restore.not_restored_fraction(),
+                " % of the vertices not fully restored", f.rounds > 1 ? rounds_note : "");
 }
 
 // The pipeline after the orientation stage, in the milling frame given by `rotation`.
 Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientation,
                                  const DecomposeOptions& options, const Progress& progress,
-                                 WorkCounter* counter) {
+                                 WorkCounter* counter, const Mesh* smoothed_input) {
   Decomposition d;
   d.rotation = orientation.rotation;
   d.objective_after = orientation.objective;
   Stages stages(d, progress, counter);
-  const Mesh working = is_identity(d.rotation) ? input : apply_rotation(input, d.rotation);
+  Mesh working = is_identity(d.rotation) ? input : apply_rotation(input, d.rotation);
+
+  // With smoothing, `working` becomes the smoothed copy and `detailed` keeps the details.
+  const bool smoothing = smoothed_input != nullptr || options.smooth.iterations > 0;
+  Mesh detailed;
+  if (smoothing) {
+    check_smoothing_options(options);
+    stages.run("smooth", [&] {
+      d.faithfulness.emplace();
+      d.faithfulness->source = smoothed_input != nullptr ? "given" : "taubin";
+      detailed = std::move(working);
+      working = usable_smoothed_copy(detailed, smoothed_input, options, d.rotation);
+      return concat(smoothed_input != nullptr
+                        ? std::string("smoothed mesh given")
+                        : concat(options.smooth.iterations, " Taubin iterations"),
+                    ", vertices moved by up to ", largest_move(detailed, working), " model units");
+    });
+  }
+
   // The grid, the deep points of a height limit, the material grid that estimates block
   // volumes, and the direction fields when the paper's growth needs them.
   std::optional<FieldSet> fields;
@@ -171,22 +363,22 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
 
   stages.run("blocks", [&] {
     d.blocks = build_blocks(d.candidates.mesh, d.resolve.order, counter);
-    for (const Block& b : d.blocks.blocks) {
-      d.input_frame_blocks.push_back(
-          is_identity(d.rotation) ? b.mesh : apply_inverse_rotation(b.mesh, d.rotation));
-    }
+    d.input_frame_blocks = input_frame_blocks(d.blocks, d.rotation);
     return concat(d.blocks.blocks.size(), " blocks, ", d.blocks.stats.inner_pieces,
                   " inner pieces dropped, ", d.blocks.stats.partitioned_regions,
                   " regions partitioned");
   });
+  d.solid = smoothing ? to_input_frame(working, d.rotation) : input;
+
+  if (smoothing) {
+    stages.run("restore", [&] { return restore_stage({detailed, working, input}, options, d); });
+  }
 
   stages.run("validate", [&] {
-    ValidateOptions validate = options.validate;
-    validate.unit = options.unit;
-    validate.angle_tolerance_deg =
-        std::max(validate.angle_tolerance_deg, options.field.overhang_degrees);
-    d.validation =
-        validate_decomposition(input, validation_inputs(d), validate, d.rotation, counter);
+    if (!d.validation) {
+      d.validation =
+          validate_blocks(d.solid, d.blocks, d.input_frame_blocks, options, d.rotation, counter);
+    }
     return concat(d.validation->valid ? "valid" : "INVALID", ": ", d.validation->block_count,
                   " blocks, ", d.validation->failures.size(), " failures");
   });
@@ -242,7 +434,8 @@ void add_timings(std::vector<StageTiming>& total, const std::vector<StageTiming>
 }  // namespace
 
 Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
-                        const Progress& progress, WorkCounter* counter) {
+                        const Progress& progress, WorkCounter* counter,
+                        const Mesh* smoothed_input) {
   check_orientations(options);
   Decomposition orient_record;
   std::vector<Orientation> tried;
