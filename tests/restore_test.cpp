@@ -142,7 +142,7 @@ TEST(Restore, TheSmoothedModelsOfThePaper) {
   const Mesh smoothed = load_solid(*models / "egea-smooth.obj").mesh;
   DecomposeOptions o = options(0);
   o.field.max_height = MaxHeight{0.1};
-  const Decomposition d = decompose(input, o, {}, &smoothed);
+  const Decomposition d = decompose(input, o, {}, nullptr, &smoothed);
   ASSERT_TRUE(d.validation->valid) << to_text(*d.validation);
   ASSERT_TRUE(d.faithfulness && d.faithfulness->restored);
   EXPECT_EQ(d.faithfulness->source, "given");

@@ -455,8 +455,9 @@ Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
   for (std::size_t i = 0; i < tried.size(); ++i) {
     const auto start = std::chrono::steady_clock::now();
     try {
-      Decomposition d = decompose_in_frame(input, tried[i], options,
-                                           trial_progress(progress, i, tried.size()), counter);
+      Decomposition d =
+          decompose_in_frame(input, tried[i], options, trial_progress(progress, i, tried.size()),
+                             counter, smoothed_input);
       trials.push_back(summarise(tried[i], d, seconds_since(start)));
       add_timings(timings, d.timings);
       if (!best || better(trials.back(), trials[best->chosen_trial])) {

@@ -90,60 +90,62 @@ struct OrientationTrial {
   double smallest_block_relative = 0.0;  ///< smallest block volume / solid volume
   double seconds = 0.0;                  ///< wall-clock of fields..validate for it
   std::string error;                     ///< why it stopped (InputError, SolverError)
-  /// What smoothing and restoration did (paper 4.5).
-  struct Faithfulness {
-    std::string source;            ///< "taubin" or "given" (a smoothed mesh from the user)
-    int smoothed_blocks = 0;       ///< blocks cut from the smoothed surface
-    int rounds = 0;                ///< restore rounds run
-    bool restored = false;         ///< false: every round failed, the smoothed blocks are kept
-    RestoreStats restore;          ///< of the accepted round
-    Deviation deviation;           ///< of the block solid (restored surface) from the input
-    Deviation smoothed_deviation;  ///< of the smoothed surface from the input
-  };
+};
 
-  struct Decomposition {
-    Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< input -> milling frame
-    double objective_before = 0.0;  ///< orientation objective in the input frame (paper 4.1)
-    double objective_after = 0.0;   ///< and in the milling frame
-    Candidates candidates;          ///< in the milling frame; its mesh is the solid worked on
-    std::vector<int> chosen;        ///< candidate boxes kept by the minimal covering
-    CoverResult cover;
-    ResolveResult resolve;
-    BlocksResult blocks;  ///< meshes in the milling frame
-    /// The solid the blocks are cut from and validated against, in the input's frame: the
-    /// input, or the restored surface when a smoothed copy was decomposed.
-    Mesh solid;
-    std::optional<Faithfulness> faithfulness;    ///< present when a smoothed copy was decomposed
-    std::vector<Mesh> input_frame_blocks;        ///< the same blocks in the input's frame
-    std::optional<ValidationReport> validation;  ///< absent when stopped after the boxes
-    /// Per stage, summed over all orientations tried (so "grow" is the time of every growth).
-    std::vector<StageTiming> timings;
-    /// What the user must know of the written files, one line each (e.g. a block that does not
-    /// fit the chamber); filled by decompose_file.
-    std::vector<std::string> warnings;
-    /// Every orientation tried, in the order tried (best objective first; the input's frame
-    /// last when added); one entry unless DecomposeOptions::orientations > 1.
-    std::vector<OrientationTrial> orientation_trials;
-    int chosen_trial = 0;  ///< index of the result returned in orientation_trials
-  };
+/// What smoothing and restoration did (paper 4.5).
+struct Faithfulness {
+  std::string source;            ///< "taubin" or "given" (a smoothed mesh from the user)
+  int smoothed_blocks = 0;       ///< blocks cut from the smoothed surface
+  int rounds = 0;                ///< restore rounds run
+  bool restored = false;         ///< false: every round failed, the smoothed blocks are kept
+  RestoreStats restore;          ///< of the accepted round
+  Deviation deviation;           ///< of the block solid (restored surface) from the input
+  Deviation smoothed_deviation;  ///< of the smoothed surface from the input
+};
 
-  /// Called when a stage starts ("grow", empty message) and ends (a summary of its result).
-  using Progress =
-      std::function<void(const std::string& stage, const std::string& message, double seconds)>;
+struct Decomposition {
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< input -> milling frame
+  double objective_before = 0.0;  ///< orientation objective in the input frame (paper 4.1)
+  double objective_after = 0.0;   ///< and in the milling frame
+  Candidates candidates;          ///< in the milling frame; its mesh is the solid worked on
+  std::vector<int> chosen;        ///< candidate boxes kept by the minimal covering
+  CoverResult cover;
+  ResolveResult resolve;
+  BlocksResult blocks;  ///< meshes in the milling frame
+  /// The solid the blocks are cut from and validated against, in the input's frame: the
+  /// input, or the restored surface when a smoothed copy was decomposed.
+  Mesh solid;
+  std::optional<Faithfulness> faithfulness;    ///< present when a smoothed copy was decomposed
+  std::vector<Mesh> input_frame_blocks;        ///< the same blocks in the input's frame
+  std::optional<ValidationReport> validation;  ///< absent when stopped after the boxes
+  /// Per stage, summed over all orientations tried (so "grow" is the time of every growth).
+  std::vector<StageTiming> timings;
+  /// What the user must know of the written files, one line each (e.g. a block that does not
+  /// fit the chamber); filled by decompose_file.
+  std::vector<std::string> warnings;
+  /// Every orientation tried, in the order tried (best objective first; the input's frame
+  /// last when added); one entry unless DecomposeOptions::orientations > 1.
+  std::vector<OrientationTrial> orientation_trials;
+  int chosen_trial = 0;  ///< index of the result returned in orientation_trials
+};
 
-  /// Runs the pipeline (for several orientations with DecomposeOptions::orientations > 1; an
-  /// orientation whose pipeline throws InputError or SolverError is then recorded and skipped,
-  /// and the first such error is rethrown only when every orientation failed). Throws InputError
-  /// when the mesh cannot be decomposed (e.g. a sharp edge no axis can mill), UsageError for
-  /// options out of range, SolverError when a solver fails. A result whose validation fails is
-  /// returned as is: the caller decides (the CLI exits 4).
-  /// `counter`, when given, is reset at each stage's start and counts the work done within the
-  /// long ones (grow, blocks, validate), for a progress bar.
-  /// `smoothed_input`, when given, is a smoothed copy of `input` with its connectivity (e.g. a
-  /// user's *-smooth.obj), decomposed instead of a Taubin-smoothed one; InputError when its
-  /// connectivity differs or it is not a usable solid.
-  Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
-                          const Progress& progress = {}, WorkCounter* counter = nullptr,
-                          const Mesh* smoothed_input = nullptr);
+/// Called when a stage starts ("grow", empty message) and ends (a summary of its result).
+using Progress =
+    std::function<void(const std::string& stage, const std::string& message, double seconds)>;
+
+/// Runs the pipeline (for several orientations with DecomposeOptions::orientations > 1; an
+/// orientation whose pipeline throws InputError or SolverError is then recorded and skipped,
+/// and the first such error is rethrown only when every orientation failed). Throws InputError
+/// when the mesh cannot be decomposed (e.g. a sharp edge no axis can mill), UsageError for
+/// options out of range, SolverError when a solver fails. A result whose validation fails is
+/// returned as is: the caller decides (the CLI exits 4).
+/// `counter`, when given, is reset at each stage's start and counts the work done within the
+/// long ones (grow, blocks, validate), for a progress bar.
+/// `smoothed_input`, when given, is a smoothed copy of `input` with its connectivity (e.g. a
+/// user's *-smooth.obj), decomposed instead of a Taubin-smoothed one; InputError when its
+/// connectivity differs or it is not a usable solid.
+Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
+                        const Progress& progress = {}, WorkCounter* counter = nullptr,
+                        const Mesh* smoothed_input = nullptr);
 
 }  // namespace hfb
