@@ -13,6 +13,8 @@
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
+#include "hfb/core/disjoint_sets.hpp"
+
 namespace hfb {
 namespace {
 
@@ -742,21 +744,6 @@ class Clip {
   std::vector<Piece> pieces_;
   std::vector<std::vector<int>> plane_vertices_;
   std::vector<std::vector<PlaneEdge>> plane_edges_;
-};
-
-class DisjointSets {
- public:
-  explicit DisjointSets(std::size_t n) : parent_(n) {
-    std::iota(parent_.begin(), parent_.end(), 0);
-  }
-  int find(int i) {
-    while (parent_[i] != i) i = parent_[i] = parent_[parent_[i]];
-    return i;
-  }
-  void unite(int a, int b) { parent_[find(a)] = find(b); }
-
- private:
-  std::vector<int> parent_;
 };
 
 // Edge and vertex manifoldness of an indexed triangle mesh.

@@ -8,6 +8,7 @@
 #include "hfb/core/error.hpp"
 #include "hfb/core/staged_output.hpp"
 #include "hfb/export/fabrication.hpp"
+#include "hfb/export/json_values.hpp"
 #include "hfb/export/preview.hpp"
 #include "hfb/export/report.hpp"
 #include "hfb/mesh/io.hpp"
@@ -19,10 +20,6 @@ namespace hfb {
 namespace {
 
 using nlohmann::json;
-
-json vector_json(const Vec3& v) {
-  return json::array({v.x(), v.y(), v.z()});
-}
 
 json box_json(const Box& b) {
   return {{"lo", vector_json(b.lo)}, {"hi", vector_json(b.hi)}};

@@ -12,6 +12,7 @@
 #include "hfb/export/decomposition_writer.hpp"
 #include "hfb/export/gltf.hpp"
 #include "hfb/export/heightmap.hpp"
+#include "hfb/export/json_values.hpp"
 #include "hfb/export/threemf.hpp"
 #include "hfb/mesh/io.hpp"
 
@@ -21,10 +22,6 @@ namespace hfb {
 namespace {
 
 using nlohmann::json;
-
-json vector_json(const Vec3& v) {
-  return json::array({v.x(), v.y(), v.z()});
-}
 
 json rows_json(const Eigen::Matrix4d& m) {
   json rows = json::array();

@@ -8,30 +8,12 @@
 
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 
+#include "hfb/core/disjoint_sets.hpp"
 #include "hfb/mesh/cgal_mesh.hpp"
 #include "hfb/validate/checks.hpp"
 
 namespace hfb {
 namespace {
-
-class DisjointSets {
- public:
-  explicit DisjointSets(std::size_t n) : parent_(n) {
-    std::iota(parent_.begin(), parent_.end(), 0);
-  }
-  int find(int i) {
-    while (parent_[i] != i) i = parent_[i] = parent_[parent_[i]];
-    return i;
-  }
-  void unite(int a, int b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
-  }
-
- private:
-  std::vector<int> parent_;
-};
 
 struct PointHash {
   std::size_t operator()(const Vec3& p) const {
