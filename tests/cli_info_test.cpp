@@ -11,6 +11,7 @@
 
 #include "hfb/mesh/io.hpp"
 
+#include "support/meshes.hpp"
 #include "support/support.hpp"
 
 namespace fs = std::filesystem;
@@ -18,26 +19,9 @@ namespace fs = std::filesystem;
 namespace hfb {
 namespace {
 
-Mesh cube(const Vec3& lo = Vec3::Zero(), double size = 1.0) {
-  Mesh m;
-  for (int i = 0; i < 8; ++i)
-    m.vertices.push_back(lo + size * Vec3(i & 1, (i >> 1) & 1, (i >> 2) & 1));
-  m.faces = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
-             {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
-  return m;
-}
-
-Mesh combined(Mesh a, const Mesh& b) {
-  const int offset = static_cast<int>(a.vertices.size());
-  a.vertices.insert(a.vertices.end(), b.vertices.begin(), b.vertices.end());
-  for (Triangle t : b.faces) a.faces.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
-  return a;
-}
-
-Mesh inverted(Mesh m) {
-  for (Triangle& t : m.faces) std::swap(t[1], t[2]);
-  return m;
-}
+using test::combined;
+using test::cube;
+using test::inverted;
 
 fs::path write_mesh_file(const std::string& name, const Mesh& mesh) {
   fs::path path = test::scratch_dir("cli-info-" + name) / name;

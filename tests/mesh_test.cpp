@@ -21,6 +21,7 @@
 #include "hfb/mesh/repair.hpp"
 #include "hfb/mesh/triangulate.hpp"
 
+#include "support/meshes.hpp"
 #include "support/support.hpp"
 
 namespace fs = std::filesystem;
@@ -37,27 +38,9 @@ Mesh tetrahedron() {
   return m;
 }
 
-/// Axis-aligned cube [lo, lo + size]^3, outward, 8 vertices and 12 triangles.
-Mesh cube(const Vec3& lo = Vec3::Zero(), double size = 1.0) {
-  Mesh m;
-  for (int i = 0; i < 8; ++i)
-    m.vertices.push_back(lo + size * Vec3(i & 1, (i >> 1) & 1, (i >> 2) & 1));
-  m.faces = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
-             {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
-  return m;
-}
-
-Mesh combined(Mesh a, const Mesh& b) {
-  const int offset = static_cast<int>(a.vertices.size());
-  a.vertices.insert(a.vertices.end(), b.vertices.begin(), b.vertices.end());
-  for (Triangle t : b.faces) a.faces.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
-  return a;
-}
-
-Mesh inverted(Mesh m) {
-  for (Triangle& t : m.faces) std::swap(t[1], t[2]);
-  return m;
-}
+using test::combined;
+using test::cube;
+using test::inverted;
 
 /// A torus (genus 1) with `around` x `across` quads split into triangles.
 Mesh torus(int around = 24, int across = 12) {

@@ -145,4 +145,19 @@ void append_integer(std::string& out, std::int64_t value) {
   out.append(buffer, end);
 }
 
+void append_point(std::string& out, const Vec3& p) {
+  append_double(out, p.x());
+  out += ' ';
+  append_double(out, p.y());
+  out += ' ';
+  append_double(out, p.z());
+}
+
+void append_triangle(std::string& out, const Triangle& t, int base) {
+  for (int v : t) {
+    out += ' ';
+    append_integer(out, v + base);
+  }
+}
+
 }  // namespace hfb::format

@@ -10,6 +10,8 @@
 #include <string_view>
 #include <utility>
 
+#include "hfb/mesh/mesh.hpp"
+
 namespace hfb::format {
 
 /// A malformed file. The message says where ("line 12: ..."); io.cpp prefixes the file name.
@@ -107,5 +109,9 @@ void append_little_endian(std::string& out, T value) {
 /// Appends the shortest decimal text that reads back as exactly `value`.
 void append_double(std::string& out, double value);
 void append_integer(std::string& out, std::int64_t value);
+/// Appends the point's three coordinates (append_double), separated by spaces.
+void append_point(std::string& out, const Vec3& p);
+/// Appends the triangle's three vertex indices plus `base` (1 for OBJ), each after a space.
+void append_triangle(std::string& out, const Triangle& t, int base);
 
 }  // namespace hfb::format

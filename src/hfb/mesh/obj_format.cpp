@@ -47,19 +47,12 @@ std::string write_obj(const Mesh& mesh) {
   out.reserve(out.size() + 40 * mesh.vertices.size() + 24 * mesh.faces.size());
   for (const Vec3& p : mesh.vertices) {
     out += "v ";
-    append_double(out, p.x());
-    out += ' ';
-    append_double(out, p.y());
-    out += ' ';
-    append_double(out, p.z());
+    append_point(out, p);
     out += '\n';
   }
   for (const Triangle& t : mesh.faces) {
     out += 'f';
-    for (int v : t) {
-      out += ' ';
-      append_integer(out, v + 1);
-    }
+    append_triangle(out, t, 1);
     out += '\n';
   }
   return out;

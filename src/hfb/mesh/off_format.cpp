@@ -149,19 +149,12 @@ std::string write_off(const Mesh& mesh) {
   append_integer(out, static_cast<std::int64_t>(mesh.faces.size()));
   out += " 0\n";
   for (const Vec3& p : mesh.vertices) {
-    append_double(out, p.x());
-    out += ' ';
-    append_double(out, p.y());
-    out += ' ';
-    append_double(out, p.z());
+    append_point(out, p);
     out += '\n';
   }
   for (const Triangle& t : mesh.faces) {
     out += '3';
-    for (int v : t) {
-      out += ' ';
-      append_integer(out, v);
-    }
+    append_triangle(out, t, 0);
     out += '\n';
   }
   return out;
