@@ -2,6 +2,7 @@
 // CLI, and every result is re-checked by a separate `hfblocks validate` run.
 #include <filesystem>
 #include <fstream>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -133,6 +134,9 @@ struct SharedCase {
   std::string file;
   std::vector<std::string> options;
 };
+
+// Names the case in test listings (GoogleTest would print the struct's bytes).
+void PrintTo(const SharedCase& c, std::ostream* os) { *os << c.file; }
 
 class SharedModel : public ::testing::TestWithParam<SharedCase> {};
 
