@@ -23,19 +23,13 @@
 #include "hfb/grow/grow.hpp"
 #include "hfb/mesh/load.hpp"
 
+#include "bench_support.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-// The model as hfblocks reads it (harmless defects fixed); nullopt when unusable.
-std::optional<hfb::Mesh> read_model(const fs::path& path) {
-  try {
-    return hfb::load_solid(path).mesh;
-  } catch (const hfb::InputError& error) {
-    std::fprintf(stderr, "%s\n", error.what());
-    return std::nullopt;
-  }
-}
+using hfb::bench::read_model;
 
 std::optional<fs::path> models_dir(const char* argument) {
   fs::path dir;

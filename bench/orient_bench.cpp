@@ -20,19 +20,13 @@
 #include "hfb/orient/orient.hpp"
 #include "hfb/orient/rotation.hpp"
 
+#include "bench_support.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-// The model as hfblocks reads it (harmless defects fixed); nullopt when unusable.
-std::optional<hfb::Mesh> read_model(const fs::path& path) {
-  try {
-    return hfb::load_solid(path).mesh;
-  } catch (const hfb::InputError& error) {
-    std::fprintf(stderr, "%s\n", error.what());
-    return std::nullopt;
-  }
-}
+using hfb::bench::read_model;
 
 // Latitude-longitude sphere with about 2 * rings * segments faces.
 hfb::Mesh uv_sphere(int rings, int segments) {

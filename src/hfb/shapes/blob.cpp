@@ -23,6 +23,7 @@
 #include <CGAL/make_surface_mesh.h>
 
 #include "hfb/core/error.hpp"
+#include "hfb/core/random.hpp"
 #include "hfb/mesh/cgal_mesh.hpp"
 #include "hfb/shapes/option_checks.hpp"
 #include "hfb/shapes/shapes.hpp"
@@ -104,26 +105,14 @@ class Metaballs {
   std::vector<Spheroid> spheroids_;
 };
 
-// splitmix64: a tiny generator whose output is fixed by its definition on every platform.
-class SplitMix64 {
- public:
-  explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  /// In [-1, 1), from the top 53 bits.
-  double symmetric_unit() { return static_cast<double>(next() >> 11) * 0x1.0p-52 - 1.0; }
-
- private:
-  std::uint64_t state_;
-};
+// In [-1, 1): twice a uniform [0, 1) number, exactly.
+double symmetric_unit(SplitMix64& random) {
+  return 2.0 * random.uniform() - 1.0;
+}
 
 Vec3 random_direction(SplitMix64& random) {
   while (true) {  // rejection sampling in the unit ball: uniform, and no trigonometry
-    const Vec3 p(random.symmetric_unit(), random.symmetric_unit(), random.symmetric_unit());
+    const Vec3 p(symmetric_unit(random), symmetric_unit(random), symmetric_unit(random));
     const double squared = p.squaredNorm();
     if (squared > 1e-4 && squared <= 1.0) return p / std::sqrt(squared);
   }
