@@ -569,6 +569,18 @@ TEST(Overlap, ContactFacesAFewUlpsApartAreSnappedTogether) {
   EXPECT_NEAR(check_overlaps(overlapping, 1e-9).total_volume, 1e-6, 1e-15);
 }
 
+TEST(Overlap, PairsProvenDisjointAsGivenAreNotSnappedIntoAnOverlap) {
+  // A slab thinner than the snap distance touches an L-shaped block: snapping would flatten
+  // the slab (so it is kept as given) and pull the L's contact face 5e-4 into it. As given,
+  // the planes x = 1 and z = 1 separate them exactly.
+  const std::vector<Mesh> blocks = {union_of_boxes({box(0.9995, 0, 0, 1, 1, 1)}),
+                                    union_of_boxes({box(1, 0, 0, 2, 1, 1), box(0, 0, 1, 2, 1, 2)})};
+  const OverlapReport report = check_overlaps(blocks, 1e-3);
+  EXPECT_EQ(report.pairs_tested, 1);
+  EXPECT_EQ(report.total_volume, 0.0);
+  EXPECT_TRUE(report.pairs.empty());
+}
+
 TEST(Overlap, OnlyPairsWithOverlappingBoxesAreMeasured) {
   const std::vector<Mesh> blocks = {union_of_boxes({box(0, 0, 0, 1, 1, 1)}),
                                     union_of_boxes({box(1, 0, 0, 2, 1, 1)}),

@@ -163,6 +163,21 @@ std::optional<ExactMesh> clipped(const ExactMesh& mesh, const Box& own, const Bo
   return boolean(mesh, cgal::to_surface_mesh<ExactMesh>(box_mesh(cutter)), Boolean::intersection);
 }
 
+// The pairs of blocks whose bounding boxes share interior points: the only ones that can
+// overlap.
+std::vector<OverlapPair> pairs_with_overlapping_boxes(const std::vector<Mesh>& blocks) {
+  std::vector<Box> boxes;
+  boxes.reserve(blocks.size());
+  for (const Mesh& block : blocks) boxes.push_back(bounding_box(block));
+  std::vector<OverlapPair> pairs;
+  for (int i = 0; i < static_cast<int>(blocks.size()); ++i) {
+    for (int j = i + 1; j < static_cast<int>(blocks.size()); ++j) {
+      if (boxes[i].overlaps_interior(boxes[j])) pairs.push_back({i, j, {}});
+    }
+  }
+  return pairs;
+}
+
 }  // namespace
 
 OverlapVolume intersection_volume(const Mesh& a, const Mesh& b) {
@@ -192,18 +207,22 @@ OverlapVolume corefined_intersection_volume(const Mesh& a, const Mesh& b) {
 
 OverlapReport check_overlaps(const std::vector<Mesh>& given_blocks, double snap_tolerance,
                              double volume_tolerance) {
-  const std::vector<Mesh> blocks = snap_coordinates(given_blocks, snap_tolerance);
-  std::vector<Box> boxes;
-  boxes.reserve(blocks.size());
-  for (const Mesh& block : blocks) boxes.push_back(bounding_box(block));
+  const std::vector<OverlapPair> tested = pairs_with_overlapping_boxes(given_blocks);
+  // First the exact plane filter on the blocks as given: a proven pair overlaps by exactly 0.
+  // Only the pairs it cannot prove are snapped (snapping can move a contact face a few ulps
+  // into its neighbour), filtered again and, if need be, measured.
+  std::vector<char> proven(tested.size(), 0);
+  tbb::parallel_for(std::size_t{0}, tested.size(), [&](std::size_t k) {
+    proven[k] =
+        interiors_disjoint_by_planes(given_blocks[tested[k].first], given_blocks[tested[k].second]);
+  });
   std::vector<OverlapPair> candidates;
-  for (int i = 0; i < static_cast<int>(blocks.size()); ++i) {
-    for (int j = i + 1; j < static_cast<int>(blocks.size()); ++j) {
-      if (boxes[i].overlaps_interior(boxes[j])) candidates.push_back({i, j, {}});
-    }
+  for (std::size_t k = 0; k < tested.size(); ++k) {
+    if (!proven[k]) candidates.push_back(tested[k]);
   }
-  // First the exact plane filter: a proven pair overlaps by exactly 0, any other by at most
-  // the volume of the boxes left unproven.
+  const std::vector<Mesh> blocks = snap_coordinates(given_blocks, snap_tolerance);
+  // The snapped pairs: proven ones overlap by exactly 0, any other by at most the volume of
+  // the boxes left unproven.
   tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
     double bound = 0.0;
     for (const Box& region :
@@ -227,7 +246,7 @@ OverlapReport check_overlaps(const std::vector<Mesh>& given_blocks, double snap_
   }
 
   OverlapReport report;
-  report.pairs_tested = static_cast<int>(candidates.size());
+  report.pairs_tested = static_cast<int>(tested.size());
   for (const OverlapPair& pair : candidates) {
     report.total_volume += pair.overlap.volume;
     if (!pair.overlap.computed) ++report.pairs_not_computed;
