@@ -156,7 +156,10 @@ INSTANTIATE_TEST_SUITE_P(
                       SharedCase{"cube-spike.obj", {"--max-height", "0.4"}},
                       SharedCase{"egea-smooth.obj", {"--max-height", "0.1"}},
                       SharedCase{"maxplank-smooth.obj", {}},
-                      SharedCase{"moai.obj", {"--max-height", "0.225"}}),
+                      SharedCase{"moai.obj", {"--max-height", "0.225"}},
+                      // Not a paper setting: the unsmoothed bust, whose clips once rounded
+                      // into a self-intersecting block (now welded, region_clip.hpp).
+                      SharedCase{"maxplank.obj", {}}),
     [](const auto& info) {
       std::string name = fs::path(info.param.file).stem().string();
       std::erase(name, '-');

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <numeric>
 #include <optional>
+#include <tuple>
 #include <type_traits>
 #include <unordered_map>
 #include <utility>
@@ -14,6 +15,7 @@
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
 #include "hfb/core/disjoint_sets.hpp"
+#include "hfb/mesh/check.hpp"
 
 namespace hfb {
 namespace {
@@ -388,7 +390,12 @@ class Clip {
       for (int plane = 0; plane < static_cast<int>(planes_[axis].size()); ++plane)
         add_caps(axis, plane, out);
     }
-    return assemble(out);
+    ClippedSolid result = assemble(out, rounding_welds());
+    if (result.defects.ok()) return result;
+    // Where the solid grazes a grid line, exact vertices a few ulps apart can round into a
+    // fold; welding those closer than the snap tolerance removes it.
+    ClippedSolid welded = assemble(out, near_welds(prepared_.snap_tolerance));
+    return welded.defects.ok() ? welded : result;
   }
 
  private:
@@ -732,7 +739,9 @@ class Clip {
            CGAL::ON_BOUNDED_SIDE;
   }
 
-  ClippedSolid assemble(const Output& out) const;
+  ClippedSolid assemble(const Output& out, const std::vector<int>& weld) const;
+  [[nodiscard]] std::vector<int> rounding_welds() const;
+  [[nodiscard]] std::vector<int> near_welds(double tolerance) const;
 
   const Mesh& solid_;
   const PreparedSolid& prepared_;
@@ -803,6 +812,12 @@ bool collinear(const Mesh& mesh, const Triangle& t) {
   return CGAL::collinear(point_of(mesh, t[0]), point_of(mesh, t[1]), point_of(mesh, t[2]));
 }
 
+// Pairs of faces that rounding made cross each other.
+void count_self_intersections(const Mesh& mesh, ClipDefects& defects) {
+  const auto pairs = intersecting_faces(mesh);
+  defects.self_intersecting_pairs = pairs ? static_cast<int>(pairs->size()) : 1;
+}
+
 // Faces whose rounded corners are collinear (distinct points, after welding).
 void count_degenerate_faces(const Mesh& mesh, ClipDefects& defects) {
   for (const Triangle& t : mesh.faces) defects.degenerate_faces += collinear(mesh, t) ? 1 : 0;
@@ -862,13 +877,13 @@ int flip_collinear_faces(Mesh& mesh, std::vector<char>& on_solid) {
 // Distinct exact vertices that round to one double point (where the solid's surface passes
 // within a few ulps of a grid line or corner) become one vertex; the faces between them had no
 // rounded area and are dropped.
-ClippedSolid Clip::assemble(const Output& out) const {
+ClippedSolid Clip::assemble(const Output& out, const std::vector<int>& weld) const {
   ClippedSolid result;
   std::vector<int> index(pool_.size(), -1);
   result.mesh.faces.reserve(out.faces.size());
   for (std::size_t f = 0; f < out.faces.size(); ++f) {
     Triangle welded{};
-    for (int k = 0; k < 3; ++k) welded[k] = pool_.welded(out.faces[f][k]);
+    for (int k = 0; k < 3; ++k) welded[k] = weld[out.faces[f][k]];
     if (welded[0] == welded[1] || welded[1] == welded[2] || welded[2] == welded[0]) {
       ++result.dropped_faces;
       continue;
@@ -884,12 +899,55 @@ ClippedSolid Clip::assemble(const Output& out) const {
     result.mesh.faces.push_back(welded);
     result.on_solid.push_back(out.on_solid[f]);
   }
-  for (int v = 0; v < pool_.size(); ++v) result.welded_vertices += pool_.welded(v) != v ? 1 : 0;
+  for (int v = 0; v < pool_.size(); ++v) result.welded_vertices += weld[v] != v ? 1 : 0;
   result.flipped_edges = flip_collinear_faces(result.mesh, result.on_solid);
   result.defects.failed_caps = out.failed_caps;
   count_topology_defects(result.mesh, result.defects);
   count_degenerate_faces(result.mesh, result.defects);
+  if (result.defects.ok()) count_self_intersections(result.mesh, result.defects);
   return result;
+}
+
+std::vector<int> Clip::rounding_welds() const {
+  std::vector<int> weld(pool_.size());
+  for (int v = 0; v < pool_.size(); ++v) weld[v] = pool_.welded(v);
+  return weld;
+}
+
+// Vertices whose rounded points are within `tolerance` on every axis (chains of them) become
+// one. Each group keeps the member on the most grid planes, then the least rounded point, so
+// that clips of neighbouring regions, which share these vertices, weld them alike.
+std::vector<int> Clip::near_welds(double tolerance) const {
+  const int n = pool_.size();
+  std::vector<int> by_x(n);
+  std::iota(by_x.begin(), by_x.end(), 0);
+  const auto key = [&](int v) {
+    const Vec3& r = pool_.rounded(v);
+    return std::make_tuple(r.x(), r.y(), r.z());
+  };
+  std::sort(by_x.begin(), by_x.end(), [&](int a, int b) { return key(a) < key(b); });
+  DisjointSets groups(n);
+  for (int i = 0; i < n; ++i) {
+    const Vec3& a = pool_.rounded(by_x[i]);
+    for (int j = i + 1; j < n && pool_.rounded(by_x[j]).x() - a.x() <= tolerance; ++j) {
+      if ((pool_.rounded(by_x[j]) - a).cwiseAbs().maxCoeff() <= tolerance)
+        groups.unite(by_x[i], by_x[j]);
+    }
+  }
+  const auto planes_on = [&](int v) {
+    int count = 0;
+    for (int axis = 0; axis < 3; ++axis)
+      count += pool_.code(v, axis) >= 0 && pool_.code(v, axis) % 2 == 0;
+    return count;
+  };
+  std::vector<int> keeper(n, -1);
+  for (int v : by_x) {
+    int& k = keeper[groups.find(v)];
+    if (k < 0 || planes_on(v) > planes_on(k)) k = v;
+  }
+  std::vector<int> weld(n);
+  for (int v = 0; v < n; ++v) weld[v] = keeper[groups.find(v)];
+  return weld;
 }
 
 }  // namespace

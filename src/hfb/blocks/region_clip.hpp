@@ -20,25 +20,28 @@ namespace hfb {
 /// What keeps a clipped solid from being a closed 2-manifold with distinct double vertices.
 /// All counts are zero for a usable result.
 struct ClipDefects {
-  int boundary_edges = 0;         ///< edges with one face (never expected from a valid solid)
-  int non_manifold_edges = 0;     ///< edges with more than two faces, or two running the same way
-  int non_manifold_vertices = 0;  ///< vertices whose faces form several fans
-  int failed_caps = 0;            ///< planes whose cap could not be triangulated
-  int degenerate_faces = 0;       ///< faces whose rounded corners are collinear
+  int boundary_edges = 0;           ///< edges with one face (never expected from a valid solid)
+  int non_manifold_edges = 0;       ///< edges with more than two faces, or two running the same way
+  int non_manifold_vertices = 0;    ///< vertices whose faces form several fans
+  int failed_caps = 0;              ///< planes whose cap could not be triangulated
+  int degenerate_faces = 0;         ///< faces whose rounded corners are collinear
+  int self_intersecting_pairs = 0;  ///< pairs of faces rounding made cross (counted last)
 
   /// The cut itself succeeded: no cap failed (which only a self-touching solid causes).
   [[nodiscard]] bool cut_ok() const { return failed_caps == 0; }
-  /// The rounded mesh is closed, manifold and has no zero-area faces.
+  /// The rounded mesh is closed, manifold, without zero-area faces or self-intersections.
   [[nodiscard]] bool ok() const {
     return cut_ok() && boundary_edges == 0 && non_manifold_edges == 0 &&
-           non_manifold_vertices == 0 && degenerate_faces == 0;
+           non_manifold_vertices == 0 && degenerate_faces == 0 && self_intersecting_pairs == 0;
   }
 };
 
 /// The solid inside a region: an exact closed mesh rounded to doubles, with the exact
 /// coordinates of its vertices. Where rounding put several exact vertices on one point they
 /// are one vertex (the first one's exact coordinates are kept) and the faces between them are
-/// dropped; faces that rounding made collinear are repaired by edge flips.
+/// dropped; faces that rounding made collinear are repaired by edge flips. When that still
+/// leaves a defect (rounding folded the surface where it grazes a grid line), vertices closer
+/// than the snap tolerance are welded too, if that removes every defect.
 struct ClippedSolid {
   std::vector<cgal::Epeck::Point_3> exact_vertices;
   Mesh mesh;  ///< the rounded mesh; faces outward
@@ -46,7 +49,7 @@ struct ClippedSolid {
   /// solid (0, a cap).
   std::vector<char> on_solid;
   ClipDefects defects;      ///< of the rounded mesh, after the repairs
-  int welded_vertices = 0;  ///< exact vertices merged into another one by rounding
+  int welded_vertices = 0;  ///< exact vertices merged into another one by rounding or welding
   int dropped_faces = 0;    ///< faces left with two equal corners by the welding
   int flipped_edges = 0;    ///< flips that repaired faces made collinear by rounding
 };

@@ -93,35 +93,6 @@ void measure_components(const Mesh& mesh, const topology::Components& components
   }
 }
 
-/// Pairs of faces (mesh indices) that intersect other than in a shared edge or vertex;
-/// nullopt when some face could not be added to the halfedge mesh (and so not be tested).
-std::optional<std::vector<std::pair<int, int>>> intersecting_faces(const Mesh& mesh) {
-  cgal::InexactMesh sm;
-  std::vector<cgal::InexactMesh::Vertex_index> vertex;
-  vertex.reserve(mesh.vertices.size());
-  for (const Vec3& p : mesh.vertices) vertex.push_back(sm.add_vertex({p.x(), p.y(), p.z()}));
-  std::vector<int> mesh_face;  // Surface_mesh face index -> mesh face index
-  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
-    const Triangle& t = mesh.faces[f];
-    if (topology::has_repeated_index(t)) continue;
-    if (sm.add_face(vertex[t[0]], vertex[t[1]], vertex[t[2]]) == cgal::InexactMesh::null_face()) {
-      return std::nullopt;
-    }
-    mesh_face.push_back(f);
-  }
-  std::vector<std::pair<cgal::InexactMesh::Face_index, cgal::InexactMesh::Face_index>> found;
-  CGAL::Polygon_mesh_processing::self_intersections(sm, std::back_inserter(found));
-  std::vector<std::pair<int, int>> pairs;
-  for (const auto& [f, g] : found) {
-    if (f == g) continue;  // a degenerate face, counted separately
-    const int a = mesh_face[f.idx()];
-    const int b = mesh_face[g.idx()];
-    pairs.emplace_back(std::min(a, b), std::max(a, b));
-  }
-  std::sort(pairs.begin(), pairs.end());
-  return pairs;
-}
-
 void find_intersections(const Mesh& mesh, const topology::Components& components,
                         SolidCheck& check) {
   const std::optional<std::vector<std::pair<int, int>>> found = intersecting_faces(mesh);
@@ -202,6 +173,33 @@ std::string join(const std::vector<std::string>& parts, const std::string& separ
 }
 
 }  // namespace
+
+std::optional<std::vector<std::pair<int, int>>> intersecting_faces(const Mesh& mesh) {
+  cgal::InexactMesh sm;
+  std::vector<cgal::InexactMesh::Vertex_index> vertex;
+  vertex.reserve(mesh.vertices.size());
+  for (const Vec3& p : mesh.vertices) vertex.push_back(sm.add_vertex({p.x(), p.y(), p.z()}));
+  std::vector<int> mesh_face;  // Surface_mesh face index -> mesh face index
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+    const Triangle& t = mesh.faces[f];
+    if (topology::has_repeated_index(t)) continue;
+    if (sm.add_face(vertex[t[0]], vertex[t[1]], vertex[t[2]]) == cgal::InexactMesh::null_face()) {
+      return std::nullopt;
+    }
+    mesh_face.push_back(f);
+  }
+  std::vector<std::pair<cgal::InexactMesh::Face_index, cgal::InexactMesh::Face_index>> found;
+  CGAL::Polygon_mesh_processing::self_intersections(sm, std::back_inserter(found));
+  std::vector<std::pair<int, int>> pairs;
+  for (const auto& [f, g] : found) {
+    if (f == g) continue;  // a degenerate face, counted separately
+    const int a = mesh_face[f.idx()];
+    const int b = mesh_face[g.idx()];
+    pairs.emplace_back(std::min(a, b), std::max(a, b));
+  }
+  std::sort(pairs.begin(), pairs.end());
+  return pairs;
+}
 
 std::optional<int> ComponentCheck::genus() const {
   if (!closed_manifold) return std::nullopt;

@@ -64,6 +64,11 @@ struct SolidCheck {
 /// existing vertices and coordinates must be finite (read_polygon_soup guarantees both).
 SolidCheck check_solid(const Mesh& mesh);
 
+/// Pairs of faces (indices, first < second, sorted) that intersect other than in a shared
+/// edge or vertex (CGAL, exact predicates); faces with a repeated index are skipped. nullopt
+/// when the faces do not form an oriented 2-manifold surface that could be tested.
+std::optional<std::vector<std::pair<int, int>>> intersecting_faces(const Mesh& mesh);
+
 /// What makes the mesh unusable, with counts and what to do about it ("not a closed
 /// 2-manifold: 12 boundary edges; close the holes or remesh"); empty when usable().
 std::string describe_problems(const SolidCheck& check);
