@@ -1,6 +1,6 @@
-// The pipeline's orientation search (DecomposeOptions::orientations): several orientations
-// are decomposed, only a valid result is chosen, and never one with more blocks than the best
-// orientation alone gives.
+// The pipeline's searches: several orientations (DecomposeOptions::orientations) and several
+// candidate sets (candidate_sets) are decomposed, only a valid result is chosen, and never
+// one with more blocks than the first alone gives.
 #include "hfb/decompose.hpp"
 
 #include <gtest/gtest.h>
@@ -90,6 +90,50 @@ TEST(OrientationSearch, RejectsCountsOutOfRangeAndOtherOrientationModes) {
   DecomposeOptions none = with_orientations(2);
   none.orientation = OrientationMode::none;
   EXPECT_THROW(decompose(mesh, none), UsageError);
+}
+
+// Candidate sets (DecomposeOptions::candidate_sets): several seed orders, the result with the
+// fewest blocks kept.
+DecomposeOptions with_candidate_sets(int n) {
+  DecomposeOptions options;
+  options.orientation = OrientationMode::none;
+  options.candidate_sets = n;
+  return options;
+}
+
+TEST(CandidateSets, TheKeptSetHasTheFewestBlocksAndIsValid) {
+  const Mesh mesh = shapes::blob();
+  const Decomposition d = decompose(mesh, with_candidate_sets(3));
+  ASSERT_EQ(d.candidate_set_trials.size(), 3u);
+  ASSERT_TRUE(d.validation);
+  EXPECT_TRUE(d.validation->valid);
+  const CandidateSetTrial& kept = d.candidate_set_trials[d.chosen_candidate_set];
+  EXPECT_TRUE(kept.validated);
+  EXPECT_TRUE(kept.valid);
+  EXPECT_EQ(kept.blocks, static_cast<int>(d.blocks.blocks.size()));
+  EXPECT_EQ(kept.chosen_boxes, static_cast<int>(d.chosen.size()));
+  for (std::size_t k = 0; k < d.candidate_set_trials.size(); ++k) {
+    const CandidateSetTrial& t = d.candidate_set_trials[k];
+    EXPECT_EQ(t.seed, 1u + k);
+    EXPECT_LE(kept.blocks, t.blocks);
+  }
+  // The first set alone is what one candidate set gives.
+  const Decomposition one = decompose(mesh, with_candidate_sets(1));
+  ASSERT_EQ(one.candidate_set_trials.size(), 1u);
+  EXPECT_EQ(one.candidate_set_trials[0].blocks, d.candidate_set_trials[0].blocks);
+  EXPECT_LE(d.blocks.blocks.size(), one.blocks.blocks.size());
+
+  const nlohmann::json json = decomposition_json(d, with_candidate_sets(3), "blob.obj");
+  ASSERT_EQ(json["candidate_sets"].size(), 3u);
+  EXPECT_EQ(json["options"]["candidate_sets"], 3);
+  EXPECT_EQ(json["candidate_sets"][d.chosen_candidate_set]["chosen"], true);
+  EXPECT_EQ(json["candidate_sets"][d.chosen_candidate_set]["valid"], true);
+}
+
+TEST(CandidateSets, RejectsCountsOutOfRange) {
+  const Mesh mesh = shapes::box();
+  EXPECT_THROW(decompose(mesh, with_candidate_sets(0)), UsageError);
+  EXPECT_THROW(decompose(mesh, with_candidate_sets(65)), UsageError);
 }
 
 }  // namespace

@@ -594,12 +594,57 @@ TEST(ExactGrowth, ChamberAndHeightLimitsHoldOnShapes) {
   }
 }
 
+TEST(ExactGrowth, TheSecondPassAddsBoxesForSparselyCoveredFaces) {
+  const Mesh mesh = shapes::generate_shape("torus", {});
+  const FieldSet fields = build_fields(mesh, {});
+  GrowOptions options;
+  options.exact.min_step = fields.grid.spacing();
+  options.reseed_below = 0;
+  const Candidates first = grow_candidates(mesh, options);
+  EXPECT_EQ(first.stats.reseeded_faces, 0);
+  options.reseed_below = 3;
+  const Candidates both = grow_candidates(mesh, options);
+  const auto boxes_covering = [&](const Candidates& c) {
+    std::vector<int> count(mesh.faces.size(), 0);
+    for (const std::vector<int>& faces : c.covered_faces) {
+      for (int f : faces) ++count[f];
+    }
+    return count;
+  };
+  const std::vector<int> before = boxes_covering(first);
+  const std::vector<int> after = boxes_covering(both);
+  const int sparse =
+      static_cast<int>(std::count_if(before.begin(), before.end(), [](int n) { return n < 3; }));
+  ASSERT_GT(sparse, 0);  // else the test shows nothing
+  // Pruned: a face seeds again only while fewer than 3 distinct boxes cover it.
+  EXPECT_GT(both.stats.reseeded_faces, 0);
+  EXPECT_LE(both.stats.reseeded_faces, sparse);
+  // The first pass is unchanged: every box it grew is still a candidate, and more were added.
+  for (const CandidateBox& c : first.boxes) {
+    EXPECT_TRUE(std::any_of(both.boxes.begin(), both.boxes.end(), [&](const CandidateBox& b) {
+      return b.box == c.box && b.direction == c.direction;
+    }));
+  }
+  EXPECT_GT(both.boxes.size(), first.boxes.size());
+  int gained = 0;
+  for (std::size_t f = 0; f < before.size(); ++f) {
+    EXPECT_GE(after[f], before[f]);
+    gained += before[f] < 3 && after[f] > before[f] ? 1 : 0;
+  }
+  EXPECT_GT(gained, 0);
+  check_growth(mesh, options, std::nullopt, "torus, second pass below 3");
+  options.reseed_below = -1;
+  EXPECT_THROW(grow_candidates(mesh, options), UsageError);
+}
+
 TEST(ExactGrowth, SharedModelsGetValidCoveringBoxesWhateverTheThreads) {
   const std::optional<std::filesystem::path> dir = test::shared_models_dir();
   if (!dir) GTEST_SKIP() << "shared models folder not found";
   const std::vector<std::pair<std::string, std::optional<double>>> models = {
-      {"airplane.obj", std::nullopt},   {"cube-spike.obj", 0.4},
-      {"egea-smooth.obj", 0.1},         {"maxplank-smooth.obj", std::nullopt},
+      {"airplane.obj", std::nullopt},
+      {"cube-spike.obj", 0.4},
+      {"egea-smooth.obj", 0.1},
+      {"maxplank-smooth.obj", std::nullopt},
       {"moai.obj", 0.225}};
   for (const auto& [file, height] : models) {
     check_growth(load_solid(*dir / file).mesh, GrowOptions{}, height, file);

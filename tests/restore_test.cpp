@@ -30,10 +30,16 @@ const Mesh& noisy() {
   return mesh;
 }
 
+// The paper's candidate boxes (one pruned pass, one set): these tests measure what smoothing
+// and restoration do, not hfblocks' search for fewer blocks, which finds 6 blocks for the
+// plain noisy sphere too, and 14 for the egea at a mean deviation of 1.5e-4 (its restoration
+// pulls more back), where the paper's boxes give 15 at 6.3e-5.
 DecomposeOptions options(int smooth_iterations) {
   DecomposeOptions o;
   o.orientation = OrientationMode::none;
   o.smooth.iterations = smooth_iterations;
+  o.candidate_sets = 1;
+  o.grow.reseed_below = 0;
   return o;
 }
 

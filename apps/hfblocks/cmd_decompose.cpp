@@ -200,6 +200,19 @@ void add_decompose_command(CLI::App& root, int& exit_status) {
   command->add_option("--seed", args->options.grow.random_seed, "Random seed of the seed order")
       ->default_str("1");
   command
+      ->add_option("--candidate-sets", args->options.candidate_sets,
+                   "N: grow, cover, resolve and cut N candidate sets (seed orders SEED..SEED+N-1) "
+                   "and keep the valid one with the fewest blocks, then the largest smallest "
+                   "block; 1..64")
+      ->check(CLI::Range(1, 64))
+      ->default_str("4");
+  command
+      ->add_option("--reseed-below", args->options.grow.reseed_below,
+                   "Second growth pass: faces covered by fewer than this many candidate boxes "
+                   "seed again in every direction they face; 0..1000, 0 or 1 = no second pass")
+      ->check(CLI::Range(0, 1000))
+      ->default_str("3");
+  command
       ->add_option("--cover-time-limit", args->options.cover.time_limit_seconds,
                    "Seconds the minimal covering (CBC) may take, > 0")
       ->default_str("30");

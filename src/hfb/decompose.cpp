@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <exception>
+#include <numeric>
 #include <sstream>
 
 #include "hfb/core/error.hpp"
@@ -18,8 +19,10 @@ namespace {
 // Runs one stage: tells `progress` it starts and ends, and records its wall-clock time.
 class Stages {
  public:
-  Stages(Decomposition& result, const Progress& progress, WorkCounter* counter)
-      : result_(result), progress_(progress), counter_(counter) {}
+  Stages(Decomposition& result, Progress progress, WorkCounter* counter)
+      : result_(result), progress_(std::move(progress)), counter_(counter) {}
+
+  [[nodiscard]] WorkCounter* counter() const { return counter_; }
 
   template <class Run>
   void run(const std::string& name, Run&& stage) {
@@ -35,7 +38,7 @@ class Stages {
 
  private:
   Decomposition& result_;
-  const Progress& progress_;
+  Progress progress_;
   WorkCounter* counter_;
 };
 
@@ -85,6 +88,13 @@ void check_orientations(const DecomposeOptions& options) {
     throw UsageError(concat("trying ", options.orientations,
                             " orientations needs automatic orientation (not none or a given "
                             "rotation)"));
+  }
+}
+
+void check_candidate_sets(const DecomposeOptions& options) {
+  if (options.candidate_sets < 1 || options.candidate_sets > 64) {
+    throw UsageError(
+        concat("candidate_sets = ", options.candidate_sets, " is outside its range 1..64"));
   }
 }
 
@@ -279,6 +289,123 @@ std::string restore_stage(const RestoreContext& c, const DecomposeOptions& optio
                 " % of the vertices not fully restored", f.rounds > 1 ? rounds_note : "");
 }
 
+// What every candidate set is grown from (built once per frame).
+struct GrowthInputs {
+  const Mesh& working;  // the solid decomposed, milling frame
+  const std::vector<Vec3>& deep_points;
+  const FieldSet* fields;  // the paper's growth only
+  const MaterialGrid& material_grid;
+  double spacing;  // grid spacing, model units
+};
+
+// Stages grow..blocks of one candidate set.
+struct CandidateSet {
+  std::uint64_t seed = 0;
+  Candidates candidates;
+  CoverResult cover;
+  ResolveResult resolve;
+  BlocksResult blocks;
+};
+
+double smallest_volume(const BlocksResult& blocks) {
+  double smallest = blocks.blocks.empty() ? 0.0 : blocks.blocks.front().volume;
+  for (const Block& b : blocks.blocks) smallest = std::min(smallest, b.volume);
+  return smallest;
+}
+
+// Fewer blocks, then the larger smallest block.
+bool fewer_blocks(const CandidateSet& a, const CandidateSet& b) {
+  if (a.blocks.blocks.size() != b.blocks.blocks.size())
+    return a.blocks.blocks.size() < b.blocks.blocks.size();
+  return smallest_volume(a.blocks) > smallest_volume(b.blocks);
+}
+
+// Progress messages prefixed with the candidate set they are about.
+Progress candidate_set_progress(const Progress& progress, int set, int sets) {
+  if (!progress || sets == 1) return progress;
+  const std::string prefix = concat("candidate set ", set + 1, " of ", sets, ": ");
+  return [=](const std::string& stage, const std::string& message, double seconds) {
+    progress(stage, message.empty() ? message : prefix + message, seconds);
+  };
+}
+
+// Candidate set `k` of `sets`: seed order options.grow.random_seed + k; each covering gets an
+// equal share of the covering's time limit.
+CandidateSet grow_to_blocks(const GrowthInputs& in, const DecomposeOptions& options, int k,
+                            int sets, Stages& stages) {
+  CandidateSet set;
+  set.seed = options.grow.random_seed + static_cast<std::uint64_t>(k);
+  GrowOptions grow = growth_options(options, in.spacing);
+  grow.random_seed = set.seed;
+  stages.run("grow", [&] {
+    set.candidates = grow_candidates(in.working, grow, in.deep_points, in.fields, stages.counter());
+    const GrowStats& g = set.candidates.stats;
+    return concat(set.candidates.boxes.size(), " candidate boxes from ", g.seeds, " seeds (",
+                  g.reseeded_faces, " faces seeded twice), ", g.refined_faces, " faces refined, ",
+                  g.shrunk_boxes, " boxes shrunk by the exact check");
+  });
+  if (options.stop_after_boxes) return set;
+
+  stages.run("cover", [&] {
+    CoverOptions cover = options.cover;
+    cover.time_limit_seconds /= sets;
+    cover.tie_break_seconds = std::min(cover.tie_break_seconds, cover.time_limit_seconds);
+    set.cover = cover_candidates(set.candidates, cover);
+    return concat(set.cover.chosen.size(), " boxes (", to_string(set.cover.status),
+                  ", lower bound ", set.cover.lower_bound, ")");
+  });
+
+  stages.run("resolve", [&] {
+    std::vector<PlacedBox> placed;
+    for (int i : set.cover.chosen)
+      placed.push_back({set.candidates.boxes[i].box, set.candidates.boxes[i].direction});
+    const Mesh& mesh = set.candidates.mesh;
+    const MaterialProbe material(mesh);
+    const MaterialVolume volume = [&](const Box& b) { return in.material_grid.volume(b); };
+    const SizeLimits limits{bounding_box(mesh), grow.chamber};
+    const CoverageIndex coverage(mesh);
+    const SnapContext snap{mesh, set.candidates.obstacles, limits, coverage};
+    const ResolveOptions resolve = options.resolve.with_grid_defaults(in.spacing);
+    set.resolve = resolve_overlaps(placed, material, volume, resolve, &snap);
+    const ResolveStats& r = set.resolve.stats;
+    return concat(r.snap.snapped, " faces snapped, ", r.snap.shrunk, " overlaps shrunk away, ",
+                  r.conflict_edges, " conflicts, ", r.cycles, " cycles, ", r.splits, " splits, ",
+                  r.reordered, " moved ahead, ", r.merged, " merged, ", r.poor_blocks,
+                  " poor blocks left");
+  });
+
+  stages.run("blocks", [&] {
+    set.blocks = build_blocks(set.candidates.mesh, set.resolve.order, stages.counter());
+    const BlocksStats& b = set.blocks.stats;
+    return concat(set.blocks.blocks.size(), " blocks, ", b.inner_pieces, " inner pieces dropped, ",
+                  b.partitioned_regions, " regions partitioned");
+  });
+  return set;
+}
+
+CandidateSetTrial summarise(const CandidateSet& set, const Mesh& solid) {
+  CandidateSetTrial trial;
+  trial.seed = set.seed;
+  trial.candidate_boxes = static_cast<int>(set.candidates.boxes.size());
+  trial.chosen_boxes = static_cast<int>(set.cover.chosen.size());
+  trial.blocks = static_cast<int>(set.blocks.blocks.size());
+  trial.smallest_block_relative = smallest_volume(set.blocks) / std::abs(signed_volume(solid));
+  return trial;
+}
+
+// Makes `set` the decomposition's result (before restoration and validation).
+void adopt(const CandidateSet& set, const Mesh& solid, Decomposition& d) {
+  if (d.faithfulness) d.faithfulness = Faithfulness{d.faithfulness->source};
+  d.candidates = set.candidates;
+  d.cover = set.cover;
+  d.chosen = set.cover.chosen;
+  d.resolve = set.resolve;
+  d.blocks = set.blocks;
+  d.input_frame_blocks = input_frame_blocks(d.blocks, d.rotation);
+  d.solid = solid;
+  d.validation.reset();
+}
+
 // The pipeline after the orientation stage, in the milling frame given by `rotation`.
 Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientation,
                                  const DecomposeOptions& options, const Progress& progress,
@@ -326,62 +453,49 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
     return concat(grid.cells(), "^3 cells of ", spacing, ", ", deep_points.size(), " deep points");
   });
 
-  stages.run("grow", [&] {
-    d.candidates = grow_candidates(working, growth_options(options, spacing), deep_points,
-                                   fields ? &*fields : nullptr, counter);
-    return concat(d.candidates.boxes.size(), " candidate boxes from ", d.candidates.stats.seeds,
-                  " seeds, ", d.candidates.stats.refined_faces, " faces refined, ",
-                  d.candidates.stats.shrunk_boxes, " boxes shrunk by the exact check");
-  });
-  if (options.stop_after_boxes) return d;
-
-  stages.run("cover", [&] {
-    d.cover = cover_candidates(d.candidates, options.cover);
-    d.chosen = d.cover.chosen;
-    return concat(d.chosen.size(), " boxes (", to_string(d.cover.status), ", lower bound ",
-                  d.cover.lower_bound, ")");
-  });
-
-  stages.run("resolve", [&] {
-    std::vector<PlacedBox> placed;
-    for (int i : d.chosen)
-      placed.push_back({d.candidates.boxes[i].box, d.candidates.boxes[i].direction});
-    const MaterialProbe material(d.candidates.mesh);
-    const MaterialVolume volume = [&](const Box& b) { return material_grid->volume(b); };
-    const SizeLimits limits{bounding_box(d.candidates.mesh),
-                            growth_options(options, spacing).chamber};
-    const CoverageIndex coverage(d.candidates.mesh);
-    const SnapContext snap{d.candidates.mesh, d.candidates.obstacles, limits, coverage};
-    const ResolveOptions resolve = options.resolve.with_grid_defaults(spacing);
-    d.resolve = resolve_overlaps(placed, material, volume, resolve, &snap);
-    return concat(d.resolve.stats.snap.snapped, " faces snapped, ", d.resolve.stats.snap.shrunk,
-                  " overlaps shrunk away, ", d.resolve.stats.conflict_edges, " conflicts, ",
-                  d.resolve.stats.cycles, " cycles, ", d.resolve.stats.splits, " splits, ",
-                  d.resolve.stats.reordered, " moved ahead, ", d.resolve.stats.merged, " merged, ",
-                  d.resolve.stats.poor_blocks, " poor blocks left");
-  });
-
-  stages.run("blocks", [&] {
-    d.blocks = build_blocks(d.candidates.mesh, d.resolve.order, counter);
-    d.input_frame_blocks = input_frame_blocks(d.blocks, d.rotation);
-    return concat(d.blocks.blocks.size(), " blocks, ", d.blocks.stats.inner_pieces,
-                  " inner pieces dropped, ", d.blocks.stats.partitioned_regions,
-                  " regions partitioned");
-  });
-  d.solid = smoothing ? to_input_frame(working, d.rotation) : input;
-
-  if (smoothing) {
-    stages.run("restore", [&] { return restore_stage({detailed, working, input}, options, d); });
-  }
-
-  stages.run("validate", [&] {
-    if (!d.validation) {
-      d.validation =
-          validate_blocks(d.solid, d.blocks, d.input_frame_blocks, options, d.rotation, counter);
+  // Grow, cover, resolve and cut for each candidate set; the one with the fewest blocks wins.
+  const GrowthInputs inputs{working, deep_points, fields ? &*fields : nullptr, *material_grid,
+                            spacing};
+  const int sets = options.stop_after_boxes ? 1 : options.candidate_sets;
+  std::vector<CandidateSet> runs;
+  for (int k = 0; k < sets; ++k) {
+    Stages set_stages(d, candidate_set_progress(progress, k, sets), counter);
+    runs.push_back(grow_to_blocks(inputs, options, k, sets, set_stages));
+    if (options.stop_after_boxes) {
+      d.candidates = std::move(runs.back().candidates);
+      return d;
     }
-    return concat(d.validation->valid ? "valid" : "INVALID", ": ", d.validation->block_count,
-                  " blocks, ", d.validation->failures.size(), " failures");
-  });
+  }
+  const Mesh solid = smoothing ? to_input_frame(working, d.rotation) : input;
+
+  // Validated (after restoration, with smoothing) best first; the first valid one is kept
+  // (validity before block count).
+  std::vector<int> rank(runs.size());
+  std::iota(rank.begin(), rank.end(), 0);
+  std::stable_sort(rank.begin(), rank.end(),
+                   [&](int a, int b) { return fewer_blocks(runs[a], runs[b]); });
+  for (int k = 0; k < sets; ++k) {
+    d.candidate_set_trials.push_back(summarise(runs[k], solid));
+  }
+  for (int k : rank) {
+    adopt(runs[k], solid, d);
+    d.chosen_candidate_set = k;
+    if (smoothing) {
+      stages.run("restore", [&] { return restore_stage({detailed, working, input}, options, d); });
+    }
+    stages.run("validate", [&] {
+      if (!d.validation) {
+        d.validation =
+            validate_blocks(d.solid, d.blocks, d.input_frame_blocks, options, d.rotation, counter);
+      }
+      return concat(d.validation->valid ? "valid" : "INVALID", ": ", d.validation->block_count,
+                    " blocks, ", d.validation->failures.size(), " failures",
+                    sets > 1 ? concat(" (candidate set ", k + 1, ")") : "");
+    });
+    d.candidate_set_trials[k].validated = true;
+    d.candidate_set_trials[k].valid = d.validation->valid;
+    if (d.validation->valid) break;
+  }
   return d;
 }
 
@@ -437,6 +551,7 @@ Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
                         const Progress& progress, WorkCounter* counter,
                         const Mesh* smoothed_input) {
   check_orientations(options);
+  check_candidate_sets(options);
   Decomposition orient_record;
   std::vector<Orientation> tried;
   Stages(orient_record, progress, counter).run("orient", [&] {

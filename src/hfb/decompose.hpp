@@ -5,6 +5,7 @@
 // docs/restore.md)
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -48,6 +49,13 @@ struct DecomposeOptions {
   /// (13 with the default OrientOptions); default 1. K > 1 needs OrientationMode::automatic;
   /// with stop_after_boxes only the best orientation is grown.
   int orientations = 1;
+  /// N, the candidate sets tried per orientation (beyond the paper): stages grow, cover,
+  /// resolve and blocks run for the seed orders grow.random_seed, +1, ..., +N-1 (each
+  /// covering with 1/N of cover.time_limit_seconds), and the set with the fewest blocks, then
+  /// the largest smallest block, is validated and kept; when its validation fails, the next
+  /// best is validated, and so on (with smoothing: restored and validated). Count, 1..64;
+  /// default 4. With stop_after_boxes only the first set is grown.
+  int candidate_sets = 4;
   /// Taubin smoothing of the oriented input before the decomposition (paper 4.5); with
   /// smooth.iterations = 0 (default) and no smoothed mesh given, the input is decomposed as is.
   SmoothOptions smooth;
@@ -92,6 +100,17 @@ struct OrientationTrial {
   std::string error;                     ///< why it stopped (InputError, SolverError)
 };
 
+/// One candidate set the pipeline ran for (DecomposeOptions::candidate_sets).
+struct CandidateSetTrial {
+  std::uint64_t seed = 0;                ///< GrowOptions::random_seed it was grown with
+  int candidate_boxes = 0;               ///< boxes grown
+  int chosen_boxes = 0;                  ///< boxes the covering chose
+  int blocks = 0;                        ///< blocks cut
+  double smallest_block_relative = 0.0;  ///< smallest block volume / solid volume
+  bool validated = false;                ///< the validator ran on it
+  bool valid = false;                    ///< and accepted it
+};
+
 /// What smoothing and restoration did (paper 4.5).
 struct Faithfulness {
   std::string source;            ///< "taubin" or "given" (a smoothed mesh from the user)
@@ -127,6 +146,9 @@ struct Decomposition {
   /// last when added); one entry unless DecomposeOptions::orientations > 1.
   std::vector<OrientationTrial> orientation_trials;
   int chosen_trial = 0;  ///< index of the result returned in orientation_trials
+  /// Every candidate set of the chosen orientation, in seed order.
+  std::vector<CandidateSetTrial> candidate_set_trials;
+  int chosen_candidate_set = 0;  ///< index of the result returned in candidate_set_trials
 };
 
 /// Called when a stage starts ("grow", empty message) and ends (a summary of its result).

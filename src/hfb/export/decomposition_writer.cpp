@@ -62,6 +62,8 @@ json options_json(const DecomposeOptions& o) {
       {"growth", o.grow.method == GrowthMethod::paper ? "paper" : "exact"},
       {"pruning", o.grow.pruning},
       {"random_seed", o.grow.random_seed},
+      {"candidate_sets", o.candidate_sets},
+      {"reseed_below", o.grow.reseed_below},
       {"cover_time_limit_seconds", o.cover.time_limit_seconds},
       {"angle_tolerance_degrees", o.validate.angle_tolerance_deg},
   };
@@ -125,6 +127,23 @@ json figures_json(const Decomposition& d) {
     figures["total_block_relative"] = d.validation->total_block_relative;
   }
   return figures;
+}
+
+json candidate_sets_json(const Decomposition& d) {
+  json sets = json::array();
+  for (std::size_t i = 0; i < d.candidate_set_trials.size(); ++i) {
+    const CandidateSetTrial& t = d.candidate_set_trials[i];
+    json set = {{"seed", t.seed},
+                {"candidate_boxes", t.candidate_boxes},
+                {"chosen_boxes", t.chosen_boxes},
+                {"blocks", t.blocks},
+                {"smallest_block_relative", t.smallest_block_relative},
+                {"validated", t.validated},
+                {"chosen", static_cast<int>(i) == d.chosen_candidate_set}};
+    if (t.validated) set["valid"] = t.valid;  // absent: not validated
+    sets.push_back(set);
+  }
+  return sets;
 }
 
 json orientation_trials_json(const Decomposition& d) {
@@ -201,6 +220,7 @@ json decomposition_json(const Decomposition& d, const DecomposeOptions& options,
                  {"blocks", blocks_json(d)},
                  {"figures", figures_json(d)},
                  {"orientation_candidates", orientation_trials_json(d)},
+                 {"candidate_sets", candidate_sets_json(d)},
                  {"timings_seconds", timings}};
   if (d.faithfulness) result["faithfulness"] = faithfulness_json(*d.faithfulness);
   if (d.validation) result["validation"] = json::parse(to_json(*d.validation));

@@ -1,6 +1,7 @@
 #include "hfb/grow/grow.hpp"
 
 #include <algorithm>
+#include <set>
 #include <sstream>
 #include <tuple>
 
@@ -59,23 +60,27 @@ std::optional<Box> seed_box(const Mesh& mesh, int f, const ObstacleSet& obstacle
   return box;
 }
 
+// What a seed must satisfy: no obstacle inside, within the size limits.
+struct SeedRules {
+  const ObstacleSets& obstacles;
+  const SizeLimits& limits;
+  double min_step;  // model units
+};
+
 // The valid seeds of face f, nearest axis first.
-std::vector<Seed> face_seeds(const Mesh& mesh, int f, const ObstacleSets& obstacles,
-                             double min_step) {
+std::vector<Seed> face_seeds(const Mesh& mesh, int f, const SeedRules& rules) {
   std::vector<Seed> seeds;
   for (Direction d : facing_directions(mesh, f)) {
-    if (auto box = seed_box(mesh, f, obstacles[static_cast<int>(d)], min_step)) {
-      seeds.push_back({f, d, *box});
-    }
+    auto box = seed_box(mesh, f, rules.obstacles[static_cast<int>(d)], rules.min_step);
+    if (box && rules.limits.admits(*box, d)) seeds.push_back({f, d, *box});
   }
   return seeds;
 }
 
-std::vector<int> faces_without_seed(const Mesh& mesh, const ObstacleSets& obstacles,
-                                    double min_step) {
+std::vector<int> faces_without_seed(const Mesh& mesh, const SeedRules& rules) {
   std::vector<char> missing(mesh.faces.size(), 0);
   tbb::parallel_for(0, static_cast<int>(mesh.faces.size()),
-                    [&](int f) { missing[f] = face_seeds(mesh, f, obstacles, min_step).empty(); });
+                    [&](int f) { missing[f] = face_seeds(mesh, f, rules).empty(); });
   std::vector<int> faces;
   for (int f = 0; f < static_cast<int>(missing.size()); ++f) {
     if (missing[f]) faces.push_back(f);
@@ -102,9 +107,10 @@ std::string describe_unseedable(const Mesh& mesh, const std::vector<int>& faces)
 // sides no axis sees both of (every split keeps the problem at a smaller scale), so it stops
 // as soon as a round does not reduce the number of such faces.
 void refine_until_seedable(Mesh& mesh, ObstacleSets& obstacles, const GrowOptions& options,
-                           const std::vector<Vec3>& deep_points, GrowStats& stats) {
+                           const SizeLimits& limits, const std::vector<Vec3>& deep_points,
+                           GrowStats& stats) {
   const double step = options.exact.min_step;
-  std::vector<int> missing = faces_without_seed(mesh, obstacles, step);
+  std::vector<int> missing = faces_without_seed(mesh, {obstacles, limits, step});
   while (!missing.empty()) {
     if (stats.refinement_rounds == options.max_refinement_rounds) {
       throw InputError(describe_unseedable(mesh, missing));
@@ -112,7 +118,8 @@ void refine_until_seedable(Mesh& mesh, ObstacleSets& obstacles, const GrowOption
     RefineResult refined = refine_faces(mesh, missing);
     ObstacleSets refined_obstacles =
         build_obstacle_sets(refined.mesh, options.overhang_degrees, deep_points);
-    std::vector<int> still_missing = faces_without_seed(refined.mesh, refined_obstacles, step);
+    std::vector<int> still_missing =
+        faces_without_seed(refined.mesh, {refined_obstacles, limits, step});
     if (still_missing.size() >= missing.size())
       throw InputError(describe_unseedable(mesh, missing));
     stats.refined_faces += refined.split_faces;
@@ -135,14 +142,14 @@ std::vector<int> seed_order(int face_count, std::uint64_t random_seed) {
 
 // The next batch: pruned, the next uncovered faces with their best direction; unpruned, the
 // next faces with every valid direction.
-std::vector<Seed> next_batch(const Mesh& mesh, const ObstacleSets& obstacles,
+std::vector<Seed> next_batch(const Mesh& mesh, const SeedRules& rules,
                              const std::vector<int>& order, std::size_t& cursor,
                              const std::vector<char>& covered, const GrowOptions& options) {
   std::vector<Seed> batch;
   while (cursor < order.size() && static_cast<int>(batch.size()) < options.batch_size) {
     const int f = order[cursor++];
     if (options.pruning && covered[f]) continue;
-    std::vector<Seed> seeds = face_seeds(mesh, f, obstacles, options.exact.min_step);
+    std::vector<Seed> seeds = face_seeds(mesh, f, rules);
     assert(!seeds.empty());
     if (options.pruning) {
       batch.push_back(seeds.front());
@@ -151,6 +158,83 @@ std::vector<Seed> next_batch(const Mesh& mesh, const ObstacleSets& obstacles,
     }
   }
   return batch;
+}
+
+// Grows seeds into candidate boxes, in parallel; the results do not depend on the thread
+// count (each box is a pure function of its seed, appended in seed order).
+struct Growth {
+  const Mesh& mesh;
+  const ObstacleSets& obstacles;
+  const SizeLimits& limits;
+  const CoverageIndex& coverage;
+  const GrowOptions& options;
+  const FieldSet* fields;
+
+  // Appends one box per seed and growth order (the paper method: one per seed).
+  void grow(const std::vector<Seed>& seeds, Candidates& out) const {
+    const bool paper = options.method == GrowthMethod::paper;
+    const std::size_t variants = paper ? 1 : options.orders.size();
+    std::vector<CandidateBox> grown(seeds.size() * variants);
+    std::vector<std::vector<int>> grown_covered(grown.size());
+    tbb::parallel_for(0, static_cast<int>(grown.size()), [&](int i) {
+      const Seed& s = seeds[i / variants];
+      const ObstacleSet& set = obstacles[static_cast<int>(s.direction)];
+      if (paper) {
+        const PaperGrowthResult r =
+            grow_paper(s.box, s.direction, *fields, set, limits, options.paper, options.exact);
+        grown[i] = {r.box, s.direction, s.face, r.shrunk};
+      } else {
+        ExactGrowthOptions exact = options.exact;
+        exact.order = options.orders[i % variants];
+        grown[i] = {grow_exact(s.box, s.direction, set, limits, exact), s.direction, s.face, false};
+      }
+      assert(covers(mesh, s.face, grown[i].box));
+      grown_covered[i] = coverage.covered_faces(grown[i].box);
+    });
+    for (std::size_t i = 0; i < grown.size(); ++i) {
+      out.boxes.push_back(grown[i]);
+      out.covered_faces.push_back(std::move(grown_covered[i]));
+    }
+  }
+};
+
+// The second pass (beyond the paper), pruned like the first: faces that fewer than
+// options.reseed_below distinct candidates cover seed again in every direction they face,
+// in the seed order, batch after batch, until every face has that many (or has been seeded).
+// Where the first pass left a face few alternatives the covering is most constrained; there
+// it gets more. Returns the faces seeded.
+int reseed_sparse_faces(const Growth& growth, const std::vector<int>& order, Candidates& result) {
+  const GrowOptions& options = growth.options;
+  if (options.reseed_below <= 1) return 0;
+  const auto key = [](const CandidateBox& c) {
+    return std::make_tuple(static_cast<int>(c.direction), c.box.lo.x(), c.box.lo.y(), c.box.lo.z(),
+                           c.box.hi.x(), c.box.hi.y(), c.box.hi.z());
+  };
+  std::set<decltype(key(result.boxes.front()))> distinct;
+  std::vector<int> boxes_covering(growth.mesh.faces.size(), 0);
+  const auto count_new = [&](std::size_t from) {
+    for (std::size_t i = from; i < result.boxes.size(); ++i) {
+      if (!distinct.insert(key(result.boxes[i])).second) continue;
+      for (int f : result.covered_faces[i]) ++boxes_covering[f];
+    }
+  };
+  count_new(0);
+  int seeded = 0;
+  for (std::size_t cursor = 0; cursor < order.size();) {
+    std::vector<Seed> batch;
+    while (cursor < order.size() && static_cast<int>(batch.size()) < options.batch_size) {
+      const int f = order[cursor++];
+      if (boxes_covering[f] >= options.reseed_below) continue;
+      ++seeded;
+      for (Seed& s :
+           face_seeds(growth.mesh, f, {growth.obstacles, growth.limits, options.exact.min_step}))
+        batch.push_back(std::move(s));
+    }
+    const std::size_t from = result.boxes.size();
+    growth.grow(batch, result);
+    count_new(from);
+  }
+  return seeded;
 }
 
 void remove_duplicates(Candidates& candidates) {
@@ -221,53 +305,47 @@ ObstacleSets build_obstacle_sets(const Mesh& mesh, double overhang_degrees,
 Candidates grow_candidates(const Mesh& input, const GrowOptions& options,
                            const std::vector<Vec3>& deep_points, const FieldSet* fields,
                            WorkCounter* counter) {
-  const bool paper = options.method == GrowthMethod::paper;
-  assert(!paper ||
+  assert(options.method != GrowthMethod::paper ||
          (fields != nullptr && fields->options.overhang_degrees == options.overhang_degrees));
+  if (options.reseed_below < 0 || options.reseed_below > 1000) {
+    throw UsageError("grow: reseed_below must be 0..1000, got " +
+                     std::to_string(options.reseed_below));
+  }
   Candidates result;
   result.mesh = input;
   ObstacleSets& obstacles = result.obstacles;
   obstacles = build_obstacle_sets(result.mesh, options.overhang_degrees, deep_points);
-  refine_until_seedable(result.mesh, obstacles, options, deep_points, result.stats);
+  // Refinement keeps the bounding box, so the limits hold for the refined mesh too.
+  const SizeLimits limits{bounding_box(input), options.chamber};
+  refine_until_seedable(result.mesh, obstacles, options, limits, deep_points, result.stats);
 
   const Mesh& mesh = result.mesh;
-  const SizeLimits limits{bounding_box(mesh), options.chamber};
   const CoverageIndex coverage(mesh);
   const std::vector<int> order =
       seed_order(static_cast<int>(mesh.faces.size()), options.random_seed);
+  const Growth growth{mesh, obstacles, limits, coverage, options, fields};
   std::vector<char> covered(mesh.faces.size(), 0);
   count_start(counter, static_cast<std::int64_t>(mesh.faces.size()), "faces covered");
   for (std::size_t cursor = 0; cursor < order.size();) {
-    const std::vector<Seed> batch = next_batch(mesh, obstacles, order, cursor, covered, options);
-    const std::size_t variants = paper ? 1 : options.orders.size();
-    std::vector<CandidateBox> grown(batch.size() * variants);
-    std::vector<std::vector<int>> grown_covered(grown.size());
-    tbb::parallel_for(0, static_cast<int>(grown.size()), [&](int i) {
-      const Seed& s = batch[i / variants];
-      const ObstacleSet& set = obstacles[static_cast<int>(s.direction)];
-      if (paper) {
-        const PaperGrowthResult r =
-            grow_paper(s.box, s.direction, *fields, set, limits, options.paper, options.exact);
-        grown[i] = {r.box, s.direction, s.face, r.shrunk};
-      } else {
-        ExactGrowthOptions exact = options.exact;
-        exact.order = options.orders[i % variants];
-        grown[i] = {grow_exact(s.box, s.direction, set, limits, exact), s.direction, s.face, false};
-      }
-      assert(covers(mesh, s.face, grown[i].box));
-      grown_covered[i] = coverage.covered_faces(grown[i].box);
-    });
-    for (std::size_t i = 0; i < grown.size(); ++i) {
-      result.stats.shrunk_boxes += grown[i].shrunk;
-      for (int f : grown_covered[i]) {
+    const std::size_t first = result.boxes.size();
+    growth.grow(next_batch(mesh, {obstacles, limits, options.exact.min_step}, order, cursor,
+                           covered, options),
+                result);
+    for (std::size_t i = first; i < result.boxes.size(); ++i) {
+      for (int f : result.covered_faces[i]) {
         count_add(counter, covered[f] ? 0 : 1);
         covered[f] = 1;
       }
-      result.boxes.push_back(grown[i]);
-      result.covered_faces.push_back(std::move(grown_covered[i]));
     }
   }
+  for (const CandidateBox& c : result.boxes) result.stats.shrunk_boxes += c.shrunk ? 1 : 0;
   result.stats.seeds = static_cast<int>(result.boxes.size());
+  remove_duplicates(result);
+  const std::size_t first_pass = result.boxes.size();
+  result.stats.reseeded_faces = reseed_sparse_faces(growth, order, result);
+  for (std::size_t i = first_pass; i < result.boxes.size(); ++i)
+    result.stats.shrunk_boxes += result.boxes[i].shrunk ? 1 : 0;
+  result.stats.seeds += static_cast<int>(result.boxes.size() - first_pass);
   remove_duplicates(result);
   if (options.split_patches) {
     split_candidates_into_patches(result, coverage);

@@ -29,6 +29,11 @@ struct GrowOptions {
   /// Seeds grown together between coverage updates (1..65536). Larger batches give more, and
   /// more redundant, boxes.
   int batch_size = 64;
+  /// Second pass (beyond the paper): the faces that fewer than this many candidate boxes cover
+  /// after the first pass seed again, in every direction they face and with every order,
+  /// so that the covering has alternatives where it is most constrained. Count, 0..1000;
+  /// 0 or 1 = no second pass (every face is covered once already).
+  int reseed_below = 3;
   /// Overhang allowed for support-free printing, degrees (0 = strict height fields, 0..89).
   double overhang_degrees = 0.0;
   /// Work volume (X, Y, Z), model units; see SizeLimits.
@@ -59,6 +64,7 @@ struct GrowStats {
   int refinement_rounds = 0;  ///< subdivision rounds run
   int refined_faces = 0;      ///< faces split 1-to-4 over all rounds
   int shrunk_boxes = 0;       ///< boxes the exact check had to shrink
+  int reseeded_faces = 0;     ///< faces seeded again by the second pass (reseed_below)
   int patch_splits = 0;       ///< extra boxes made by splitting boxes into surface pieces
 };
 
