@@ -1,6 +1,7 @@
 #include "hfb/grow/patches.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <map>
 #include <numeric>
 #include <utility>
@@ -60,18 +61,25 @@ std::vector<Patch> split_into_patches(const Mesh& mesh,
   inside.erase(
       std::remove_if(inside.begin(), inside.end(), [&](int f) { return !in_box(mesh, f, box); }),
       inside.end());
-  std::map<int, int> slot;
-  for (int i = 0; i < static_cast<int>(inside.size()); ++i) slot.emplace(inside[i], i);
+  // `inside` is increasing (faces_meeting's order, kept by the erase): a face's slot is found
+  // by binary search, without building a map per box.
+  const auto slot = [&](int f) {
+    const auto it = std::lower_bound(inside.begin(), inside.end(), f);
+    return it != inside.end() && *it == f ? static_cast<int>(it - inside.begin()) : -1;
+  };
   std::vector<int> parent(inside.size());
   std::iota(parent.begin(), parent.end(), 0);
   for (int i = 0; i < static_cast<int>(inside.size()); ++i) {
     for (int g : neighbours[inside[i]]) {
-      const auto it = slot.find(g);
-      if (it != slot.end()) parent[find_root(parent, i)] = find_root(parent, it->second);
+      const int j = slot(g);
+      if (j >= 0) parent[find_root(parent, i)] = find_root(parent, j);
     }
   }
   std::map<int, Box> group_boxes;  // by root, ordered: deterministic
-  for (int f : covered) group_boxes[find_root(parent, slot.at(f))].extend(face_box(mesh, f));
+  for (int f : covered) {
+    assert(slot(f) >= 0);  // a covered face lies in the closed box
+    group_boxes[find_root(parent, slot(f))].extend(face_box(mesh, f));
+  }
   if (group_boxes.size() <= 1) return {{box, covered}};
   std::vector<Patch> patches;
   const int milling = axis_of(d);
