@@ -8,8 +8,11 @@
 
 #include "hfb/core/error.hpp"
 #include "hfb/export/decomposition_writer.hpp"
+#include "hfb/mesh/load.hpp"
 #include "hfb/orient/rotation.hpp"
 #include "hfb/shapes/shapes.hpp"
+
+#include "support/support.hpp"
 
 namespace hfb {
 namespace {
@@ -128,6 +131,23 @@ TEST(CandidateSets, TheKeptSetHasTheFewestBlocksAndIsValid) {
   EXPECT_EQ(json["options"]["candidate_sets"], 3);
   EXPECT_EQ(json["candidate_sets"][d.chosen_candidate_set]["chosen"], true);
   EXPECT_EQ(json["candidate_sets"][d.chosen_candidate_set]["valid"], true);
+}
+
+// A model not aligned with the axes: the blocks are cut in the milling frame and rotated back
+// for the files, which rounds again. Two vertices a few ulps apart once met there, leaving
+// faces of zero area in a written block (INVALID); they are merged now.
+TEST(CandidateSets, BlocksRotatedBackToAnUnalignedInputStayValid) {
+  const auto models = test::shared_models_dir();
+  if (!models) GTEST_SKIP() << "../shared/models is absent";
+  const Mesh airplane = load_solid(*models / "airplane.obj").mesh;
+  const Mesh turned = apply_rotation(airplane, parse_rotation("0,0,45"));
+  DecomposeOptions options;
+  options.candidate_sets = 1;
+  options.grow.random_seed = 3;
+  const Decomposition d = decompose(turned, options);
+  EXPECT_FALSE(d.rotation == Eigen::Matrix3d::Identity());  // the orientation turned it back
+  ASSERT_TRUE(d.validation);
+  EXPECT_TRUE(d.validation->valid) << to_text(*d.validation);
 }
 
 TEST(CandidateSets, RejectsCountsOutOfRange) {

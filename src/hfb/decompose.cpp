@@ -10,6 +10,7 @@
 #include "hfb/cover/cover.hpp"
 #include "hfb/field/depth.hpp"
 #include "hfb/mesh/check.hpp"
+#include "hfb/mesh/repair.hpp"
 #include "hfb/orient/rotation.hpp"
 #include "hfb/smooth/laplacian.hpp"
 
@@ -112,9 +113,21 @@ Mesh to_input_frame(const Mesh& mesh, const Eigen::Matrix3d& rotation) {
   return is_identity(rotation) ? mesh : apply_inverse_rotation(mesh, rotation);
 }
 
+// Rotating a block back rounds its vertices again: two a few ulps apart can land on one
+// point, leaving the faces between them without area (a defect of the written file). Such
+// vertices are merged and those faces dropped, as the clipper does for its own rounding.
+Mesh block_in_input_frame(const Mesh& block, const Eigen::Matrix3d& rotation) {
+  Mesh mesh = to_input_frame(block, rotation);
+  if (merge_duplicate_vertices(mesh) > 0) {
+    remove_degenerate_faces(mesh);
+    remove_unreferenced_vertices(mesh);
+  }
+  return mesh;
+}
+
 std::vector<Mesh> input_frame_blocks(const BlocksResult& blocks, const Eigen::Matrix3d& rotation) {
   std::vector<Mesh> meshes;
-  for (const Block& b : blocks.blocks) meshes.push_back(to_input_frame(b.mesh, rotation));
+  for (const Block& b : blocks.blocks) meshes.push_back(block_in_input_frame(b.mesh, rotation));
   return meshes;
 }
 
@@ -395,7 +408,11 @@ CandidateSetTrial summarise(const CandidateSet& set, const Mesh& solid) {
 
 // Makes `set` the decomposition's result (before restoration and validation).
 void adopt(const CandidateSet& set, const Mesh& solid, Decomposition& d) {
-  if (d.faithfulness) d.faithfulness = Faithfulness{d.faithfulness->source};
+  if (d.faithfulness) {  // restoration starts afresh for each set
+    Faithfulness fresh;
+    fresh.source = d.faithfulness->source;
+    d.faithfulness = std::move(fresh);
+  }
   d.candidates = set.candidates;
   d.cover = set.cover;
   d.chosen = set.cover.chosen;
