@@ -150,6 +150,20 @@ TEST(CandidateSets, BlocksRotatedBackToAnUnalignedInputStayValid) {
   EXPECT_TRUE(d.validation->valid) << to_text(*d.validation);
 }
 
+// The validator rotates the written blocks into the milling frame again; there a block of a
+// turned torus wrapped around another with its faces a few ulps inside the other's box, no
+// plane proved them apart, and CGAL's corefinement crashed measuring the pair (SIGSEGV). The
+// filter now bounds such pairs by slabs of rounding-noise thickness.
+TEST(CandidateSets, WrappedBlocksOfATurnedTorusAreValidated) {
+  const Mesh turned = apply_rotation(shapes::torus(), parse_rotation("33,12,0"));
+  DecomposeOptions options;
+  options.field.max_height = MaxHeight{0.05};
+  const Decomposition d = decompose(turned, options);
+  ASSERT_TRUE(d.validation);
+  EXPECT_TRUE(d.validation->valid) << to_text(*d.validation);
+  EXPECT_EQ(d.validation->overlap.pairs_not_computed, 0);
+}
+
 TEST(CandidateSets, RejectsCountsOutOfRange) {
   const Mesh mesh = shapes::box();
   EXPECT_THROW(decompose(mesh, with_candidate_sets(0)), UsageError);

@@ -70,6 +70,25 @@ TEST(OverlapFilter, ProvesTouchingBlocksDisjoint) {
       union_of_boxes({box(1, 0, 2, 3, 1, 3), box(2, 0, 1, 3, 1, 2)})));
 }
 
+TEST(OverlapFilter, ABlockWrappedAroundAnotherIsProvenOrBoundedByRoundingNoise) {
+  // A U-shaped block around a cube (left, right and over it): no single plane separates
+  // them, but the U misses the cube's box.
+  const Mesh cube = union_of_boxes({box(0, 0, 0, 1, 1, 1)});
+  const Mesh wrap =
+      union_of_boxes({box(-1, 0, 0, 0, 1, 1), box(1, 0, 0, 2, 1, 1), box(-1, 0, 1, 2, 1, 2)});
+  EXPECT_TRUE(filter_agrees(cube, wrap));
+  EXPECT_TRUE(filter_agrees(wrap, cube));
+  // Its inner faces a few ulps into the cube, as a rotation round trip leaves them: the
+  // overlap is bounded by slabs of rounding-noise thickness along the U's box.
+  const double in = std::nextafter(1.0, 0.0);
+  const Mesh noisy =
+      union_of_boxes({box(-1, 0, 0, 1e-15, 1, 1), box(in, 0, 0, 2, 1, 1), box(-1, 0, in, 2, 1, 2)});
+  EXPECT_FALSE(filter_agrees(cube, noisy));
+  const double bound = volume_of(overlap_regions(cube, noisy));
+  EXPECT_GT(bound, 0.0);
+  EXPECT_LT(bound, 1e-12);
+}
+
 TEST(OverlapFilter, LeavesTinyOverlapsUnproven) {
   const Mesh cube = union_of_boxes({box(0, 0, 0, 1, 1, 1)});
   const double start = 1 - 1e-9;

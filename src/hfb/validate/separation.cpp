@@ -2,6 +2,7 @@
 // constructing anything: only exact predicates on the stored doubles. The argument is in
 // docs/validate.md ("Overlap", the plane filter).
 #include <algorithm>
+#include <limits>
 #include <map>
 #include <vector>
 
@@ -76,6 +77,43 @@ bool triangle_meets_open_box(const std::array<Vec3, 3>& t, const Box& box) {
     }
   }
   return true;
+}
+
+/// 64 ulps of the largest coordinate of the two boxes: well above what rounding a rotation
+/// back and forth moves a vertex, far below any real overlap.
+double rounding_noise(const Box& a, const Box& b) {
+  const double largest = std::max({a.lo.cwiseAbs().maxCoeff(), a.hi.cwiseAbs().maxCoeff(),
+                                   b.lo.cwiseAbs().maxCoeff(), b.hi.cwiseAbs().maxCoeff()});
+  return 64.0 * std::numeric_limits<double>::epsilon() * largest;
+}
+
+Box shrunk(const Box& box, double by) {
+  Box inner = box;
+  inner.lo.array() += by;
+  inner.hi.array() -= by;
+  return inner;
+}
+
+/// The part of `box` within `t` of its boundary, as slabs with disjoint interiors, clipped to
+/// `within` (the whole box, clipped, when it is thinner than 2t).
+std::vector<Box> boundary_slabs(const Box& box, double t, const Box& within) {
+  const Box inner = shrunk(box, t);
+  if (interior_empty(inner)) return {box.intersection(within)};
+  std::vector<Box> slabs;
+  Box rest = box;  // what is left once the slabs of the earlier axes are taken
+  for (int axis = 0; axis < 3; ++axis) {
+    Box low = rest;
+    Box high = rest;
+    low.hi[axis] = inner.lo[axis];
+    high.lo[axis] = inner.hi[axis];
+    rest.lo[axis] = inner.lo[axis];
+    rest.hi[axis] = inner.hi[axis];
+    for (const Box& slab : {low, high}) {
+      const Box clipped = slab.intersection(within);
+      if (!interior_empty(clipped)) slabs.push_back(clipped);
+    }
+  }
+  return slabs;
 }
 
 /// A closed, outward, manifold, self-intersection-free block, asked whether its interior
@@ -174,6 +212,10 @@ class Separation {
     unresolved(below, depth - 1, leaves);
     unresolved(above, depth - 1, leaves);
   }
+
+  /// Block a's (b's) interior misses the open `box`.
+  [[nodiscard]] bool a_misses(const Box& box) const { return a_.interior_misses(box); }
+  [[nodiscard]] bool b_misses(const Box& box) const { return b_.interior_misses(box); }
 
   /// Shrinks `region` to a box still holding every common interior point of the blocks in
   /// it; false when there are none (proven).
@@ -281,8 +323,18 @@ std::vector<Box> overlap_regions(const Mesh& a, const Mesh& b, int max_splits) {
   const Box box_a = bounding_box(a);
   const Box box_b = bounding_box(b);
   if (!box_a.overlaps_interior(box_b)) return {};
+  const Box common = box_a.intersection(box_b);
+  const Separation separation(a, b);
+  // A block cut from a box minus earlier boxes misses each earlier block's bounding box, and
+  // a block's interior lies in the open interior of its own bounding box.
+  if (separation.a_misses(box_b) || separation.b_misses(box_a)) return {};
+  // The same up to rounding noise (a rotation round trip moves contact faces by a few ulps):
+  // the common points then lie within that noise of the other's box boundary.
+  const double noise = rounding_noise(box_a, box_b);
+  if (separation.a_misses(shrunk(box_b, noise))) return boundary_slabs(box_b, noise, common);
+  if (separation.b_misses(shrunk(box_a, noise))) return boundary_slabs(box_a, noise, common);
   std::vector<Box> leaves;
-  Separation(a, b).unresolved(box_a.intersection(box_b), max_splits, leaves);
+  separation.unresolved(common, max_splits, leaves);
   return leaves;
 }
 
