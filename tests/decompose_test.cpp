@@ -164,6 +164,24 @@ TEST(CandidateSets, WrappedBlocksOfATurnedTorusAreValidated) {
   EXPECT_EQ(d.validation->overlap.pairs_not_computed, 0);
 }
 
+// A model with walls along the axes, turned in floating point and turned back by the
+// orientation: rounding tilts the walls, so that no axis sees some faces. The error says so
+// and what to do; a 1e-6 degree overhang then decomposes it.
+TEST(CandidateSets, ATurnedModelWhoseWallsRoundingTiltsGetsAHint) {
+  const Mesh turned = apply_rotation(shapes::spiky_cube(), parse_rotation("17,-23,41"));
+  try {
+    decompose(turned, DecomposeOptions{});
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("--overhang 1e-6"), std::string::npos) << error.what();
+  }
+  DecomposeOptions tolerant;
+  tolerant.field.overhang_degrees = 1e-6;
+  const Decomposition d = decompose(turned, tolerant);
+  ASSERT_TRUE(d.validation);
+  EXPECT_TRUE(d.validation->valid) << to_text(*d.validation);
+}
+
 TEST(CandidateSets, RejectsCountsOutOfRange) {
   const Mesh mesh = shapes::box();
   EXPECT_THROW(decompose(mesh, with_candidate_sets(0)), UsageError);

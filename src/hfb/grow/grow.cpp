@@ -88,6 +88,9 @@ std::vector<int> faces_without_seed(const Mesh& mesh, const SeedRules& rules) {
   return faces;
 }
 
+// A unit normal with a component this small lies along a plane of two axes up to rounding.
+constexpr double nearly_parallel_normal = 1e-9;
+
 std::string describe_unseedable(const Mesh& mesh, const std::vector<int>& faces) {
   std::ostringstream out;
   out << faces.size()
@@ -99,6 +102,16 @@ std::string describe_unseedable(const Mesh& mesh, const std::vector<int>& faces)
     out << " (" << c.x() << ", " << c.y() << ", " << c.z() << ")";
   }
   out << "; smooth the model, blunt the edge, or allow an overhang angle";
+  const auto nearly_parallel = [&](int f) {
+    return face_normal(mesh, f).cwiseAbs().minCoeff() < nearly_parallel_normal;
+  };
+  const auto leaning = std::count_if(faces.begin(), faces.end(), nearly_parallel);
+  if (leaning > 0) {
+    out << " (" << leaning << " of them lie within " << nearly_parallel_normal
+        << " of parallel to an axis: walls meant to be vertical that rounding tilts, as in a "
+           "model turned in floating point; --overhang 1e-6 accepts overhangs up to 1e-6 "
+           "degrees)";
+  }
   return out.str();
 }
 
