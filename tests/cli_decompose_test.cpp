@@ -26,7 +26,7 @@ json read_json(const fs::path& path) {
 
 // Generates a built-in shape into `dir` and returns its path.
 fs::path generate(const std::string& shape, const fs::path& dir) {
-  const fs::path file = dir / (shape + ".obj");
+  fs::path file = dir / (shape + ".obj");
   const auto result = run_cli({"generate", shape, "-o", file.string()});
   EXPECT_EQ(result.exit_code, 0) << result.err;
   return file;
@@ -41,7 +41,7 @@ json decompose_and_validate(const fs::path& input, const fs::path& outdir,
   const auto result = run_cli(args);
   EXPECT_EQ(result.exit_code, 0) << result.out << result.err;
   if (result.exit_code != 0) return {};
-  const json manifest = read_json(outdir / "decomposition.json");
+  json manifest = read_json(outdir / "decomposition.json");
   EXPECT_TRUE(manifest["validation"]["valid"].get<bool>());
   const json& blocks = manifest["blocks"];
   EXPECT_GE(blocks.size(), 1u);

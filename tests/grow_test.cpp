@@ -136,6 +136,7 @@ TEST(Obstacles, AdvanceLimitWithRealCoordinatesIsTight) {
 TEST(Obstacles, SetQueriesMatchBruteForce) {
   std::mt19937_64 rng(3);
   std::vector<Corners> triangles;
+  triangles.reserve(60);
   for (int i = 0; i < 60; ++i) triangles.push_back(random_triangle(rng, true));
   const ObstacleSet set(triangles);
   for (int i = 0; i < 2000; ++i) {

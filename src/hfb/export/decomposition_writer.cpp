@@ -35,6 +35,7 @@ json matrix_json(const Eigen::Matrix3d& m) {
 // and their intersection is flat in at most one axis.
 std::vector<std::vector<int>> neighbours(const std::vector<Block>& blocks) {
   std::vector<Box> boxes;
+  boxes.reserve(blocks.size());
   for (const Block& b : blocks) boxes.push_back(bounding_box(b.mesh));
   std::vector<std::vector<int>> result(blocks.size());
   for (std::size_t i = 0; i < blocks.size(); ++i) {

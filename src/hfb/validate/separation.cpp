@@ -307,6 +307,7 @@ class Separation {
     std::stable_sort(all.begin(), all.end(),
                      [](const Candidate& x, const Candidate& y) { return x.shared > y.shared; });
     std::vector<std::pair<int, double>> out;
+    out.reserve(all.size());
     for (const Candidate& c : all) out.emplace_back(c.axis, c.value);
     return out;
   }
