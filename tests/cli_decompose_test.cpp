@@ -47,7 +47,8 @@ json decompose_and_validate(const fs::path& input, const fs::path& outdir,
   EXPECT_GE(blocks.size(), 1u);
   EXPECT_EQ(manifest["figures"]["blocks"], blocks.size());
   int files = 0;
-  for (const auto& entry : fs::directory_iterator(outdir / "blocks")) files += entry.is_regular_file();
+  for (const auto& entry : fs::directory_iterator(outdir / "blocks"))
+    files += entry.is_regular_file();
   EXPECT_EQ(files, static_cast<int>(blocks.size()));
   for (const json& b : blocks) EXPECT_TRUE(fs::exists(outdir / b["file"].get<std::string>()));
 
@@ -136,7 +137,9 @@ struct SharedCase {
 };
 
 // Names the case in test listings (GoogleTest would print the struct's bytes).
-void PrintTo(const SharedCase& c, std::ostream* os) { *os << c.file; }
+void PrintTo(const SharedCase& c, std::ostream* os) {
+  *os << c.file;
+}
 
 class SharedModel : public ::testing::TestWithParam<SharedCase> {};
 
