@@ -333,10 +333,12 @@ bool fewer_blocks(const CandidateSet& a, const CandidateSet& b) {
   return smallest_volume(a.blocks) > smallest_volume(b.blocks);
 }
 
-// Progress messages prefixed with the candidate set they are about.
-Progress candidate_set_progress(const Progress& progress, int set, int sets) {
-  if (!progress || sets == 1) return progress;
-  const std::string prefix = concat("candidate set ", set + 1, " of ", sets, ": ");
+// Progress messages prefixed with the trial they are about ("orientation 2 of 4: ...");
+// unchanged when there is only one.
+Progress prefixed_progress(const Progress& progress, const std::string& what, std::size_t trial,
+                           std::size_t trials) {
+  if (!progress || trials == 1) return progress;
+  const std::string prefix = concat(what, " ", trial + 1, " of ", trials, ": ");
   return [=](const std::string& stage, const std::string& message, double seconds) {
     progress(stage, message.empty() ? message : prefix + message, seconds);
   };
@@ -476,7 +478,7 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
   const int sets = options.stop_after_boxes ? 1 : options.candidate_sets;
   std::vector<CandidateSet> runs;
   for (int k = 0; k < sets; ++k) {
-    Stages set_stages(d, candidate_set_progress(progress, k, sets), counter);
+    Stages set_stages(d, prefixed_progress(progress, "candidate set", k, sets), counter);
     runs.push_back(grow_to_blocks(inputs, options, k, sets, set_stages));
     if (options.stop_after_boxes) {
       d.candidates = std::move(runs.back().candidates);
@@ -514,15 +516,6 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
     if (d.validation->valid) break;
   }
   return d;
-}
-
-// Progress messages prefixed with the orientation they are about.
-Progress trial_progress(const Progress& progress, std::size_t trial, std::size_t trials) {
-  if (!progress || trials == 1) return progress;
-  const std::string prefix = concat("orientation ", trial + 1, " of ", trials, ": ");
-  return [=](const std::string& stage, const std::string& message, double seconds) {
-    progress(stage, message.empty() ? message : prefix + message, seconds);
-  };
 }
 
 OrientationTrial summarise(const Orientation& orientation, const Decomposition& d, double seconds) {
@@ -587,9 +580,9 @@ Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
   for (std::size_t i = 0; i < tried.size(); ++i) {
     const auto start = std::chrono::steady_clock::now();
     try {
-      Decomposition d =
-          decompose_in_frame(input, tried[i], options, trial_progress(progress, i, tried.size()),
-                             counter, smoothed_input);
+      Decomposition d = decompose_in_frame(
+          input, tried[i], options, prefixed_progress(progress, "orientation", i, tried.size()),
+          counter, smoothed_input);
       trials.push_back(summarise(tried[i], d, seconds_since(start)));
       add_timings(timings, d.timings);
       if (!best || better(trials.back(), trials[best->chosen_trial])) {

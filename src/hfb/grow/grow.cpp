@@ -211,6 +211,18 @@ struct Growth {
   }
 };
 
+// A candidate's direction and box, for finding equal candidates.
+using BoxKey = std::tuple<int, double, double, double, double, double, double>;
+BoxKey box_key(const CandidateBox& c) {
+  return {static_cast<int>(c.direction),
+          c.box.lo.x(),
+          c.box.lo.y(),
+          c.box.lo.z(),
+          c.box.hi.x(),
+          c.box.hi.y(),
+          c.box.hi.z()};
+}
+
 // The second pass (beyond the paper), pruned like the first: faces that fewer than
 // options.reseed_below distinct candidates cover seed again in every direction they face,
 // in the seed order, batch after batch, until every face has that many (or has been seeded).
@@ -219,15 +231,11 @@ struct Growth {
 int reseed_sparse_faces(const Growth& growth, const std::vector<int>& order, Candidates& result) {
   const GrowOptions& options = growth.options;
   if (options.reseed_below <= 1) return 0;
-  const auto key = [](const CandidateBox& c) {
-    return std::make_tuple(static_cast<int>(c.direction), c.box.lo.x(), c.box.lo.y(), c.box.lo.z(),
-                           c.box.hi.x(), c.box.hi.y(), c.box.hi.z());
-  };
-  std::set<decltype(key(result.boxes.front()))> distinct;
+  std::set<BoxKey> distinct;
   std::vector<int> boxes_covering(growth.mesh.faces.size(), 0);
   const auto count_new = [&](std::size_t from) {
     for (std::size_t i = from; i < result.boxes.size(); ++i) {
-      if (!distinct.insert(key(result.boxes[i])).second) continue;
+      if (!distinct.insert(box_key(result.boxes[i])).second) continue;
       for (int f : result.covered_faces[i]) ++boxes_covering[f];
     }
   };
@@ -255,8 +263,7 @@ void remove_duplicates(Candidates& candidates) {
   for (int i = 0; i < static_cast<int>(index.size()); ++i) index[i] = i;
   const auto key = [&](int i) {
     const CandidateBox& c = candidates.boxes[i];
-    return std::make_tuple(static_cast<int>(c.direction), c.box.lo.x(), c.box.lo.y(), c.box.lo.z(),
-                           c.box.hi.x(), c.box.hi.y(), c.box.hi.z(), c.seed_face);
+    return std::tuple_cat(box_key(c), std::make_tuple(c.seed_face));
   };
   std::sort(index.begin(), index.end(), [&](int a, int b) { return key(a) < key(b); });
   std::vector<CandidateBox> boxes;
