@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include "hfb/blocks/merge.hpp"
 #include "hfb/blocks/region.hpp"
 #include "hfb/blocks/region_clip.hpp"
 #include "hfb/mesh/check.hpp"
@@ -339,6 +340,130 @@ INSTANTIATE_TEST_SUITE_P(Shapes, DecomposeShape,
                            std::replace(name.begin(), name.end(), '-', '_');
                            return name;
                          });
+
+// ---------------------------------------------------------------------------------------
+// merge_blocks
+
+// The blocks of `solid` inside boxes given with their directions, in processing order.
+std::vector<Block> cut(const Mesh& solid, const std::vector<std::pair<Box, Direction>>& boxes) {
+  std::vector<ResolvedBox> order;
+  for (const auto& [b, d] : boxes) order.push_back({b, d, static_cast<int>(order.size())});
+  return build_blocks(solid, order).blocks;
+}
+
+MergeRules no_chamber(const Mesh& solid) {
+  return {SizeLimits{bounding_box(solid), {}}};
+}
+
+// The shared validator's verdict on blocks of `solid`, with their declared directions.
+bool valid_decomposition(const Mesh& solid, const std::vector<Block>& blocks) {
+  std::vector<BlockInput> inputs;
+  for (const Block& b : blocks) inputs.push_back({b.mesh, b.direction, "block", b.base});
+  const ValidationReport report = validate_decomposition(solid, inputs);
+  EXPECT_TRUE(report.valid) << to_text(report);
+  return report.valid;
+}
+
+constexpr Direction up = Direction::pos_z;
+
+TEST(MergeBlocks, StackedHalvesOfABoxBecomeOneBlock) {
+  const Mesh solid = shapes::box();  // [0, 2]^3
+  std::vector<Block> blocks =
+      cut(solid, {{box(-1, -1, 1, 3, 3, 3), up}, {box(-1, -1, -1, 3, 3, 3), up}});
+  ASSERT_EQ(blocks.size(), 2u);
+  const MergeStats stats = merge_blocks(blocks, no_chamber(solid));
+  EXPECT_EQ(stats.merged, 1);
+  ASSERT_EQ(blocks.size(), 1u);
+  EXPECT_EQ(blocks[0].direction, up);
+  EXPECT_EQ(blocks[0].base, 0.0);
+  EXPECT_EQ(blocks[0].order, 0);
+  EXPECT_EQ(blocks[0].merged_orders, std::vector<int>{1});
+  EXPECT_EQ(blocks[0].box, box(-1, -1, -1, 3, 3, 3));
+  EXPECT_NEAR(blocks[0].volume, 8.0, 1e-12);
+  expect_proper_solid(blocks[0].mesh, "merged block");
+  valid_decomposition(solid, blocks);
+}
+
+TEST(MergeBlocks, ASliverMilledTheOtherWayJoinsItsNeighbour) {
+  // A slab 0.01 thick on top, milled downwards (its base is the box's top face), and the rest
+  // milled upwards: together they are one upward block.
+  const Mesh solid = shapes::box();
+  std::vector<Block> blocks =
+      cut(solid, {{box(-1, -1, 1.99, 3, 3, 3), Direction::neg_z}, {box(-1, -1, -1, 3, 3, 3), up}});
+  ASSERT_EQ(blocks.size(), 2u);
+  EXPECT_EQ(merge_blocks(blocks, no_chamber(solid)).merged, 1);
+  ASSERT_EQ(blocks.size(), 1u);
+  EXPECT_EQ(blocks[0].direction, up);  // the larger block's direction
+  EXPECT_EQ(blocks[0].base, 0.0);
+  valid_decomposition(solid, blocks);
+}
+
+TEST(MergeBlocks, MergesChainOverRounds) {
+  const Mesh solid = shapes::box();
+  std::vector<Block> blocks = cut(solid, {{box(-1, -1, 1.5, 3, 3, 3), up},
+                                          {box(-1, -1, 1, 3, 3, 3), up},
+                                          {box(-1, -1, 0.5, 3, 3, 3), Direction::neg_z},
+                                          {box(-1, -1, -1, 3, 3, 3), up}});
+  ASSERT_EQ(blocks.size(), 4u);
+  EXPECT_EQ(merge_blocks(blocks, no_chamber(solid)).merged, 3);
+  ASSERT_EQ(blocks.size(), 1u);
+  EXPECT_EQ(blocks[0].merged_orders, (std::vector<int>{1, 2, 3}));
+  valid_decomposition(solid, blocks);
+}
+
+TEST(MergeBlocks, AnOverhangingCapStaysApartFromItsStem) {
+  // The cap's underside faces down around the stem: no direction makes the union a height
+  // field (the dome rules out milling it downwards).
+  const Mesh solid = shapes::mushroom();  // stem z in [0, 1], cap above
+  std::vector<Block> blocks =
+      cut(solid, {{box(-1, -1, 1, 1, 1, 2), up}, {box(-1, -1, -1, 1, 1, 1), up}});
+  ASSERT_EQ(blocks.size(), 2u);
+  const MergeStats stats = merge_blocks(blocks, no_chamber(solid));
+  EXPECT_EQ(stats.merged, 0);
+  EXPECT_EQ(stats.unions, 0);  // the quick tests rule it out
+  EXPECT_EQ(blocks.size(), 2u);
+  valid_decomposition(solid, blocks);
+}
+
+TEST(MergeBlocks, TheUnionMustFitTheChamber) {
+  const Mesh solid = shapes::box();
+  const std::vector<Block> halves =
+      cut(solid, {{box(-1, -1, 1, 3, 3, 3), up}, {box(-1, -1, -1, 3, 3, 3), up}});
+  std::vector<Block> blocks = halves;
+  EXPECT_EQ(merge_blocks(blocks, {SizeLimits{bounding_box(solid), Vec3(3, 3, 1.5)}}).merged, 0);
+  EXPECT_EQ(blocks.size(), 2u);
+  blocks = halves;
+  EXPECT_EQ(merge_blocks(blocks, {SizeLimits{bounding_box(solid), Vec3(3, 3, 2)}}).merged, 1);
+}
+
+TEST(MergeBlocks, SameBlocksWhateverTheThreadCount) {
+  // A box cut into 3 x 3 columns milled upwards, with a bite taken out of one corner first:
+  // columns merge pairwise over several rounds.
+  const Mesh solid = shapes::box();
+  std::vector<std::pair<Box, Direction>> boxes{{box(1.5, 1.5, 1.5, 3, 3, 3), Direction::neg_x}};
+  const auto edge = [](int i) { return i == 0 ? -1.0 : i == 3 ? 3.0 : i * 2.0 / 3.0; };
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j)
+      boxes.push_back({box(edge(i), edge(j), -1, edge(i + 1), edge(j + 1), 3), up});
+  }
+  const std::vector<Block> blocks = cut(solid, boxes);
+  ASSERT_EQ(blocks.size(), 10u);
+  std::vector<Block> one = blocks;
+  {
+    const tbb::global_control single(tbb::global_control::max_allowed_parallelism, 1);
+    merge_blocks(one, no_chamber(solid));
+  }
+  std::vector<Block> many = blocks;
+  const MergeStats stats = merge_blocks(many, no_chamber(solid));
+  EXPECT_GE(stats.merged, 8);
+  ASSERT_EQ(one.size(), many.size());
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    EXPECT_EQ(one[i].mesh.vertices, many[i].mesh.vertices);
+    EXPECT_EQ(one[i].mesh.faces, many[i].mesh.faces);
+    EXPECT_EQ(one[i].direction, many[i].direction);
+  }
+  valid_decomposition(solid, many);
+}
 
 }  // namespace
 }  // namespace hfb

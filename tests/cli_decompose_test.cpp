@@ -90,16 +90,38 @@ TEST(CliDecompose, SingleHeightFieldsStayOneBlock) {
 
 TEST(CliDecompose, ResultDoesNotDependOnTheThreadCount) {
   const fs::path dir = test::scratch_dir("cli_decompose_threads");
-  const fs::path input = generate("torus", dir);
-  decompose_and_validate(input, dir / "one", {"--orientation", "none", "--threads", "1"});
-  decompose_and_validate(input, dir / "two", {"--orientation", "none", "--threads", "2"});
-  const json one = read_json(dir / "one" / "decomposition.json");
-  const json two = read_json(dir / "two" / "decomposition.json");
-  EXPECT_EQ(one["blocks"], two["blocks"]);
-  for (const json& b : one["blocks"]) {
-    const std::string file = b["file"].get<std::string>();
-    EXPECT_EQ(test::read_file(dir / "one" / file), test::read_file(dir / "two" / file)) << file;
+  for (const std::string shape : {"torus", "spiky-cube"}) {  // the cube merges blocks
+    const fs::path input = generate(shape, dir);
+    decompose_and_validate(input, dir / shape / "one", {"--orientation", "none", "--threads", "1"});
+    decompose_and_validate(input, dir / shape / "two", {"--orientation", "none", "--threads", "2"});
+    const json one = read_json(dir / shape / "one" / "decomposition.json");
+    const json two = read_json(dir / shape / "two" / "decomposition.json");
+    EXPECT_EQ(one["blocks"], two["blocks"]) << shape;
+    for (const json& b : one["blocks"]) {
+      const std::string file = b["file"].get<std::string>();
+      EXPECT_EQ(test::read_file(dir / shape / "one" / file),
+                test::read_file(dir / shape / "two" / file))
+          << shape << " " << file;
+    }
   }
+}
+
+TEST(CliDecompose, TouchingBlocksWhoseUnionIsABlockAreMerged) {
+  // The spiky cube's resolution leaves two blocks milled along +x whose union is one
+  // (measured: 3 blocks without merging, 2 with).
+  const fs::path dir = test::scratch_dir("cli_decompose_merge");
+  const fs::path input = generate("spiky-cube", dir);
+  const json apart = decompose_and_validate(input, dir / "apart", {"--no-merge"});
+  const json merged = decompose_and_validate(input, dir / "merged", {});
+  ASSERT_FALSE(apart.empty());
+  ASSERT_FALSE(merged.empty());
+  EXPECT_EQ(apart["figures"]["merged_pairs"], 0);
+  const int pairs = merged["figures"]["merged_pairs"].get<int>();
+  EXPECT_GE(pairs, 1);
+  EXPECT_EQ(merged["blocks"].size() + pairs, apart["blocks"].size());
+  int absorbed = 0;
+  for (const json& b : merged["blocks"]) absorbed += static_cast<int>(b["merged_orders"].size());
+  EXPECT_EQ(absorbed, pairs);
 }
 
 TEST(CliDecompose, StopAfterBoxesWritesTheCandidates) {

@@ -31,6 +31,7 @@ struct DecomposeArguments {
   std::string chamber;
   std::string growth = "exact";
   bool no_pruning = false;
+  bool no_merge = false;
   std::string stop_after;
   std::string smooth_mesh;
   int threads = 0;
@@ -69,6 +70,7 @@ DecomposeOptions options_from(DecomposeArguments& args) {
   if (!args.chamber.empty()) o.chamber_mm = parse_triple(args.chamber, "--chamber");
   o.grow.method = args.growth == "paper" ? GrowthMethod::paper : GrowthMethod::exact;
   o.grow.pruning = !args.no_pruning;
+  o.merge_blocks = !args.no_merge;
   o.stop_after_boxes = args.stop_after == "boxes";
   return o;
 }
@@ -193,6 +195,9 @@ void add_decompose_command(CLI::App& root, int& exit_status) {
       ->default_str("exact");
   command->add_flag("--no-pruning", args->no_pruning,
                     "Seed every triangle for each direction it faces (slower, more candidates)");
+  command->add_flag("--no-merge", args->no_merge,
+                    "Keep touching blocks apart even where their union is a valid block (the "
+                    "paper's output; by default such pairs are merged, smallest first)");
   command
       ->add_option("--grid-spacing", args->options.field.grid.spacing_scale,
                    "Field grid spacing as a multiple of the mean edge length (0, 100]")

@@ -6,6 +6,7 @@
 #include <numeric>
 #include <sstream>
 
+#include "hfb/blocks/merge.hpp"
 #include "hfb/core/error.hpp"
 #include "hfb/cover/cover.hpp"
 #include "hfb/field/depth.hpp"
@@ -99,14 +100,29 @@ void check_candidate_sets(const DecomposeOptions& options) {
   }
 }
 
+// The machine's work volume in model units.
+std::optional<Vec3> chamber(const DecomposeOptions& options) {
+  if (!options.chamber_mm) return std::nullopt;
+  return *options.chamber_mm / millimetres_per_unit(options.unit);
+}
+
 GrowOptions growth_options(const DecomposeOptions& options, double spacing) {
   GrowOptions grow = options.grow;
   grow.exact.min_step = spacing;
   grow.overhang_degrees = options.field.overhang_degrees;
-  if (options.chamber_mm) {
-    grow.chamber = *options.chamber_mm / millimetres_per_unit(options.unit);
-  }
+  grow.chamber = chamber(options);
   return grow;
+}
+
+// The blocks of the regions in `order`, then merged where a union is again a valid block.
+BlocksResult cut_blocks(const Mesh& solid, const std::vector<ResolvedBox>& order,
+                        const DecomposeOptions& options, WorkCounter* counter = nullptr) {
+  BlocksResult blocks = build_blocks(solid, order, counter);
+  if (options.merge_blocks) {
+    const MergeRules rules{{bounding_box(solid), chamber(options)}, options.field.overhang_degrees};
+    blocks.stats.merged = merge_blocks(blocks.blocks, rules).merged;
+  }
+  return blocks;
 }
 
 Mesh to_input_frame(const Mesh& mesh, const Eigen::Matrix3d& rotation) {
@@ -217,7 +233,9 @@ std::vector<char> failing_regions(const BlocksResult& restored, const std::vecto
       std::fill(failing.begin(), failing.end(), 1);
       break;
     }
-    failing[restored.blocks[report.blocks[f.block].input].order] = 1;
+    const Block& block = restored.blocks[report.blocks[f.block].input];
+    failing[block.order] = 1;
+    for (int r : block.merged_orders) failing[r] = 1;
   }
   return failing;
 }
@@ -262,7 +280,7 @@ std::string restore_stage(const RestoreContext& c, const DecomposeOptions& optio
   for (f.rounds = 1; f.rounds <= options.restore_rounds; ++f.rounds) {
     RestoreResult restored =
         restore_details(c.detailed, c.smoothed, d.resolve.order, options.restore, limits);
-    BlocksResult blocks = build_blocks(restored.surface, d.resolve.order);
+    BlocksResult blocks = cut_blocks(restored.surface, d.resolve.order, options);
     const std::vector<Mesh> frame_blocks = input_frame_blocks(blocks, d.rotation);
     Mesh solid = to_input_frame(restored.surface, d.rotation);
     ValidationReport report = validate_blocks(solid, blocks, frame_blocks, options, d.rotation);
@@ -390,10 +408,10 @@ CandidateSet grow_to_blocks(const GrowthInputs& in, const DecomposeOptions& opti
   });
 
   stages.run("blocks", [&] {
-    set.blocks = build_blocks(set.candidates.mesh, set.resolve.order, stages.counter());
+    set.blocks = cut_blocks(set.candidates.mesh, set.resolve.order, options, stages.counter());
     const BlocksStats& b = set.blocks.stats;
     return concat(set.blocks.blocks.size(), " blocks, ", b.inner_pieces, " inner pieces dropped, ",
-                  b.partitioned_regions, " regions partitioned");
+                  b.partitioned_regions, " regions partitioned, ", b.merged, " pairs merged");
   });
   return set;
 }

@@ -78,6 +78,9 @@ struct DecomposeOptions {
   GrowOptions grow;
   CoverOptions cover;
   ResolveOptions resolve;
+  /// Merge touching blocks whose union is again a valid height-field block (beyond the paper,
+  /// blocks/merge.hpp), after every cut; default true.
+  bool merge_blocks = true;
   ValidateOptions validate;
   /// Stop after growing the candidate boxes (a debugging aid: --stop-after boxes).
   bool stop_after_boxes = false;

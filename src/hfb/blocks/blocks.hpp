@@ -14,10 +14,13 @@ namespace hfb {
 struct Block {
   Mesh mesh;  ///< closed, outward, in the frame of the solid given
   Direction direction = Direction::pos_z;
-  double base = 0.0;    ///< coordinate of the base plane along the direction's axis, model units
-  Box box;              ///< the region's box it was cut from
-  int order = -1;       ///< position of its box in the processing order
-  int source = -1;      ///< index of the chosen box it comes from (ResolvedBox::source)
+  double base = 0.0;  ///< coordinate of the base plane along the direction's axis, model units
+  Box box;          ///< the region's box it was cut from; merged blocks: the box around both boxes
+  int order = -1;   ///< position of its box in the processing order
+  int source = -1;  ///< index of the chosen box it comes from (ResolvedBox::source)
+  /// Processing positions of the blocks merged into this one (merge.hpp), sorted; empty for
+  /// a block cut from one region. The block is then no longer its box minus earlier boxes.
+  std::vector<int> merged_orders;
   double volume = 0.0;  ///< model units cubed
 };
 
@@ -26,6 +29,7 @@ struct BlocksStats {
   int inner_pieces = 0;         ///< pieces that carry no input surface (not blocks, Fig. 2)
   double inner_volume = 0.0;    ///< their volume, model units cubed
   int partitioned_regions = 0;  ///< regions cut into boxes because they were no valid block
+  int merged = 0;               ///< pairs of blocks merged into one afterwards (merge.hpp)
 };
 
 struct BlocksResult {

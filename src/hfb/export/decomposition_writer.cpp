@@ -96,6 +96,7 @@ json blocks_json(const Decomposition& d) {
                       {"volume", b.volume},
                       {"order", b.order},
                       {"source_box", b.source},
+                      {"merged_orders", b.merged_orders},
                       {"faces", b.mesh.faces.size()},
                       {"neighbours", adjacent[i]}});
   }
@@ -119,6 +120,7 @@ json figures_json(const Decomposition& d) {
       {"inner_pieces", d.blocks.stats.inner_pieces},
       {"inner_volume", d.blocks.stats.inner_volume},
       {"partitioned_regions", d.blocks.stats.partitioned_regions},
+      {"merged_pairs", d.blocks.stats.merged},
       {"orientation_objective_before", d.objective_before},
       {"orientation_objective_after", d.objective_after},
   };

@@ -1,0 +1,38 @@
+// Beyond the paper: blocks that touch and whose union is again a strict height-field block
+// (every face facing against one milling direction lies in the union's lowest plane along it)
+// are replaced by that union. The resolution can only cut boxes apart; this step glues back
+// the pieces that never needed to be apart, and absorbs slivers into a neighbour.
+#pragma once
+
+#include <vector>
+
+#include "hfb/blocks/blocks.hpp"
+#include "hfb/grow/size_limits.hpp"
+
+namespace hfb {
+
+struct MergeRules {
+  /// A merged block's bounding box must satisfy the chamber (SizeLimits::admits) for its
+  /// direction; the domain is not used (a union of blocks lies inside the solid).
+  SizeLimits limits;
+  /// Faces overhanging by at most this angle do not face against the direction (as for the
+  /// growth, `faces_against`). Degrees, [0, 89], default 0: strict height fields.
+  double overhang_degrees = 0.0;
+};
+
+struct MergeStats {
+  int merged = 0;    ///< pairs merged (the block count dropped by this much)
+  int unions = 0;    ///< exact unions computed for pairs that passed the quick tests
+  int rejected = 0;  ///< of those, unions that were no valid block once rounded
+};
+
+/// Merges pairs of `blocks`, smallest first, until no pair's union is a valid block. A pair
+/// is merged when the exact union (CGAL corefinement, rounded to doubles) is one closed,
+/// outward, self-intersection-free 2-manifold without degenerate faces, its volume is the sum
+/// of the two, every face facing against some direction d lies in its lowest plane along d,
+/// and its bounding box fits the chamber for d. The merged block takes d, the position of the
+/// earlier block (`order`, `source`) and records the other's positions in `merged_orders`.
+/// Unions are computed in parallel; the result does not depend on the thread count.
+MergeStats merge_blocks(std::vector<Block>& blocks, const MergeRules& rules);
+
+}  // namespace hfb
