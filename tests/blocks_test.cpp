@@ -436,6 +436,34 @@ TEST(MergeBlocks, TheUnionMustFitTheChamber) {
   EXPECT_EQ(merge_blocks(blocks, {SizeLimits{bounding_box(solid), Vec3(3, 3, 2)}}).merged, 1);
 }
 
+TEST(MergeBlocks, ASliverNoNeighbourTakesWholeIsSplitBetweenTwo) {
+  // A slab on top of two columns; the chamber (1.2 x 1.2 tray, 2.5 high) admits a column
+  // with half the slab but neither the slab with a whole column nor the two columns together.
+  const Mesh solid = shapes::box({2.0, 1.0, 2.0, 8});
+  const std::vector<Block> cut_apart = cut(solid, {{box(-1, -1, 1.99, 3, 2, 3), Direction::neg_z},
+                                                   {box(-1, -1, -1, 1, 2, 3), up},
+                                                   {box(1, -1, -1, 3, 2, 3), up}});
+  ASSERT_EQ(cut_apart.size(), 3u);
+  const SizeLimits tray{bounding_box(solid), Vec3(1.2, 1.2, 2.5)};
+  std::vector<Block> blocks = cut_apart;
+  EXPECT_EQ(merge_blocks(blocks, {tray}).removed(), 0);  // splitting is off by default
+  EXPECT_EQ(blocks.size(), 3u);
+
+  blocks = cut_apart;
+  const MergeStats stats = merge_blocks(blocks, {tray, 0.0, 0.1});
+  EXPECT_EQ(stats.split, 1);
+  EXPECT_EQ(stats.merged, 0);
+  ASSERT_EQ(blocks.size(), 2u);
+  for (const Block& b : blocks) {
+    EXPECT_EQ(b.direction, up);
+    EXPECT_EQ(b.merged_orders, std::vector<int>{1 + (&b - blocks.data())});
+    EXPECT_EQ(b.order, 0);  // the slab's position: it came first
+    EXPECT_NEAR(b.volume, 2.0, 1e-12);
+    EXPECT_TRUE(tray.admits(bounding_box(b.mesh), b.direction));
+  }
+  valid_decomposition(solid, blocks);
+}
+
 TEST(MergeBlocks, SameBlocksWhateverTheThreadCount) {
   // A box cut into 3 x 3 columns milled upwards, with a bite taken out of one corner first:
   // columns merge pairwise over several rounds.

@@ -121,7 +121,7 @@ TEST(CliDecompose, TouchingBlocksWhoseUnionIsABlockAreMerged) {
   EXPECT_EQ(merged["blocks"].size() + pairs, apart["blocks"].size());
   int absorbed = 0;
   for (const json& b : merged["blocks"]) absorbed += static_cast<int>(b["merged_orders"].size());
-  EXPECT_EQ(absorbed, pairs);
+  EXPECT_GE(absorbed, pairs);  // a block split between two neighbours is listed by both
 }
 
 TEST(CliDecompose, StopAfterBoxesWritesTheCandidates) {

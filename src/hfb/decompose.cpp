@@ -114,13 +114,17 @@ GrowOptions growth_options(const DecomposeOptions& options, double spacing) {
   return grow;
 }
 
-// The blocks of the regions in `order`, then merged where a union is again a valid block.
+// The blocks of the regions in `order`, then merged where a union is again a valid block;
+// blocks under the resolution's tiny volume may be split between neighbours.
 BlocksResult cut_blocks(const Mesh& solid, const std::vector<ResolvedBox>& order,
-                        const DecomposeOptions& options, WorkCounter* counter = nullptr) {
+                        const DecomposeOptions& options, double spacing,
+                        WorkCounter* counter = nullptr) {
   BlocksResult blocks = build_blocks(solid, order, counter);
   if (options.merge_blocks) {
-    const MergeRules rules{{bounding_box(solid), chamber(options)}, options.field.overhang_degrees};
-    blocks.stats.merged = merge_blocks(blocks.blocks, rules).merged;
+    const MergeRules rules{{bounding_box(solid), chamber(options)},
+                           options.field.overhang_degrees,
+                           options.resolve.with_grid_defaults(spacing).tiny_volume};
+    blocks.stats.merged = merge_blocks(blocks.blocks, rules).removed();
   }
   return blocks;
 }
@@ -268,7 +272,7 @@ void pull_back(const std::vector<char>& failing, const RestoreContext& c,
 // Restores the details, cuts and validates the blocks, and pulls back the regions whose
 // blocks fail, for up to restore_rounds rounds; the accepted round replaces the smoothed
 // blocks in `d`. Returns a summary for the progress report.
-std::string restore_stage(const RestoreContext& c, const DecomposeOptions& options,
+std::string restore_stage(const RestoreContext& c, const DecomposeOptions& options, double spacing,
                           Decomposition& d) {
   Faithfulness& f = *d.faithfulness;
   f.smoothed_blocks = static_cast<int>(d.blocks.blocks.size());
@@ -280,7 +284,7 @@ std::string restore_stage(const RestoreContext& c, const DecomposeOptions& optio
   for (f.rounds = 1; f.rounds <= options.restore_rounds; ++f.rounds) {
     RestoreResult restored =
         restore_details(c.detailed, c.smoothed, d.resolve.order, options.restore, limits);
-    BlocksResult blocks = cut_blocks(restored.surface, d.resolve.order, options);
+    BlocksResult blocks = cut_blocks(restored.surface, d.resolve.order, options, spacing);
     const std::vector<Mesh> frame_blocks = input_frame_blocks(blocks, d.rotation);
     Mesh solid = to_input_frame(restored.surface, d.rotation);
     ValidationReport report = validate_blocks(solid, blocks, frame_blocks, options, d.rotation);
@@ -408,10 +412,11 @@ CandidateSet grow_to_blocks(const GrowthInputs& in, const DecomposeOptions& opti
   });
 
   stages.run("blocks", [&] {
-    set.blocks = cut_blocks(set.candidates.mesh, set.resolve.order, options, stages.counter());
+    set.blocks =
+        cut_blocks(set.candidates.mesh, set.resolve.order, options, in.spacing, stages.counter());
     const BlocksStats& b = set.blocks.stats;
     return concat(set.blocks.blocks.size(), " blocks, ", b.inner_pieces, " inner pieces dropped, ",
-                  b.partitioned_regions, " regions partitioned, ", b.merged, " pairs merged");
+                  b.partitioned_regions, " regions partitioned, ", b.merged, " removed by merging");
   });
   return set;
 }
@@ -518,7 +523,9 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
     adopt(runs[k], solid, d);
     d.chosen_candidate_set = k;
     if (smoothing) {
-      stages.run("restore", [&] { return restore_stage({detailed, working, input}, options, d); });
+      stages.run("restore", [&] {
+        return restore_stage({detailed, working, input}, options, spacing, d);
+      });
     }
     stages.run("validate", [&] {
       if (!d.validation) {

@@ -29,7 +29,7 @@ struct BlocksStats {
   int inner_pieces = 0;         ///< pieces that carry no input surface (not blocks, Fig. 2)
   double inner_volume = 0.0;    ///< their volume, model units cubed
   int partitioned_regions = 0;  ///< regions cut into boxes because they were no valid block
-  int merged = 0;               ///< pairs of blocks merged into one afterwards (merge.hpp)
+  int merged = 0;               ///< blocks fewer after merging (merge.hpp)
 };
 
 struct BlocksResult {

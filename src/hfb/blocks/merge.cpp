@@ -7,14 +7,19 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <numeric>
 #include <optional>
+#include <set>
 
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <tbb/parallel_for.h>
 
+#include "hfb/blocks/region_clip.hpp"
 #include "hfb/mesh/cgal_mesh.hpp"
 #include "hfb/mesh/check.hpp"
 #include "hfb/mesh/facing.hpp"
+#include "hfb/mesh/repair.hpp"
+#include "hfb/mesh/topology.hpp"
 
 namespace hfb {
 namespace {
@@ -197,10 +202,61 @@ struct Merged {
   Direction direction = Direction::pos_z;
 };
 
+// `mesh` with every chain of vertices closer than `tolerance` (on every axis) welded into one,
+// a vertex of `original` when the chain has one, and the faces that collapsed removed.
+Mesh welded(const Mesh& mesh, const Mesh& first, const Mesh& second, double tolerance) {
+  std::set<std::array<double, 3>> original;
+  for (const Mesh* m : {&first, &second}) {
+    for (const Vec3& p : m->vertices) original.insert({p.x(), p.y(), p.z()});
+  }
+  const int n = static_cast<int>(mesh.vertices.size());
+  std::vector<int> by_x(n);
+  std::iota(by_x.begin(), by_x.end(), 0);
+  std::sort(by_x.begin(), by_x.end(),
+            [&](int a, int b) { return mesh.vertices[a].x() < mesh.vertices[b].x(); });
+  std::vector<int> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  const auto find = [&](int v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  for (int i = 0; i < n; ++i) {
+    const Vec3& p = mesh.vertices[by_x[i]];
+    for (int j = i + 1; j < n && mesh.vertices[by_x[j]].x() - p.x() <= tolerance; ++j) {
+      if ((mesh.vertices[by_x[j]] - p).cwiseAbs().maxCoeff() <= tolerance)
+        parent[find(by_x[j])] = find(by_x[i]);
+    }
+  }
+  // The keeper of each chain: an original vertex, else its first member.
+  std::vector<int> keeper(n, -1);
+  for (int v = 0; v < n; ++v) {
+    const Vec3& p = mesh.vertices[v];
+    int& k = keeper[find(v)];
+    if (k < 0 ||
+        (!original.contains({mesh.vertices[k].x(), mesh.vertices[k].y(), mesh.vertices[k].z()}) &&
+         original.contains({p.x(), p.y(), p.z()}))) {
+      k = v;
+    }
+  }
+  Mesh out = mesh;
+  for (Triangle& t : out.faces) {
+    for (int& v : t) v = keeper[find(v)];
+  }
+  remove_degenerate_faces(out);
+  remove_unreferenced_vertices(out);
+  return out;
+}
+
 std::optional<Merged> try_merge(const Block& a, const Block& b, const Candidate& c,
                                 double overhang_degrees) {
   std::optional<Mesh> mesh = exact_union(a.mesh, b.mesh);
-  if (!mesh || !sound_union(*mesh, a.volume + b.volume)) return std::nullopt;
+  if (!mesh) return std::nullopt;
+  const double volume = a.volume + b.volume;
+  if (!sound_union(*mesh, volume)) {
+    // Rounding can fold a new vertex a few ulps from an old one onto it.
+    *mesh = welded(*mesh, a.mesh, b.mesh, 1e-12 * bounding_box(*mesh).diagonal());
+    if (!sound_union(*mesh, volume)) return std::nullopt;
+  }
   for (Direction d : c.directions) {
     if (height_field(*mesh, d, overhang_degrees)) return Merged{std::move(*mesh), d};
   }
@@ -229,24 +285,28 @@ Block merged_block(const Block& a, const Block& b, Merged merged) {
   return block;
 }
 
-// Pairs whose bounding boxes touch and that pass the quick tests for some direction, the
-// smallest block first (then the smaller partner), so slivers find a neighbour first.
+// The directions in which the union of x and y passes the quick tests (none: not a pair).
+std::vector<Direction> pair_directions(const Block& x, const Profile& px, const Block& y,
+                                       const Profile& py, const MergeRules& rules) {
+  if (!px.bounds.intersects(py.bounds) || !in_contact(px, py)) return {};
+  Box hull = px.bounds;
+  hull.extend(py.bounds);
+  const bool x_larger = x.volume >= y.volume;
+  const std::array<Direction, 2> preferred{x_larger ? x.direction : y.direction,
+                                           x_larger ? y.direction : x.direction};
+  return possible_directions(px, py, preferred, hull, rules.limits);
+}
+
+// Pairs that pass the quick tests for some direction, the smallest block first (then the
+// smaller partner), so slivers find a neighbour first.
 std::vector<Candidate> candidates(const std::vector<Block>& blocks,
                                   const std::vector<Profile>& profiles, const MergeRules& rules) {
   std::vector<Candidate> result;
   const int n = static_cast<int>(blocks.size());
   for (int a = 0; a < n; ++a) {
     for (int b = a + 1; b < n; ++b) {
-      if (!profiles[a].bounds.intersects(profiles[b].bounds)) continue;
-      if (!in_contact(profiles[a], profiles[b])) continue;
-      Box hull = profiles[a].bounds;
-      hull.extend(profiles[b].bounds);
-      const bool a_larger = blocks[a].volume >= blocks[b].volume;
-      const std::array<Direction, 2> preferred{
-          a_larger ? blocks[a].direction : blocks[b].direction,
-          a_larger ? blocks[b].direction : blocks[a].direction};
       std::vector<Direction> directions =
-          possible_directions(profiles[a], profiles[b], preferred, hull, rules.limits);
+          pair_directions(blocks[a], profiles[a], blocks[b], profiles[b], rules);
       if (!directions.empty()) result.push_back({a, b, std::move(directions)});
     }
   }
@@ -259,68 +319,249 @@ std::vector<Candidate> candidates(const std::vector<Block>& blocks,
   return result;
 }
 
-}  // namespace
+// The two closed parts of `mesh` on either side of the plane p[axis] = c (`clipper`, the exact
+// region clipper of `mesh` without snapping, so the parts are the block to the last bit);
+// nullopt unless both
+// are single sound solids whose volumes add up to `volume`.
+std::optional<std::array<Mesh, 2>> split_at(const RegionClipper& clipper, const Mesh& mesh,
+                                            int axis, double c, double volume) {
+  Box around = bounding_box(mesh);
+  const Vec3 margin = around.extent().array() + 1.0;
+  around.lo -= margin;
+  around.hi += margin;
+  std::array<Mesh, 2> parts;
+  for (int side = 0; side < 2; ++side) {
+    Box half = around;
+    (side == 0 ? half.hi : half.lo)[axis] = c;
+    ClippedSolid cut = clipper.clip(Region(half, {}));
+    // The clipper's defects cover closedness, manifoldness, zero areas and crossings.
+    if (!cut.defects.ok() || cut.mesh.faces.empty() ||
+        topology::face_components(cut.mesh, topology::build_edge_table(cut.mesh)).count != 1) {
+      return std::nullopt;
+    }
+    parts[side] = std::move(cut.mesh);
+  }
+  const double total = signed_volume(parts[0]) + signed_volume(parts[1]);
+  if (std::abs(total - volume) > 1e-9 * volume) return std::nullopt;
+  return parts;
+}
 
-MergeStats merge_blocks(std::vector<Block>& blocks, const MergeRules& rules) {
-  MergeStats stats;
-  // Stable ids, so that a pair's union is computed once across rounds.
-  std::vector<int> ids(blocks.size());
-  for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<int>(i);
-  int next_id = static_cast<int>(blocks.size());
-  std::map<std::pair<int, int>, std::optional<Merged>> tried;
-  std::vector<Profile> profiles(blocks.size());
-  tbb::parallel_for(0, static_cast<int>(blocks.size()),
-                    [&](int i) { profiles[i] = profile(blocks[i].mesh, rules.overhang_degrees); });
+// Greedy merging over a working set of blocks with their profiles.
+class Merger {
+ public:
+  Merger(std::vector<Block>& blocks, const MergeRules& rules)
+      : blocks_(blocks), rules_(rules), profiles_(blocks.size()), ids_(blocks.size()) {
+    std::iota(ids_.begin(), ids_.end(), 0);
+    next_id_ = static_cast<int>(ids_.size());
+    tbb::parallel_for(0, static_cast<int>(blocks_.size()),
+                      [&](int i) { profiles_[i] = profile(blocks_[i].mesh, overhang()); });
+  }
 
-  for (;;) {
-    const std::vector<Candidate> found = candidates(blocks, profiles, rules);
+  MergeStats run() {
+    for (;;) {
+      merge_pairs();
+      if (!split_a_sliver()) return stats_;
+    }
+  }
+
+ private:
+  [[nodiscard]] double overhang() const { return rules_.overhang_degrees; }
+
+  // Rounds of pairwise merges until none applies.
+  void merge_pairs() {
+    for (;;) {
+      const std::vector<Candidate> found = candidates(blocks_, profiles_, rules_);
+      compute_unions(found);
+      // Apply the best merges of this round; a block takes part in at most one.
+      std::vector<char> used(blocks_.size(), 0), removed(blocks_.size(), 0);
+      int merged_now = 0;
+      for (const Candidate& c : found) {
+        if (used[c.a] || used[c.b]) continue;
+        std::optional<Merged>& result = tried_[{ids_[c.a], ids_[c.b]}];
+        if (!result) continue;
+        replace(c.a, merged_block(blocks_[c.a], blocks_[c.b], std::move(*result)));
+        result.reset();  // moved from
+        used[c.a] = used[c.b] = 1;
+        removed[c.b] = 1;
+        ++merged_now;
+      }
+      if (merged_now == 0) return;
+      stats_.merged += merged_now;
+      remove(removed);
+    }
+  }
+
+  // The unions of the candidates not tried before, in parallel.
+  void compute_unions(const std::vector<Candidate>& found) {
     std::vector<const Candidate*> fresh;
     for (const Candidate& c : found) {
-      if (!tried.contains({ids[c.a], ids[c.b]})) fresh.push_back(&c);
+      if (!tried_.contains({ids_[c.a], ids_[c.b]})) fresh.push_back(&c);
     }
     std::vector<std::optional<Merged>> unions(fresh.size());
     tbb::parallel_for(0, static_cast<int>(fresh.size()), [&](int k) {
       const Candidate& c = *fresh[k];
-      unions[k] = try_merge(blocks[c.a], blocks[c.b], c, rules.overhang_degrees);
+      unions[k] = try_merge(blocks_[c.a], blocks_[c.b], c, overhang());
     });
     for (std::size_t k = 0; k < fresh.size(); ++k) {
-      ++stats.unions;
-      if (!unions[k]) ++stats.rejected;
-      tried[{ids[fresh[k]->a], ids[fresh[k]->b]}] = std::move(unions[k]);
+      ++stats_.unions;
+      if (!unions[k]) ++stats_.rejected;
+      tried_[{ids_[fresh[k]->a], ids_[fresh[k]->b]}] = std::move(unions[k]);
     }
+  }
 
-    // Apply the best merges of this round; a block takes part in at most one.
-    std::vector<char> used(blocks.size(), 0), removed(blocks.size(), 0);
-    int merged_now = 0;
-    for (const Candidate& c : found) {
-      if (used[c.a] || used[c.b]) continue;
-      std::optional<Merged>& result = tried[{ids[c.a], ids[c.b]}];
-      if (!result) continue;
-      blocks[c.a] = merged_block(blocks[c.a], blocks[c.b], std::move(*result));
-      result.reset();  // moved from
-      profiles[c.a] = profile(blocks[c.a].mesh, rules.overhang_degrees);
-      ids[c.a] = next_id++;
-      used[c.a] = used[c.b] = 1;
-      removed[c.b] = 1;
-      ++merged_now;
+  // The smallest block under rules.split_below that no neighbour takes whole but that splits,
+  // by one plane along its direction where a neighbour's extent ends, into two parts that
+  // neighbours take: it is replaced by those merges. Returns whether a block went.
+  bool split_a_sliver() {
+    std::vector<int> small;
+    for (int t = 0; t < static_cast<int>(blocks_.size()); ++t) {
+      if (blocks_[t].volume < rules_.split_below) small.push_back(t);
     }
-    if (merged_now == 0) break;
-    stats.merged += merged_now;
+    std::sort(small.begin(), small.end(), [&](int a, int b) {
+      return std::make_pair(blocks_[a].volume, a) < std::make_pair(blocks_[b].volume, b);
+    });
+    for (int t : small) {
+      if (!failed_splits_.contains(ids_[t]) && split_into_neighbours(t)) return true;
+      failed_splits_.insert(ids_[t]);
+    }
+    return false;
+  }
+
+  // Planes along block t's direction where the extent of a block it touches ends inside it.
+  std::vector<std::pair<int, double>> split_planes(int t) const {
+    std::vector<std::pair<int, double>> planes;
+    const Box& own = profiles_[t].bounds;
+    for (int j = 0; j < static_cast<int>(blocks_.size()); ++j) {
+      if (j == t || !in_contact(profiles_[t], profiles_[j])) continue;
+      for (int axis = 0; axis < 3; ++axis) {
+        if (axis == axis_of(blocks_[t].direction)) continue;
+        for (double c : {profiles_[j].bounds.lo[axis], profiles_[j].bounds.hi[axis]}) {
+          if (own.lo[axis] < c && c < own.hi[axis]) planes.emplace_back(axis, c);
+        }
+      }
+    }
+    std::sort(planes.begin(), planes.end());
+    planes.erase(std::unique(planes.begin(), planes.end()), planes.end());
+    return planes;
+  }
+
+  // A part of a split block, with its profile; empty when the split failed or the part has
+  // no neighbour passing the quick tests.
+  struct Part {
+    Block block;
+    Profile profile;
+  };
+
+  // Both parts of block t split at (axis, c), when each has a possible taker.
+  std::optional<std::array<Part, 2>> split_parts(const RegionClipper& clipper, int t, int axis,
+                                                 double c) const {
+    const auto meshes = split_at(clipper, blocks_[t].mesh, axis, c, blocks_[t].volume);
+    if (!meshes) return std::nullopt;
+    std::array<Part, 2> parts{Part{blocks_[t], {}}, Part{blocks_[t], {}}};
+    for (int k = 0; k < 2; ++k) {
+      parts[k].block.mesh = (*meshes)[k];
+      parts[k].block.volume = signed_volume(parts[k].block.mesh);
+      parts[k].profile = profile(parts[k].block.mesh, overhang());
+      if (!has_taker(t, parts[k].block, parts[k].profile)) return std::nullopt;
+    }
+    return parts;
+  }
+
+  bool split_into_neighbours(int t) {
+    const std::vector<std::pair<int, double>> planes = split_planes(t);
+    if (planes.empty()) return false;
+    // Every plane's parts in parallel (the clips dominate), then tried in order.
+    const RegionClipper clipper(blocks_[t].mesh, 0.0);
+    std::vector<std::optional<std::array<Part, 2>>> splits(planes.size());
+    tbb::parallel_for(0, static_cast<int>(planes.size()), [&](int k) {
+      splits[k] = split_parts(clipper, t, planes[k].first, planes[k].second);
+    });
+    for (const auto& split : splits) {
+      if (!split) continue;
+      const auto& parts = *split;
+      std::map<int, Block> taken;  // neighbour index -> it with the parts it took
+      if (!take_part(t, parts[0].block, parts[0].profile, taken) ||
+          !take_part(t, parts[1].block, parts[1].profile, taken)) {
+        continue;
+      }
+      for (auto& [j, block] : taken) replace(j, std::move(block));
+      std::vector<char> removed(blocks_.size(), 0);
+      removed[t] = 1;
+      remove(removed);
+      ++stats_.split;
+      return true;
+    }
+    return false;
+  }
+
+  // Some block other than t passes the quick tests with the part.
+  bool has_taker(int t, const Block& part, const Profile& part_profile) const {
+    for (int j = 0; j < static_cast<int>(blocks_.size()); ++j) {
+      if (j != t && !pair_directions(blocks_[j], profiles_[j], part, part_profile, rules_).empty())
+        return true;
+    }
+    return false;
+  }
+
+  // Merges a part of block t into the first neighbour that takes it (as updated in `taken`).
+  bool take_part(int t, const Block& part, const Profile& part_profile,
+                 std::map<int, Block>& taken) {
+    for (int j = 0; j < static_cast<int>(blocks_.size()); ++j) {
+      if (j == t) continue;
+      const auto it = taken.find(j);
+      const Block& neighbour = it != taken.end() ? it->second : blocks_[j];
+      const Profile neighbour_profile =
+          it != taken.end() ? profile(neighbour.mesh, overhang()) : profiles_[j];
+      Candidate c{j, t, pair_directions(neighbour, neighbour_profile, part, part_profile, rules_)};
+      if (c.directions.empty()) continue;
+      ++stats_.unions;
+      std::optional<Merged> merged = try_merge(neighbour, part, c, overhang());
+      if (!merged) {
+        ++stats_.rejected;
+        continue;
+      }
+      taken[j] = merged_block(neighbour, part, std::move(*merged));
+      return true;
+    }
+    return false;
+  }
+
+  void replace(int i, Block block) {
+    blocks_[i] = std::move(block);
+    profiles_[i] = profile(blocks_[i].mesh, overhang());
+    ids_[i] = next_id_++;
+  }
+
+  void remove(const std::vector<char>& removed) {
     std::size_t kept = 0;
-    for (std::size_t i = 0; i < blocks.size(); ++i) {
+    for (std::size_t i = 0; i < blocks_.size(); ++i) {
       if (removed[i]) continue;
       if (kept != i) {  // a self-move would empty the block
-        blocks[kept] = std::move(blocks[i]);
-        profiles[kept] = std::move(profiles[i]);
-        ids[kept] = ids[i];
+        blocks_[kept] = std::move(blocks_[i]);
+        profiles_[kept] = std::move(profiles_[i]);
+        ids_[kept] = ids_[i];
       }
       ++kept;
     }
-    blocks.resize(kept);
-    profiles.resize(kept);
-    ids.resize(kept);
+    blocks_.resize(kept);
+    profiles_.resize(kept);
+    ids_.resize(kept);
   }
-  return stats;
+
+  std::vector<Block>& blocks_;
+  const MergeRules& rules_;
+  std::vector<Profile> profiles_;
+  std::vector<int> ids_;  // stable per block content, so that a union is computed once
+  int next_id_ = 0;
+  std::map<std::pair<int, int>, std::optional<Merged>> tried_;
+  std::set<int> failed_splits_;
+  MergeStats stats_;
+};
+
+}  // namespace
+
+MergeStats merge_blocks(std::vector<Block>& blocks, const MergeRules& rules) {
+  return Merger(blocks, rules).run();
 }
 
 }  // namespace hfb
