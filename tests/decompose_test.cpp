@@ -3,6 +3,8 @@
 // one with more blocks than the first alone gives.
 #include "hfb/decompose.hpp"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -186,6 +188,35 @@ TEST(CandidateSets, RejectsCountsOutOfRange) {
   const Mesh mesh = shapes::box();
   EXPECT_THROW(decompose(mesh, with_candidate_sets(0)), UsageError);
   EXPECT_THROW(decompose(mesh, with_candidate_sets(65)), UsageError);
+}
+
+TEST(BlockMerging, RejectsASplitThresholdOutOfRange) {
+  const Mesh mesh = shapes::box();
+  for (double fraction : {-0.1, 1.5, std::nan("")}) {
+    DecomposeOptions options;
+    options.split_below = fraction;
+    EXPECT_THROW(decompose(mesh, options), UsageError) << fraction;
+  }
+}
+
+TEST(BlockMerging, MergingNeverAddsBlocksAndKeepsTheResultValid) {
+  // The blob's resolution leaves slivers; merging and splitting them must only remove blocks.
+  const Mesh mesh = shapes::blob();
+  DecomposeOptions apart;
+  apart.orientation = OrientationMode::none;
+  apart.candidate_sets = 1;
+  apart.merge_blocks = false;
+  DecomposeOptions merged = apart;
+  merged.merge_blocks = true;
+  const Decomposition a = decompose(mesh, apart);
+  const Decomposition m = decompose(mesh, merged);
+  ASSERT_TRUE(a.validation && m.validation);
+  EXPECT_TRUE(a.validation->valid);
+  EXPECT_TRUE(m.validation->valid) << to_text(*m.validation);
+  EXPECT_EQ(a.blocks.stats.merged, 0);
+  EXPECT_GT(m.blocks.stats.merged, 0);
+  EXPECT_EQ(m.blocks.blocks.size() + m.blocks.stats.merged, a.blocks.blocks.size());
+  EXPECT_GE(m.validation->smallest_block_volume, a.validation->smallest_block_volume);
 }
 
 }  // namespace

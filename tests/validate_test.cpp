@@ -606,6 +606,10 @@ TEST(Coverage, DistancesAndUncoveredShare) {
   EXPECT_NEAR(half.max_distance, 0.5, 1e-12);
   EXPECT_NEAR(half.max_distance_relative, 0.5 / std::sqrt(3.0), 1e-12);
   EXPECT_EQ(check_coverage(solid, {}, 1e-9).uncovered_samples, full.samples);
+  // Where: the first uncovered samples, all above the half kept.
+  EXPECT_TRUE(full.uncovered_points.empty());
+  ASSERT_EQ(half.uncovered_points.size(), CoverageReport::max_points_kept);
+  for (const Vec3& p : half.uncovered_points) EXPECT_GT(p.z(), 0.5);
 }
 
 TEST(Containment, OutsideShareAndDistance) {

@@ -93,10 +93,13 @@ void check_orientations(const DecomposeOptions& options) {
   }
 }
 
-void check_candidate_sets(const DecomposeOptions& options) {
+void check_set_and_merge_options(const DecomposeOptions& options) {
   if (options.candidate_sets < 1 || options.candidate_sets > 64) {
     throw UsageError(
         concat("candidate_sets = ", options.candidate_sets, " is outside its range 1..64"));
+  }
+  if (!(options.split_below >= 0.0 && options.split_below <= 1.0)) {
+    throw UsageError(concat("split_below = ", options.split_below, " is outside [0, 1]"));
   }
 }
 
@@ -115,15 +118,14 @@ GrowOptions growth_options(const DecomposeOptions& options, double spacing) {
 }
 
 // The blocks of the regions in `order`, then merged where a union is again a valid block;
-// blocks under the resolution's tiny volume may be split between neighbours.
+// small blocks may be split between neighbours.
 BlocksResult cut_blocks(const Mesh& solid, const std::vector<ResolvedBox>& order,
-                        const DecomposeOptions& options, double spacing,
-                        WorkCounter* counter = nullptr) {
+                        const DecomposeOptions& options, WorkCounter* counter = nullptr) {
   BlocksResult blocks = build_blocks(solid, order, counter);
   if (options.merge_blocks) {
     const MergeRules rules{{bounding_box(solid), chamber(options)},
                            options.field.overhang_degrees,
-                           options.resolve.with_grid_defaults(spacing).tiny_volume};
+                           options.split_below * std::abs(signed_volume(solid))};
     blocks.stats.merged = merge_blocks(blocks.blocks, rules).removed();
   }
   return blocks;
@@ -217,22 +219,35 @@ double largest_move(const Mesh& from, const Mesh& to) {
   return most;
 }
 
-// Blocks per region (processing order index) of a blocks result.
-std::vector<int> blocks_per_region(const BlocksResult& blocks, std::size_t regions) {
-  std::vector<int> count(regions, 0);
-  for (const Block& b : blocks.blocks) ++count[b.order];
-  return count;
+// Marks the regions whose boxes, widened by the largest gap, hold an uncovered sample; false
+// when no sample was kept or none lies in a box.
+bool blame_uncovered(const CoverageReport& coverage, const std::vector<ResolvedBox>& order,
+                     std::vector<char>& failing) {
+  bool blamed = false;
+  for (const Vec3& p : coverage.uncovered_points) {
+    for (std::size_t r = 0; r < order.size(); ++r) {
+      const Box& b = order[r].box;
+      const Box widened{b.lo.array() - coverage.max_distance, b.hi.array() + coverage.max_distance};
+      if (widened.contains(p)) failing[r] = blamed = 1;
+    }
+  }
+  return blamed;
 }
 
-// Regions whose restored blocks are worse than the smoothed ones: more blocks (a region cut
-// into boxes or a new piece) or a validation failure of one of their blocks. A failure of the
-// whole decomposition (overlap, coverage) blames every region.
+// Regions whose restored blocks are worse than the smoothed ones: more blocks cut (a region cut
+// into boxes or a new piece; merging is not counted, it may differ on the details) or a
+// validation failure of one of their blocks (or of a merged block they are part of). Uncovered
+// surface blames the regions whose boxes hold the uncovered samples; another failure of the
+// whole decomposition (overlap) blames every region.
 std::vector<char> failing_regions(const BlocksResult& restored, const std::vector<int>& reference,
+                                  const std::vector<ResolvedBox>& order,
                                   const ValidationReport& report) {
   std::vector<char> failing(reference.size(), 0);
-  const std::vector<int> count = blocks_per_region(restored, reference.size());
+  const std::vector<int>& count = restored.region_blocks;
   for (std::size_t r = 0; r < reference.size(); ++r) failing[r] = count[r] > reference[r];
   for (const Failure& f : report.failures) {
+    if (f.kind == FailureKind::uncovered && blame_uncovered(report.coverage, order, failing))
+      continue;
     if (f.block < 0) {
       std::fill(failing.begin(), failing.end(), 1);
       break;
@@ -272,23 +287,23 @@ void pull_back(const std::vector<char>& failing, const RestoreContext& c,
 // Restores the details, cuts and validates the blocks, and pulls back the regions whose
 // blocks fail, for up to restore_rounds rounds; the accepted round replaces the smoothed
 // blocks in `d`. Returns a summary for the progress report.
-std::string restore_stage(const RestoreContext& c, const DecomposeOptions& options, double spacing,
+std::string restore_stage(const RestoreContext& c, const DecomposeOptions& options,
                           Decomposition& d) {
   Faithfulness& f = *d.faithfulness;
   f.smoothed_blocks = static_cast<int>(d.blocks.blocks.size());
   f.smoothed_deviation =
       surface_deviation(to_input_frame(c.smoothed, d.rotation), c.input, options.deviation);
-  const std::vector<int> reference = blocks_per_region(d.blocks, d.resolve.order.size());
+  const std::vector<int> reference = d.blocks.region_blocks;
   std::vector<double> limits(c.detailed.vertices.size(), 1.0);
   std::string rounds_note;  // why rounds failed, for the report
   for (f.rounds = 1; f.rounds <= options.restore_rounds; ++f.rounds) {
     RestoreResult restored =
         restore_details(c.detailed, c.smoothed, d.resolve.order, options.restore, limits);
-    BlocksResult blocks = cut_blocks(restored.surface, d.resolve.order, options, spacing);
+    BlocksResult blocks = cut_blocks(restored.surface, d.resolve.order, options);
     const std::vector<Mesh> frame_blocks = input_frame_blocks(blocks, d.rotation);
     Mesh solid = to_input_frame(restored.surface, d.rotation);
     ValidationReport report = validate_blocks(solid, blocks, frame_blocks, options, d.rotation);
-    const std::vector<char> failing = failing_regions(blocks, reference, report);
+    const std::vector<char> failing = failing_regions(blocks, reference, d.resolve.order, report);
     rounds_note += concat(
         "; round ", f.rounds, ": ", blocks.blocks.size(), " blocks, ", report.failures.size(),
         " failures", report.failures.empty() ? "" : " (" + report.failures[0].message + ")", ", ",
@@ -412,8 +427,7 @@ CandidateSet grow_to_blocks(const GrowthInputs& in, const DecomposeOptions& opti
   });
 
   stages.run("blocks", [&] {
-    set.blocks =
-        cut_blocks(set.candidates.mesh, set.resolve.order, options, in.spacing, stages.counter());
+    set.blocks = cut_blocks(set.candidates.mesh, set.resolve.order, options, stages.counter());
     const BlocksStats& b = set.blocks.stats;
     return concat(set.blocks.blocks.size(), " blocks, ", b.inner_pieces, " inner pieces dropped, ",
                   b.partitioned_regions, " regions partitioned, ", b.merged, " removed by merging");
@@ -523,9 +537,7 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
     adopt(runs[k], solid, d);
     d.chosen_candidate_set = k;
     if (smoothing) {
-      stages.run("restore", [&] {
-        return restore_stage({detailed, working, input}, options, spacing, d);
-      });
+      stages.run("restore", [&] { return restore_stage({detailed, working, input}, options, d); });
     }
     stages.run("validate", [&] {
       if (!d.validation) {
@@ -586,7 +598,7 @@ Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
                         const Progress& progress, WorkCounter* counter,
                         const Mesh* smoothed_input) {
   check_orientations(options);
-  check_candidate_sets(options);
+  check_set_and_merge_options(options);
   Decomposition orient_record;
   std::vector<Orientation> tried;
   Stages(orient_record, progress, counter).run("orient", [&] {

@@ -81,6 +81,10 @@ struct DecomposeOptions {
   /// Merge touching blocks whose union is again a valid height-field block (beyond the paper,
   /// blocks/merge.hpp), after every cut; default true.
   bool merge_blocks = true;
+  /// With merge_blocks: a block smaller than this that no neighbour takes whole may be split
+  /// in two parts that two neighbours take (MergeRules::split_below). Fraction of the solid's
+  /// volume, [0, 1], default 0.05; 0: never.
+  double split_below = 0.05;
   ValidateOptions validate;
   /// Stop after growing the candidate boxes (a debugging aid: --stop-after boxes).
   bool stop_after_boxes = false;

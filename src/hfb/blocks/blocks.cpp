@@ -191,6 +191,7 @@ BlocksResult build_blocks(const Mesh& solid, const std::vector<ResolvedBox>& ord
   });
   BlocksResult result;
   for (RegionResult& r : results) {
+    result.region_blocks.push_back(static_cast<int>(r.blocks.size()));
     for (Block& b : r.blocks) result.blocks.push_back(std::move(b));
     result.stats.empty_regions += r.stats.empty_regions;
     result.stats.inner_pieces += r.stats.inner_pieces;

@@ -34,6 +34,8 @@ struct BlocksStats {
 
 struct BlocksResult {
   std::vector<Block> blocks;  ///< in processing order, then by piece
+  /// Blocks cut from each region (index: processing order), before any merging.
+  std::vector<int> region_blocks;
   BlocksStats stats;
 };
 

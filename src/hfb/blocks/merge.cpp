@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <numeric>
 #include <optional>
@@ -346,6 +347,37 @@ std::optional<std::array<Mesh, 2>> split_at(const RegionClipper& clipper, const 
   return parts;
 }
 
+// Per face of a block: its extent and the directions it rules out for any part holding it
+// (it faces against them and is not perpendicular to them), to discard split planes before
+// clipping: a part keeps every face lying wholly on its side.
+struct FaceSides {
+  std::vector<Box> extents;
+  std::vector<std::uint8_t> ruled_out;  // bit d: Direction d
+
+  FaceSides(const Mesh& mesh, double overhang_degrees) {
+    for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+      Box extent;
+      for (int v : mesh.faces[f]) extent.extend(mesh.vertices[v]);
+      std::uint8_t bits = 0;
+      for (Direction d : all_directions) {
+        if (faces_against(mesh, f, d, overhang_degrees) && !perpendicular(mesh, mesh.faces[f], d))
+          bits |= static_cast<std::uint8_t>(1u << static_cast<int>(d));
+      }
+      extents.push_back(extent);
+      ruled_out.push_back(bits);
+    }
+  }
+
+  // Directions that the faces wholly on one side of p[axis] = c rule out (side 0: below).
+  [[nodiscard]] std::uint8_t ruled_out_on(int axis, double c, int side) const {
+    std::uint8_t bits = 0;
+    for (std::size_t f = 0; f < extents.size(); ++f) {
+      if (side == 0 ? extents[f].hi[axis] <= c : extents[f].lo[axis] >= c) bits |= ruled_out[f];
+    }
+    return bits;
+  }
+};
+
 // Greedy merging over a working set of blocks with their profiles.
 class Merger {
  public:
@@ -445,6 +477,22 @@ class Merger {
     return planes;
   }
 
+  // Some block touching t on the given side of p[axis] = c could take that side's part in a
+  // direction the part's own faces (those wholly on the side) do not rule out.
+  bool side_may_merge(int t, const FaceSides& faces, int axis, double c, int side) const {
+    const std::uint8_t ruled_out = faces.ruled_out_on(axis, c, side);
+    for (int j = 0; j < static_cast<int>(blocks_.size()); ++j) {
+      const Box& other = profiles_[j].bounds;
+      if (j == t || (side == 0 ? other.lo[axis] >= c : other.hi[axis] <= c)) continue;
+      if (!in_contact(profiles_[t], profiles_[j])) continue;
+      for (Direction d : all_directions) {
+        if (!(ruled_out & (1u << static_cast<int>(d))) && profiles_[j].along(d).possible)
+          return true;
+      }
+    }
+    return false;
+  }
+
   // A part of a split block, with its profile; empty when the split failed or the part has
   // no neighbour passing the quick tests.
   struct Part {
@@ -468,7 +516,12 @@ class Merger {
   }
 
   bool split_into_neighbours(int t) {
-    const std::vector<std::pair<int, double>> planes = split_planes(t);
+    const FaceSides faces(blocks_[t].mesh, overhang());
+    std::vector<std::pair<int, double>> planes;
+    for (const auto& [axis, c] : split_planes(t)) {
+      if (side_may_merge(t, faces, axis, c, 0) && side_may_merge(t, faces, axis, c, 1))
+        planes.emplace_back(axis, c);
+    }
     if (planes.empty()) return false;
     // Every plane's parts in parallel (the clips dominate), then tried in order.
     const RegionClipper clipper(blocks_[t].mesh, 0.0);

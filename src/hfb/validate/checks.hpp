@@ -190,6 +190,10 @@ struct CoverageReport {
   double mean_distance = 0.0;           ///< area-weighted, model units
   double max_distance_relative = 0.0;   ///< max_distance / solid diagonal
   double mean_distance_relative = 0.0;  ///< mean_distance / solid diagonal
+  /// The first uncovered samples (at most max_points_kept), in the frame of the solid checked
+  /// (validate_decomposition: the milling frame), so that callers can tell where.
+  std::vector<Vec3> uncovered_points;
+  static constexpr std::size_t max_points_kept = 100;
 };
 
 /// Distance from points sampled on `solid` to the nearest block surface (all faces of all

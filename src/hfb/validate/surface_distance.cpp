@@ -176,6 +176,11 @@ CoverageReport check_coverage(const Mesh& solid, const std::vector<Mesh>& blocks
   report.mean_distance = summary.area_weighted_mean;
   report.max_distance_relative = diagonal > 0.0 ? report.max_distance / diagonal : 0.0;
   report.mean_distance_relative = diagonal > 0.0 ? report.mean_distance / diagonal : 0.0;
+  for (std::size_t i = 0; i < uncovered.size(); ++i) {
+    if (!uncovered[i]) continue;
+    if (report.uncovered_points.size() == CoverageReport::max_points_kept) break;
+    report.uncovered_points.push_back(samples.points[i]);
+  }
   return report;
 }
 
