@@ -197,7 +197,9 @@ void add_decompose_command(CLI::App& root, int& exit_status) {
                     "Seed every triangle for each direction it faces (slower, more candidates)");
   command->add_flag("--no-merge", args->no_merge,
                     "Keep touching blocks apart even where their union is a valid block (the "
-                    "paper's output; by default such pairs are merged, smallest first)");
+                    "paper's output; by default such pairs are merged, smallest first, and "
+                    "blocks under 5 % of the solid are split between two neighbours that take "
+                    "the parts)");
   command
       ->add_option("--grid-spacing", args->options.field.grid.spacing_scale,
                    "Field grid spacing as a multiple of the mean edge length (0, 100]")
