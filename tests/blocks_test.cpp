@@ -449,6 +449,10 @@ TEST(MergeBlocks, ASliverNoNeighbourTakesWholeIsSplitBetweenTwo) {
   EXPECT_EQ(merge_blocks(blocks, {tray}).removed(), 0);  // splitting is off by default
   EXPECT_EQ(blocks.size(), 3u);
 
+  blocks = cut_apart;  // a budget too small for the slab's planes
+  EXPECT_EQ(merge_blocks(blocks, {tray, 0.0, 0.1, 1}).split, 0);
+  EXPECT_EQ(blocks.size(), 3u);
+
   blocks = cut_apart;
   const MergeStats stats = merge_blocks(blocks, {tray, 0.0, 0.1});
   EXPECT_EQ(stats.split, 1);

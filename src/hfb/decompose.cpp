@@ -117,6 +117,11 @@ GrowOptions growth_options(const DecomposeOptions& options, double spacing) {
   return grow;
 }
 
+// Clipping work the splitting of small blocks may do, per face of the solid (MergeRules::
+// max_split_work): the shared models need 2 to 14 (airplane 4-12, blob 14), so this bounds
+// pathological inputs without changing them.
+constexpr std::size_t split_work_per_face = 16;
+
 // The blocks of the regions in `order`, then merged where a union is again a valid block;
 // small blocks may be split between neighbours.
 BlocksResult cut_blocks(const Mesh& solid, const std::vector<ResolvedBox>& order,
@@ -125,7 +130,8 @@ BlocksResult cut_blocks(const Mesh& solid, const std::vector<ResolvedBox>& order
   if (options.merge_blocks) {
     const MergeRules rules{{bounding_box(solid), chamber(options)},
                            options.field.overhang_degrees,
-                           options.split_below * std::abs(signed_volume(solid))};
+                           options.split_below * std::abs(signed_volume(solid)),
+                           split_work_per_face * solid.faces.size()};
     blocks.stats.merged = merge_blocks(blocks.blocks, rules).removed();
   }
   return blocks;

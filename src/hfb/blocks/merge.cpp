@@ -522,7 +522,10 @@ class Merger {
       if (side_may_merge(t, faces, axis, c, 0) && side_may_merge(t, faces, axis, c, 1))
         planes.emplace_back(axis, c);
     }
-    if (planes.empty()) return false;
+    // The budget bounds the clipping work (deterministically: blocks are tried in order).
+    const std::size_t work = planes.size() * blocks_[t].mesh.faces.size();
+    if (planes.empty() || split_work_ + work > rules_.max_split_work) return false;
+    split_work_ += work;
     // Every plane's parts in parallel (the clips dominate), then tried in order.
     const RegionClipper clipper(blocks_[t].mesh, 0.0);
     std::vector<std::optional<std::array<Part, 2>>> splits(planes.size());
@@ -609,6 +612,7 @@ class Merger {
   std::map<std::pair<int, int>, std::optional<Merged>> tried_;
   std::set<int> failed_splits_;
   MergeStats stats_;
+  std::size_t split_work_ = 0;  // faces clipped so far, summed over the planes
 };
 
 }  // namespace

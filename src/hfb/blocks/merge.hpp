@@ -4,6 +4,7 @@
 // the pieces that never needed to be apart, and absorbs slivers into one or two neighbours.
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include "hfb/blocks/blocks.hpp"
@@ -22,6 +23,9 @@ struct MergeRules {
   /// plane along its direction, where the extent of a block it touches ends, when each part
   /// merges into a neighbour. Model units cubed, >= 0; default 0: never.
   double split_below = 0.0;
+  /// Budget of the splitting: the faces of the blocks clipped, summed over every plane tried;
+  /// a block whose planes would exceed it is not split. Faces, default unlimited.
+  std::size_t max_split_work = std::numeric_limits<std::size_t>::max();
 };
 
 struct MergeStats {
