@@ -70,6 +70,22 @@ TEST(Region, CellsAreOutsideExactlyWhereARemovedBoxIs) {
   EXPECT_FALSE(region.inside(0, 3, 0));
 }
 
+TEST(Region, UnionOfCellsHoldsExactlyThoseCells) {
+  const std::vector<Box> cells = {box(0, 0, 0, 1, 1, 1), box(1, 0, 0, 3, 1, 1),
+                                  box(0, 1, 0, 1, 2, 1)};
+  const std::optional<Region> region = Region::union_of(cells, 100);
+  ASSERT_TRUE(region.has_value());
+  EXPECT_EQ(region->box(), box(0, 0, 0, 3, 2, 1));
+  ASSERT_EQ(region->planes()[0], (std::vector<double>{0, 1, 3}));
+  ASSERT_EQ(region->planes()[1], (std::vector<double>{0, 1, 2}));
+  EXPECT_TRUE(region->inside(0, 0, 0));
+  EXPECT_TRUE(region->inside(1, 0, 0));
+  EXPECT_TRUE(region->inside(0, 1, 0));
+  EXPECT_FALSE(region->inside(1, 1, 0));  // the notch no cell holds
+  EXPECT_DOUBLE_EQ(region_volume(*region), 4.0);
+  EXPECT_FALSE(Region::union_of(cells, 3).has_value());  // its grid has 4 cells
+}
+
 // Random regions on an integer lattice: the partition's boxes are disjoint, lie in the
 // region, and cover every unit cell of it.
 TEST(Region, PartitionTilesTheRegion) {
@@ -269,6 +285,23 @@ TEST(BuildBlocks, DisconnectedRegionsGiveOneBlockPerPiece) {
   EXPECT_LT(result.blocks[1].mesh.vertices[0].x() * result.blocks[2].mesh.vertices[0].x(), 0.0);
 }
 
+TEST(BuildBlocks, ABlockKnowsItsCellsWhenItIsItsRegionsOnlyPiece) {
+  const Mesh torus = shapes::torus();
+  const BlocksResult pieces = build_blocks(
+      torus, resolved({box(-2, 0.5, -1, 2, 2, 1), box(-2, -0.1, -1, 2, 2, 1)}, Direction::pos_z));
+  ASSERT_EQ(pieces.blocks.size(), 3u);
+  EXPECT_EQ(pieces.blocks[0].cells, std::vector<Box>{box(-2, 0.5, -1, 2, 2, 1)});
+  EXPECT_TRUE(pieces.blocks[1].cells.empty());  // the slab's region holds two pieces
+  EXPECT_TRUE(pieces.blocks[2].cells.empty());
+
+  const Mesh solid = shapes::box();  // [0, 2]^3: a corner bite, then the rest
+  const BlocksResult corner = build_blocks(
+      solid, resolved({box(1, 1, 1, 3, 3, 3), box(-1, -1, -1, 3, 3, 3)}, Direction::pos_z));
+  ASSERT_EQ(corner.blocks.size(), 2u);
+  const Region rest(box(-1, -1, -1, 3, 3, 3), {box(1, 1, 1, 3, 3, 3)});
+  EXPECT_EQ(corner.blocks[1].cells, rest.box_partition());
+}
+
 TEST(BuildBlocks, PiecesWithoutInputSurfaceAreDroppedAndMeasured) {
   // The box shape's core, then a shell around it: the core region holds no input surface.
   const Mesh solid = shapes::box();
@@ -384,6 +417,30 @@ TEST(MergeBlocks, StackedHalvesOfABoxBecomeOneBlock) {
   valid_decomposition(solid, blocks);
 }
 
+TEST(MergeBlocks, GluedBlocksAreUnitedByClippingTheSolid) {
+  // Two stacked halves of the box shape: the clip of the solid in both blocks' cells is the
+  // same solid as the boolean of their meshes.
+  const Mesh solid = shapes::box();
+  const std::vector<Block> stacked =
+      cut(solid, {{box(-1, -1, 1, 3, 3, 3), up}, {box(-1, -1, -1, 3, 3, 3), up}});
+  ASSERT_EQ(stacked.size(), 2u);
+  ASSERT_FALSE(stacked[0].cells.empty());
+  std::vector<Block> clipped = stacked;
+  const MergeStats stats = merge_blocks(clipped, no_chamber(solid), &solid);
+  EXPECT_EQ(stats.merged, 1);
+  EXPECT_EQ(stats.clipped, 1);
+  std::vector<Block> corefined = stacked;
+  EXPECT_EQ(merge_blocks(corefined, no_chamber(solid)).clipped, 0);
+  ASSERT_EQ(clipped.size(), 1u);
+  ASSERT_EQ(corefined.size(), 1u);
+  EXPECT_NEAR(clipped[0].volume, corefined[0].volume, 1e-12);
+  EXPECT_EQ(bounding_box(clipped[0].mesh), bounding_box(corefined[0].mesh));
+  EXPECT_EQ(clipped[0].direction, corefined[0].direction);
+  EXPECT_EQ(clipped[0].cells.size(), 2u);  // the merged block knows its cells too
+  expect_proper_solid(clipped[0].mesh, "clipped union");
+  valid_decomposition(solid, clipped);
+}
+
 TEST(MergeBlocks, ASliverMilledTheOtherWayJoinsItsNeighbour) {
   // A slab 0.01 thick on top, milled downwards (its base is the box's top face), and the rest
   // milled upwards: together they are one upward block.
@@ -453,9 +510,17 @@ TEST(MergeBlocks, ASliverNoNeighbourTakesWholeIsSplitBetweenTwo) {
   EXPECT_EQ(merge_blocks(blocks, {tray, 0.0, 0.1, 1}).split, 0);
   EXPECT_EQ(blocks.size(), 3u);
 
+  blocks = cut_apart;  // with the solid, the parts (cells cut by the plane) join by clipping
+  const MergeStats clipped = merge_blocks(blocks, {tray, 0.0, 0.1}, &solid);
+  EXPECT_EQ(clipped.split, 1);
+  EXPECT_EQ(clipped.clipped, 2);
+  EXPECT_EQ(blocks.size(), 2u);
+  valid_decomposition(solid, blocks);
+
   blocks = cut_apart;
   const MergeStats stats = merge_blocks(blocks, {tray, 0.0, 0.1});
   EXPECT_EQ(stats.split, 1);
+  EXPECT_EQ(stats.clipped, 0);
   EXPECT_EQ(stats.merged, 0);
   ASSERT_EQ(blocks.size(), 2u);
   for (const Block& b : blocks) {
@@ -480,21 +545,23 @@ TEST(MergeBlocks, SameBlocksWhateverTheThreadCount) {
   }
   const std::vector<Block> blocks = cut(solid, boxes);
   ASSERT_EQ(blocks.size(), 10u);
-  std::vector<Block> one = blocks;
-  {
-    const tbb::global_control single(tbb::global_control::max_allowed_parallelism, 1);
-    merge_blocks(one, no_chamber(solid));
+  for (const Mesh* cells_from : {static_cast<const Mesh*>(nullptr), &solid}) {
+    std::vector<Block> one = blocks;
+    {
+      const tbb::global_control single(tbb::global_control::max_allowed_parallelism, 1);
+      merge_blocks(one, no_chamber(solid), cells_from);
+    }
+    std::vector<Block> many = blocks;
+    const MergeStats stats = merge_blocks(many, no_chamber(solid), cells_from);
+    EXPECT_GE(stats.merged, 8);
+    ASSERT_EQ(one.size(), many.size());
+    for (std::size_t i = 0; i < one.size(); ++i) {
+      EXPECT_EQ(one[i].mesh.vertices, many[i].mesh.vertices);
+      EXPECT_EQ(one[i].mesh.faces, many[i].mesh.faces);
+      EXPECT_EQ(one[i].direction, many[i].direction);
+    }
+    valid_decomposition(solid, many);
   }
-  std::vector<Block> many = blocks;
-  const MergeStats stats = merge_blocks(many, no_chamber(solid));
-  EXPECT_GE(stats.merged, 8);
-  ASSERT_EQ(one.size(), many.size());
-  for (std::size_t i = 0; i < one.size(); ++i) {
-    EXPECT_EQ(one[i].mesh.vertices, many[i].mesh.vertices);
-    EXPECT_EQ(one[i].mesh.faces, many[i].mesh.faces);
-    EXPECT_EQ(one[i].direction, many[i].direction);
-  }
-  valid_decomposition(solid, many);
 }
 
 }  // namespace

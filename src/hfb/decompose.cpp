@@ -132,7 +132,7 @@ BlocksResult cut_blocks(const Mesh& solid, const std::vector<ResolvedBox>& order
                            options.field.overhang_degrees,
                            options.split_below * std::abs(signed_volume(solid)),
                            split_work_per_face * solid.faces.size()};
-    blocks.stats.merged = merge_blocks(blocks.blocks, rules).removed();
+    blocks.stats.merged = merge_blocks(blocks.blocks, rules, &solid).removed();
   }
   return blocks;
 }

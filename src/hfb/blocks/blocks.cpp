@@ -112,8 +112,9 @@ struct RegionResult {
   BlocksStats stats;
 };
 
+// `cells`: the boxes that were clipped; a lone piece is exactly the solid inside them.
 void add_pieces(const ClippedSolid& cut, const std::vector<Piece>& pieces, const ResolvedBox& box,
-                int order, RegionResult& out) {
+                int order, const std::vector<Box>& cells, RegionResult& out) {
   for (const Piece& p : pieces) {
     Mesh mesh = piece_mesh(cut, p);
     const double volume = signed_volume(mesh);
@@ -129,6 +130,7 @@ void add_pieces(const ClippedSolid& cut, const std::vector<Piece>& pieces, const
     block.order = order;
     block.source = box.source;
     block.volume = volume;
+    if (pieces.size() == 1) block.cells = cells;
     const int axis = axis_of(box.direction), sign = sign_of(box.direction);
     double base = sign * block.mesh.vertices[0][axis];
     for (const Vec3& v : block.mesh.vertices) base = std::min(base, sign * v[axis]);
@@ -144,6 +146,7 @@ RegionResult region_blocks(const RegionClipper& clipper, const std::vector<Resol
                            int i) {
   RegionResult out;
   std::vector<Box> earlier;
+  earlier.reserve(i);
   for (int j = 0; j < i; ++j) earlier.push_back(order[j].box);
   const Region region(order[i].box, earlier);
   if (region.empty()) {
@@ -161,7 +164,7 @@ RegionResult region_blocks(const RegionClipper& clipper, const std::vector<Resol
       return is_height_field(cut, p, order[i].direction);
     });
     if (valid) {
-      add_pieces(cut, pieces, order[i], i, out);
+      add_pieces(cut, pieces, order[i], i, region.box_partition(), out);
       return out;
     }
   }
@@ -173,7 +176,7 @@ RegionResult region_blocks(const RegionClipper& clipper, const std::vector<Resol
                         " is not a 2-manifold (the solid touches itself along the box's " +
                         "boundary); try other box options");
     }
-    if (!cell.mesh.empty()) add_pieces(cell, split_pieces(cell), order[i], i, out);
+    if (!cell.mesh.empty()) add_pieces(cell, split_pieces(cell), order[i], i, {part}, out);
   }
   return out;
 }

@@ -22,6 +22,10 @@ struct Block {
   /// a block cut from one region. The block is then no longer its box minus earlier boxes.
   std::vector<int> merged_orders;
   double volume = 0.0;  ///< model units cubed
+  /// Boxes with disjoint interiors in which the solid is exactly this block (its region's
+  /// box partition, when the region held this one piece); empty when not known. Merging
+  /// unites two such blocks by one clip of the solid instead of a boolean of their meshes.
+  std::vector<Box> cells;
 };
 
 struct BlocksStats {

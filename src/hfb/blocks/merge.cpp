@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <numeric>
 #include <optional>
 #include <set>
@@ -24,6 +25,9 @@
 
 namespace hfb {
 namespace {
+
+// A union clipped from the solid may have at most this many grid cells (else: corefinement).
+constexpr std::size_t max_union_cells = 1 << 20;
 
 double level(const Vec3& p, Direction d) {
   return sign_of(d) * p[axis_of(d)];
@@ -201,6 +205,7 @@ struct Candidate {
 struct Merged {
   Mesh mesh;
   Direction direction = Direction::pos_z;
+  bool clipped = false;  // clipped from the solid (else corefined)
 };
 
 // `mesh` with every chain of vertices closer than `tolerance` (on every axis) welded into one,
@@ -248,18 +253,45 @@ Mesh welded(const Mesh& mesh, const Mesh& first, const Mesh& second, double tole
   return out;
 }
 
-std::optional<Merged> try_merge(const Block& a, const Block& b, const Candidate& c,
-                                double overhang_degrees) {
+// The solid inside the cells of both blocks, which is exactly their union (Block::cells):
+// one clip of the solid, with no coplanar contact faces for a boolean to intersect.
+std::optional<Mesh> clipped_union(const RegionClipper& solid, const Block& a, const Block& b) {
+  std::vector<Box> cells = a.cells;
+  cells.insert(cells.end(), b.cells.begin(), b.cells.end());
+  const std::optional<Region> region = Region::union_of(cells, max_union_cells);
+  if (!region) return std::nullopt;
+  ClippedSolid cut = solid.clip(*region);
+  if (!cut.defects.ok()) return std::nullopt;
+  return std::move(cut.mesh);
+}
+
+// The union of two blocks as a sound mesh (direction not yet chosen): clipped from the solid
+// when both blocks' cells are known and that clip is sound, else by corefinement.
+std::optional<Merged> sound_union_of(const Block& a, const Block& b, const RegionClipper* solid) {
+  const double volume = a.volume + b.volume;
+  if (solid != nullptr && !a.cells.empty() && !b.cells.empty()) {
+    std::optional<Mesh> mesh = clipped_union(*solid, a, b);
+    if (mesh && sound_union(*mesh, volume)) return Merged{std::move(*mesh), a.direction, true};
+  }
   std::optional<Mesh> mesh = exact_union(a.mesh, b.mesh);
   if (!mesh) return std::nullopt;
-  const double volume = a.volume + b.volume;
   if (!sound_union(*mesh, volume)) {
     // Rounding can fold a new vertex a few ulps from an old one onto it.
     *mesh = welded(*mesh, a.mesh, b.mesh, 1e-12 * bounding_box(*mesh).diagonal());
     if (!sound_union(*mesh, volume)) return std::nullopt;
   }
+  return Merged{std::move(*mesh), a.direction, false};
+}
+
+std::optional<Merged> try_merge(const Block& a, const Block& b, const Candidate& c,
+                                double overhang_degrees, const RegionClipper* solid) {
+  std::optional<Merged> merged = sound_union_of(a, b, solid);
+  if (!merged) return std::nullopt;
   for (Direction d : c.directions) {
-    if (height_field(*mesh, d, overhang_degrees)) return Merged{std::move(*mesh), d};
+    if (height_field(merged->mesh, d, overhang_degrees)) {
+      merged->direction = d;
+      return merged;
+    }
   }
   return std::nullopt;
 }
@@ -283,6 +315,10 @@ Block merged_block(const Block& a, const Block& b, Merged merged) {
                              second.merged_orders.end());
   std::sort(block.merged_orders.begin(), block.merged_orders.end());
   block.volume = signed_volume(block.mesh);
+  if (!a.cells.empty() && !b.cells.empty()) {
+    block.cells = a.cells;
+    block.cells.insert(block.cells.end(), b.cells.begin(), b.cells.end());
+  }
   return block;
 }
 
@@ -378,11 +414,24 @@ struct FaceSides {
   }
 };
 
+// The parts of `cells` on one side of p[axis] = c (side 0: below), without empty ones.
+std::vector<Box> cells_on_side(const std::vector<Box>& cells, int axis, double c, int side) {
+  std::vector<Box> kept;
+  for (Box cell : cells) {
+    (side == 0 ? cell.hi : cell.lo)[axis] =
+        side == 0 ? std::min(cell.hi[axis], c) : std::max(cell.lo[axis], c);
+    if (cell.lo[axis] < cell.hi[axis]) kept.push_back(cell);
+  }
+  return kept;
+}
+
 // Greedy merging over a working set of blocks with their profiles.
 class Merger {
  public:
-  Merger(std::vector<Block>& blocks, const MergeRules& rules)
+  Merger(std::vector<Block>& blocks, const MergeRules& rules, const Mesh* solid)
       : blocks_(blocks), rules_(rules), profiles_(blocks.size()), ids_(blocks.size()) {
+    // The clipper that cut the blocks (build_blocks: the default snap tolerance).
+    if (solid != nullptr) solid_ = std::make_unique<RegionClipper>(*solid);
     std::iota(ids_.begin(), ids_.end(), 0);
     next_id_ = static_cast<int>(ids_.size());
     tbb::parallel_for(0, static_cast<int>(blocks_.size()),
@@ -432,11 +481,12 @@ class Merger {
     std::vector<std::optional<Merged>> unions(fresh.size());
     tbb::parallel_for(0, static_cast<int>(fresh.size()), [&](int k) {
       const Candidate& c = *fresh[k];
-      unions[k] = try_merge(blocks_[c.a], blocks_[c.b], c, overhang());
+      unions[k] = try_merge(blocks_[c.a], blocks_[c.b], c, overhang(), solid_.get());
     });
     for (std::size_t k = 0; k < fresh.size(); ++k) {
       ++stats_.unions;
       if (!unions[k]) ++stats_.rejected;
+      if (unions[k] && unions[k]->clipped) ++stats_.clipped;
       tried_[{ids_[fresh[k]->a], ids_[fresh[k]->b]}] = std::move(unions[k]);
     }
   }
@@ -508,6 +558,7 @@ class Merger {
     std::array<Part, 2> parts{Part{blocks_[t], {}}, Part{blocks_[t], {}}};
     for (int k = 0; k < 2; ++k) {
       parts[k].block.mesh = (*meshes)[k];
+      parts[k].block.cells = cells_on_side(blocks_[t].cells, axis, c, k);
       parts[k].block.volume = signed_volume(parts[k].block.mesh);
       parts[k].profile = profile(parts[k].block.mesh, overhang());
       if (!has_taker(t, parts[k].block, parts[k].profile)) return std::nullopt;
@@ -571,11 +622,12 @@ class Merger {
       Candidate c{j, t, pair_directions(neighbour, neighbour_profile, part, part_profile, rules_)};
       if (c.directions.empty()) continue;
       ++stats_.unions;
-      std::optional<Merged> merged = try_merge(neighbour, part, c, overhang());
+      std::optional<Merged> merged = try_merge(neighbour, part, c, overhang(), solid_.get());
       if (!merged) {
         ++stats_.rejected;
         continue;
       }
+      if (merged->clipped) ++stats_.clipped;
       taken[j] = merged_block(neighbour, part, std::move(*merged));
       return true;
     }
@@ -606,6 +658,7 @@ class Merger {
 
   std::vector<Block>& blocks_;
   const MergeRules& rules_;
+  std::unique_ptr<RegionClipper> solid_;  // null: unions by corefinement only
   std::vector<Profile> profiles_;
   std::vector<int> ids_;  // stable per block content, so that a union is computed once
   int next_id_ = 0;
@@ -617,8 +670,8 @@ class Merger {
 
 }  // namespace
 
-MergeStats merge_blocks(std::vector<Block>& blocks, const MergeRules& rules) {
-  return Merger(blocks, rules).run();
+MergeStats merge_blocks(std::vector<Block>& blocks, const MergeRules& rules, const Mesh* solid) {
+  return Merger(blocks, rules, solid).run();
 }
 
 }  // namespace hfb

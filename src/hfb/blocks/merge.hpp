@@ -33,6 +33,7 @@ struct MergeStats {
   int split = 0;     ///< small blocks cut in two parts that two merges took
   int unions = 0;    ///< exact unions computed for pairs that passed the quick tests
   int rejected = 0;  ///< of those, unions that were no valid block once rounded
+  int clipped = 0;   ///< of the valid ones, unions clipped from the solid (Block::cells)
   /// Blocks fewer than before.
   [[nodiscard]] int removed() const { return merged + split; }
 };
@@ -46,6 +47,10 @@ struct MergeStats {
 /// and its bounding box fits the chamber for d. The merged block takes d, the position of the
 /// earlier block (`order`, `source`) and records the other's positions in `merged_orders`.
 /// Unions are computed in parallel; the result does not depend on the thread count.
-MergeStats merge_blocks(std::vector<Block>& blocks, const MergeRules& rules);
+/// `solid`, when given, is the solid build_blocks cut the blocks from: a pair whose cells are
+/// known (Block::cells) is then united by clipping it, exactly and without the cost of a
+/// boolean on their glued faces, falling back to corefinement when that clip is not sound.
+MergeStats merge_blocks(std::vector<Block>& blocks, const MergeRules& rules,
+                        const Mesh* solid = nullptr);
 
 }  // namespace hfb

@@ -33,6 +33,39 @@ Region::Region(const Box& box, const std::vector<Box>& removed) : box_(box) {
   }
 }
 
+std::optional<Region> Region::union_of(const std::vector<Box>& cells, std::size_t max_cells) {
+  Region region;
+  for (const Box& c : cells) region.box_.extend(c);
+  std::size_t count = 1;
+  for (int a = 0; a < 3; ++a) {
+    std::vector<double>& planes = region.planes_[a];
+    for (const Box& c : cells) {
+      planes.push_back(c.lo[a]);
+      planes.push_back(c.hi[a]);
+    }
+    std::sort(planes.begin(), planes.end());
+    planes.erase(std::unique(planes.begin(), planes.end()), planes.end());
+    count *= planes.size() - 1;
+  }
+  if (count > max_cells) return std::nullopt;
+  const int nx = region.cell_count(0), ny = region.cell_count(1);
+  region.in_.assign(count, 0);
+  // Each box marks the cells between its planes.
+  const auto index = [&](int a, double p) {
+    const std::vector<double>& planes = region.planes_[a];
+    return static_cast<int>(std::lower_bound(planes.begin(), planes.end(), p) - planes.begin());
+  };
+  for (const Box& c : cells) {
+    for (int k = index(2, c.lo[2]); k < index(2, c.hi[2]); ++k) {
+      for (int j = index(1, c.lo[1]); j < index(1, c.hi[1]); ++j) {
+        for (int i = index(0, c.lo[0]); i < index(0, c.hi[0]); ++i)
+          region.in_[(static_cast<std::size_t>(k) * ny + j) * nx + i] = 1;
+      }
+    }
+  }
+  return region;
+}
+
 bool Region::inside(int i, int j, int k) const {
   const int nx = cell_count(0), ny = cell_count(1), nz = cell_count(2);
   if (i < 0 || j < 0 || k < 0 || i >= nx || j >= ny || k >= nz) return false;

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
+#include <optional>
 #include <vector>
 
 #include "hfb/core/geometry.hpp"
@@ -13,6 +15,9 @@ class Region {
  public:
   /// `box` minus the union of `removed` (boxes that do not overlap it may be included).
   Region(const Box& box, const std::vector<Box>& removed);
+  /// The union of `cells` (boxes with disjoint interiors, at least one), on the grid of all
+  /// their planes; nullopt when that grid would have more than `max_cells` cells.
+  static std::optional<Region> union_of(const std::vector<Box>& cells, std::size_t max_cells);
 
   [[nodiscard]] const Box& box() const { return box_; }
   [[nodiscard]] bool empty() const;
@@ -31,6 +36,8 @@ class Region {
   [[nodiscard]] bool inside(int i, int j, int k) const;
 
  private:
+  Region() = default;
+
   Box box_;
   std::array<std::vector<double>, 3> planes_;
   std::vector<char> in_;  ///< per cell, x fastest
