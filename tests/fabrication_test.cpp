@@ -51,6 +51,7 @@ Block block(const Mesh& mesh, Direction direction, int order) {
   b.mesh = mesh;
   b.direction = direction;
   b.order = order;
+  b.volume = signed_volume(mesh);
   return b;
 }
 
@@ -396,6 +397,28 @@ TEST(FabricationFiles, ReportTheBlockThatDoesNotFitTheChamberAndTheAssemblyOrder
   for (const char* file : {"fabrication/block-00.stl", "fabrication/block-01-height.png",
                            "fabrication/block-01-height.json", "assembly.3mf", "assembly.glb"})
     EXPECT_TRUE(fs::is_regular_file(dir / file)) << file;
+}
+
+TEST(FabricationFiles, ReportABlockThinnerThanAMillimetre) {
+  Decomposition d;
+  d.blocks.blocks = {block(box_mesh(Vec3(0, 0, 0), Vec3(50, 30, 10)), Direction::pos_z, 0),
+                     block(box_mesh(Vec3(0, 0, 10), Vec3(50, 0.25, 12)), Direction::pos_z, 1)};
+  const fs::path dir = test::scratch_dir("fabrication-thin");
+  nlohmann::json manifest;
+  const std::vector<std::string> warnings = write_fabrication(d, DecomposeOptions{}, dir, manifest);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("block-01 (stock 50.000 x 0.250 x 2.000 mm) is 0.250 mm thin"),
+            std::string::npos)
+      << warnings[0];
+  EXPECT_NE(warnings[0].find("25 mm^3"), std::string::npos) << warnings[0];
+  EXPECT_FALSE(manifest["blocks"][0]["fabrication"]["thin"].get<bool>());
+  EXPECT_TRUE(manifest["blocks"][1]["fabrication"]["thin"].get<bool>());
+  // In centimetres the same block is 2.5 mm thin: no warning.
+  DecomposeOptions cm;
+  cm.unit = Unit::cm;
+  nlohmann::json cm_manifest;
+  EXPECT_TRUE(
+      write_fabrication(d, cm, test::scratch_dir("fabrication-thin-cm"), cm_manifest).empty());
 }
 
 }  // namespace

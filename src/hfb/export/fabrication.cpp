@@ -1,6 +1,7 @@
 #include "hfb/export/fabrication.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -114,6 +115,30 @@ std::vector<std::string> check_chamber(const std::vector<Posed>& blocks, const V
   return warnings;
 }
 
+// Per block "thin"; one warning per block whose stock has a side under thin_stock_mm.
+std::vector<std::string> check_thin(const Decomposition& d, const std::vector<Posed>& blocks,
+                                    Unit unit, json& manifest) {
+  std::vector<std::string> warnings;
+  double total = 0.0;
+  for (const Block& b : d.blocks.blocks) total += b.volume;
+  const double mm_per_unit = millimetres_per_unit(unit);
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    const Vec3& stock = blocks[i].pose.stock_mm;
+    const bool thin = stock.minCoeff() < thin_stock_mm;
+    manifest["blocks"][i]["fabrication"]["thin"] = thin;
+    if (!thin) continue;
+    const double volume = d.blocks.blocks[i].volume;
+    char text[192];
+    std::snprintf(text, sizeof text,
+                  ") is %.3f mm thin, under %.3g mm: hard to clamp and mill; it holds %.3g mm^3, "
+                  "%.2g of all blocks",
+                  stock.minCoeff(), thin_stock_mm, volume * std::pow(mm_per_unit, 3),
+                  total > 0.0 ? volume / total : 0.0);
+    warnings.push_back(blocks[i].laid.name + " (stock " + stock_text(stock) + text);
+  }
+  return warnings;
+}
+
 json steps_json(const std::vector<AssemblyStep>& steps) {
   json result = json::array();
   for (const AssemblyStep& s : steps) {
@@ -174,6 +199,7 @@ std::vector<std::string> write_fabrication(const Decomposition& d, const Decompo
   const double resolution = pixels_per_mm(blocks, options);
   write_block_files(blocks, resolution, folder, manifest);
   std::vector<LaidBlock> laid;
+  laid.reserve(blocks.size());
   for (const Posed& p : blocks) laid.push_back(p.laid);
   write_threemf(laid, folder / "assembly.3mf");
   write_glb(laid, folder / "assembly.glb");
@@ -184,6 +210,8 @@ std::vector<std::string> write_fabrication(const Decomposition& d, const Decompo
                              {"assembly_glb", "assembly.glb"}};
   std::vector<std::string> warnings;
   if (options.chamber_mm) warnings = check_chamber(blocks, *options.chamber_mm, manifest);
+  const std::vector<std::string> thin = check_thin(d, blocks, options.unit, manifest);
+  warnings.insert(warnings.end(), thin.begin(), thin.end());
   const std::vector<std::string> stuck = plan(d, blocks, manifest);
   warnings.insert(warnings.end(), stuck.begin(), stuck.end());
   return warnings;

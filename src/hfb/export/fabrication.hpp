@@ -21,6 +21,9 @@ namespace hfb {
 /// A stock extent may exceed the chamber by this much, millimetres (rounding of blocks grown
 /// exactly to the chamber's size).
 inline constexpr double chamber_tolerance_mm = 1e-6;
+/// A block whose stock is thinner than this along some side, millimetres, is reported: too thin
+/// to clamp and mill reliably (e.g. a sliver left where two boxes nearly share a face).
+inline constexpr double thin_stock_mm = 1.0;
 /// Contact tolerance of the assembly's sweep test, as a fraction of the bounding-box diagonal
 /// of all blocks.
 inline constexpr double assembly_tolerance_fraction = 1e-6;
@@ -31,8 +34,8 @@ inline constexpr int default_heightmap_pixels = 1024;
 /// Writes the files into `folder` (the staged output folder) and adds their description to
 /// `manifest` (decomposition.json's content: per block "fabrication", top level
 /// "fabrication", "chamber" when a chamber is given, and "assembly"). Returns one line per
-/// problem the user must know of: a block that does not fit the chamber, a block that cannot
-/// slide into place.
+/// problem the user must know of: a block that does not fit the chamber, a block thinner than
+/// thin_stock_mm, a block that cannot slide into place.
 std::vector<std::string> write_fabrication(const Decomposition& d, const DecomposeOptions& options,
                                            const std::filesystem::path& folder,
                                            nlohmann::json& manifest);
