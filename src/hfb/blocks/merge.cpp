@@ -261,7 +261,13 @@ std::optional<Mesh> clipped_union(const RegionClipper& solid, const Block& a, co
   const std::optional<Region> region = Region::union_of(cells, max_union_cells);
   if (!region) return std::nullopt;
   ClippedSolid cut = solid.clip(*region);
-  if (!cut.defects.ok()) return std::nullopt;
+  // The clipper's defects cover closedness, manifoldness, zero areas and crossings.
+  const double volume = a.volume + b.volume;
+  if (!cut.defects.ok() || cut.mesh.faces.empty() ||
+      topology::face_components(cut.mesh, topology::build_edge_table(cut.mesh)).count != 1 ||
+      std::abs(signed_volume(cut.mesh) - volume) > 1e-9 * volume) {
+    return std::nullopt;
+  }
   return std::move(cut.mesh);
 }
 
@@ -271,7 +277,7 @@ std::optional<Merged> sound_union_of(const Block& a, const Block& b, const Regio
   const double volume = a.volume + b.volume;
   if (solid != nullptr && !a.cells.empty() && !b.cells.empty()) {
     std::optional<Mesh> mesh = clipped_union(*solid, a, b);
-    if (mesh && sound_union(*mesh, volume)) return Merged{std::move(*mesh), a.direction, true};
+    if (mesh) return Merged{std::move(*mesh), a.direction, true};
   }
   std::optional<Mesh> mesh = exact_union(a.mesh, b.mesh);
   if (!mesh) return std::nullopt;
