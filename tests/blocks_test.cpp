@@ -291,8 +291,23 @@ TEST(BuildBlocks, ABlockKnowsItsCellsWhenItIsItsRegionsOnlyPiece) {
       torus, resolved({box(-2, 0.5, -1, 2, 2, 1), box(-2, -0.1, -1, 2, 2, 1)}, Direction::pos_z));
   ASSERT_EQ(pieces.blocks.size(), 3u);
   EXPECT_EQ(pieces.blocks[0].cells, std::vector<Box>{box(-2, 0.5, -1, 2, 2, 1)});
-  EXPECT_TRUE(pieces.blocks[1].cells.empty());  // the slab's region holds two pieces
+  EXPECT_TRUE(pieces.blocks[1].cells.empty());  // the slab's two pieces share its one cell
   EXPECT_TRUE(pieces.blocks[2].cells.empty());
+
+  // With a slab through the axis taken first, the ring's halves lie in cells of their own:
+  // each knows them, and the solid inside them is that half.
+  const BlocksResult halves = build_blocks(
+      torus, resolved({box(-0.2, -2, -1, 0.2, 2, 1), box(-2, -2, -1, 2, 2, 1)}, Direction::pos_z));
+  ASSERT_EQ(halves.blocks.size(), 4u);  // two bits of the ring in the slab, two halves
+  const RegionClipper clipper(torus);
+  for (int k = 2; k < 4; ++k) {
+    const Block& half = halves.blocks[k];
+    ASSERT_FALSE(half.cells.empty()) << k;
+    const std::optional<Region> cells = Region::union_of(half.cells, 1000);
+    ASSERT_TRUE(cells.has_value());
+    EXPECT_NEAR(signed_volume(clipper.clip(*cells).mesh), half.volume, 1e-12);
+    EXPECT_GT(half.volume, 0.0);
+  }
 
   const Mesh solid = shapes::box();  // [0, 2]^3: a corner bite, then the rest
   const BlocksResult corner = build_blocks(

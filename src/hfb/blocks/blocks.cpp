@@ -1,7 +1,9 @@
 #include "hfb/blocks/blocks.hpp"
 
 #include <algorithm>
+#include <array>
 #include <numeric>
+#include <optional>
 #include <string>
 
 #include <tbb/parallel_for.h>
@@ -107,15 +109,102 @@ Mesh piece_mesh(const ClippedSolid& cut, const Piece& piece) {
   return mesh;
 }
 
+// The cell of `region` whose closure holds face t of a clip of it, on the face's material side
+// when the face lies in a grid plane; nullopt if none does (never expected of a clip).
+std::optional<std::array<int, 3>> face_cell(const Region& region, const Mesh& mesh,
+                                            const Triangle& t) {
+  const Vec3 &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+  const Vec3 normal = (b - a).cross(c - a);
+  std::array<int, 3> cell{};
+  for (int axis = 0; axis < 3; ++axis) {
+    const std::vector<double>& planes = region.planes()[axis];
+    const double lo = std::min({a[axis], b[axis], c[axis]});
+    const double hi = std::max({a[axis], b[axis], c[axis]});
+    int i =
+        static_cast<int>(std::upper_bound(planes.begin(), planes.end(), lo) - planes.begin()) - 1;
+    if (lo == hi && i >= 0 && planes[i] == lo && normal[axis] > 0.0) --i;  // material below
+    if (i < 0 || i >= region.cell_count(axis) || hi > planes[i + 1]) return std::nullopt;
+    cell[axis] = i;
+  }
+  return cell;
+}
+
+// Owners of a region's cells (piece_cells): a piece's index, or one of these.
+constexpr int no_piece = -1, shared_cell = -2;
+
+// The cells `start` and the cells owned by no piece reachable from them through such cells.
+std::vector<char> reachable_cells(const Region& region, const std::vector<int>& owner,
+                                  const std::vector<std::size_t>& start) {
+  std::vector<char> selected(region.cell_total(), 0);
+  std::vector<std::array<int, 3>> stack;
+  const std::size_t nx = region.cell_count(0), ny = region.cell_count(1);
+  for (std::size_t index : start) {
+    if (selected[index]) continue;
+    selected[index] = 1;
+    stack.push_back({static_cast<int>(index % nx), static_cast<int>(index / nx % ny),
+                     static_cast<int>(index / nx / ny)});
+  }
+  while (!stack.empty()) {
+    const std::array<int, 3> at = stack.back();
+    stack.pop_back();
+    for (int axis = 0; axis < 3; ++axis) {
+      for (int step : {-1, 1}) {
+        std::array<int, 3> next = at;
+        next[axis] += step;
+        if (!region.inside(next[0], next[1], next[2])) continue;
+        const std::size_t index = region.cell_index(next[0], next[1], next[2]);
+        if (selected[index] || owner[index] != no_piece) continue;
+        selected[index] = 1;
+        stack.push_back(next);
+      }
+    }
+  }
+  return selected;
+}
+
+// Per piece of a clip of `region`, boxes in which the solid is exactly that piece: the cells
+// holding its faces (each holding no other piece's) and the cells without faces reachable
+// from them through such cells (wholly inside the solid, so the piece's, or wholly outside);
+// empty for a piece sharing a cell with another.
+std::vector<std::vector<Box>> piece_cells(const Region& region, const ClippedSolid& cut,
+                                          const std::vector<Piece>& pieces) {
+  const int count = static_cast<int>(pieces.size());
+  std::vector<std::vector<Box>> cells(count);
+  if (count == 1) {
+    cells[0] = region.box_partition();
+    return cells;
+  }
+  std::vector<int> owner(region.cell_total(), no_piece);
+  std::vector<std::vector<std::size_t>> own(count);
+  for (int p = 0; p < count; ++p) {
+    for (int f : pieces[p].faces) {
+      const auto cell = face_cell(region, cut.mesh, cut.mesh.faces[f]);
+      if (!cell) return cells;
+      const std::size_t index = region.cell_index((*cell)[0], (*cell)[1], (*cell)[2]);
+      int& o = owner[index];
+      o = o == no_piece || o == p ? p : shared_cell;
+      own[p].push_back(index);
+    }
+  }
+  for (int p = 0; p < count; ++p) {
+    if (std::any_of(own[p].begin(), own[p].end(), [&](std::size_t i) { return owner[i] != p; }))
+      continue;
+    cells[p] = region.box_partition(reachable_cells(region, owner, own[p]));
+  }
+  return cells;
+}
+
 struct RegionResult {
   std::vector<Block> blocks;
   BlocksStats stats;
 };
 
-// `cells`: the boxes that were clipped; a lone piece is exactly the solid inside them.
-void add_pieces(const ClippedSolid& cut, const std::vector<Piece>& pieces, const ResolvedBox& box,
-                int order, const std::vector<Box>& cells, RegionResult& out) {
-  for (const Piece& p : pieces) {
+// The pieces of a clip of `region` that carry input surface, as blocks of `box`.
+void add_pieces(const Region& region, const ClippedSolid& cut, const std::vector<Piece>& pieces,
+                const ResolvedBox& box, int order, RegionResult& out) {
+  const std::vector<std::vector<Box>> cells = piece_cells(region, cut, pieces);
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    const Piece& p = pieces[k];
     Mesh mesh = piece_mesh(cut, p);
     const double volume = signed_volume(mesh);
     if (!p.carries_surface) {
@@ -130,7 +219,7 @@ void add_pieces(const ClippedSolid& cut, const std::vector<Piece>& pieces, const
     block.order = order;
     block.source = box.source;
     block.volume = volume;
-    if (pieces.size() == 1) block.cells = cells;
+    block.cells = cells[k];
     const int axis = axis_of(box.direction), sign = sign_of(box.direction);
     double base = sign * block.mesh.vertices[0][axis];
     for (const Vec3& v : block.mesh.vertices) base = std::min(base, sign * v[axis]);
@@ -164,19 +253,20 @@ RegionResult region_blocks(const RegionClipper& clipper, const std::vector<Resol
       return is_height_field(cut, p, order[i].direction);
     });
     if (valid) {
-      add_pieces(cut, pieces, order[i], i, region.box_partition(), out);
+      add_pieces(region, cut, pieces, order[i], i, out);
       return out;
     }
   }
   ++out.stats.partitioned_regions;
   for (const Box& part : region.box_partition()) {
-    const ClippedSolid cell = clipper.clip(Region(part, {}));
+    const Region box_region(part, {});
+    const ClippedSolid cell = clipper.clip(box_region);
     if (!cell.defects.cut_ok()) {
       throw SolverError("blocks: the solid inside a box of region " + std::to_string(i) +
                         " is not a 2-manifold (the solid touches itself along the box's " +
                         "boundary); try other box options");
     }
-    if (!cell.mesh.empty()) add_pieces(cell, split_pieces(cell), order[i], i, {part}, out);
+    if (!cell.mesh.empty()) add_pieces(box_region, cell, split_pieces(cell), order[i], i, out);
   }
   return out;
 }

@@ -23,8 +23,8 @@ struct Block {
   std::vector<int> merged_orders;
   double volume = 0.0;  ///< model units cubed
   /// Boxes with disjoint interiors in which the solid is exactly this block (its region's
-  /// box partition, when the region held this one piece); empty when not known. Merging
-  /// unites two such blocks by one clip of the solid instead of a boolean of their meshes.
+  /// box partition, or for one of several pieces the cells it holds alone); empty when not
+  /// known. Merging unites two such blocks by one clip of the solid, not a mesh boolean.
   std::vector<Box> cells;
 };
 

@@ -1,6 +1,7 @@
 #include "hfb/blocks/region.hpp"
 
 #include <algorithm>
+#include <cassert>
 
 namespace hfb {
 
@@ -81,10 +82,15 @@ bool Region::is_box() const {
 }
 
 std::vector<Box> Region::box_partition() const {
+  return box_partition(in_);
+}
+
+std::vector<Box> Region::box_partition(const std::vector<char>& selected) const {
+  assert(selected.size() == in_.size());
   const int nx = cell_count(0), ny = cell_count(1), nz = cell_count(2);
   std::vector<char> taken(in_.size(), 0);
   const auto free_cell = [&](int i, int j, int k) {
-    return inside(i, j, k) && !taken[(static_cast<std::size_t>(k) * ny + j) * nx + i];
+    return inside(i, j, k) && selected[cell_index(i, j, k)] && !taken[cell_index(i, j, k)];
   };
   std::vector<Box> boxes;
   for (int k = 0; k < nz; ++k) {

@@ -25,6 +25,14 @@ class Region {
   [[nodiscard]] bool is_box() const;
   /// Disjoint boxes whose union is the region (cells merged greedily, deterministic).
   [[nodiscard]] std::vector<Box> box_partition() const;
+  /// The same for the cells of the region whose flag in `selected` (one per cell, x fastest,
+  /// as cell_index) is set.
+  [[nodiscard]] std::vector<Box> box_partition(const std::vector<char>& selected) const;
+  /// Index of cell (i, j, k) in per-cell arrays: x fastest.
+  [[nodiscard]] std::size_t cell_index(int i, int j, int k) const {
+    return (static_cast<std::size_t>(k) * cell_count(1) + j) * cell_count(0) + i;
+  }
+  [[nodiscard]] std::size_t cell_total() const { return in_.size(); }
   /// The planes of the cell grid per axis, sorted: the box's two faces and the faces of the
   /// removed boxes strictly inside it.
   [[nodiscard]] const std::array<std::vector<double>, 3>& planes() const { return planes_; }
