@@ -35,6 +35,7 @@ Region::Region(const Box& box, const std::vector<Box>& removed) : box_(box) {
 }
 
 std::optional<Region> Region::union_of(const std::vector<Box>& cells, std::size_t max_cells) {
+  assert(!cells.empty());
   Region region;
   for (const Box& c : cells) region.box_.extend(c);
   std::size_t count = 1;
