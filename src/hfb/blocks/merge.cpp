@@ -253,6 +253,13 @@ Mesh welded(const Mesh& mesh, const Mesh& first, const Mesh& second, double tole
   return out;
 }
 
+// A clip that is one closed solid: the clipper's defects cover closedness, manifoldness, zero
+// areas and crossings.
+bool one_sound_solid(const ClippedSolid& cut) {
+  return cut.defects.ok() && !cut.mesh.faces.empty() &&
+         topology::face_components(cut.mesh, topology::build_edge_table(cut.mesh)).count == 1;
+}
+
 // The solid inside the cells of both blocks, which is exactly their union (Block::cells):
 // one clip of the solid, with no coplanar contact faces for a boolean to intersect.
 std::optional<Mesh> clipped_union(const RegionClipper& solid, const Block& a, const Block& b) {
@@ -261,11 +268,8 @@ std::optional<Mesh> clipped_union(const RegionClipper& solid, const Block& a, co
   const std::optional<Region> region = Region::union_of(cells, max_union_cells);
   if (!region) return std::nullopt;
   ClippedSolid cut = solid.clip(*region);
-  // The clipper's defects cover closedness, manifoldness, zero areas and crossings.
   const double volume = a.volume + b.volume;
-  if (!cut.defects.ok() || cut.mesh.faces.empty() ||
-      topology::face_components(cut.mesh, topology::build_edge_table(cut.mesh)).count != 1 ||
-      std::abs(signed_volume(cut.mesh) - volume) > 1e-9 * volume) {
+  if (!one_sound_solid(cut) || std::abs(signed_volume(cut.mesh) - volume) > 1e-9 * volume) {
     return std::nullopt;
   }
   return std::move(cut.mesh);
@@ -377,11 +381,7 @@ std::optional<std::array<Mesh, 2>> split_at(const RegionClipper& clipper, const 
     Box half = around;
     (side == 0 ? half.hi : half.lo)[axis] = c;
     ClippedSolid cut = clipper.clip(Region(half, {}));
-    // The clipper's defects cover closedness, manifoldness, zero areas and crossings.
-    if (!cut.defects.ok() || cut.mesh.faces.empty() ||
-        topology::face_components(cut.mesh, topology::build_edge_table(cut.mesh)).count != 1) {
-      return std::nullopt;
-    }
+    if (!one_sound_solid(cut)) return std::nullopt;
     parts[side] = std::move(cut.mesh);
   }
   const double total = signed_volume(parts[0]) + signed_volume(parts[1]);
