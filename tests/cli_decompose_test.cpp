@@ -116,6 +116,9 @@ TEST(CliDecompose, TouchingBlocksWhoseUnionIsABlockAreMerged) {
   ASSERT_FALSE(apart.empty());
   ASSERT_FALSE(merged.empty());
   EXPECT_EQ(apart["figures"]["merged_pairs"], 0);
+  EXPECT_FALSE(apart["options"]["merge_blocks"].get<bool>());
+  EXPECT_TRUE(merged["options"]["merge_blocks"].get<bool>());
+  EXPECT_EQ(merged["options"]["split_below"].get<double>(), 0.05);
   const int pairs = merged["figures"]["merged_pairs"].get<int>();
   EXPECT_GE(pairs, 1);
   EXPECT_EQ(merged["blocks"].size() + pairs, apart["blocks"].size());
@@ -142,6 +145,9 @@ TEST(CliDecompose, BadArgumentsAndInputsGetTheirExitCodes) {
   const std::string out = (dir / "out").string();
   EXPECT_EQ(run_cli({"decompose", input.string(), "-o", out, "--max-height", "-1"}).exit_code, 2);
   EXPECT_EQ(run_cli({"decompose", input.string(), "-o", out, "--growth", "magic"}).exit_code, 2);
+  const auto split = run_cli({"decompose", input.string(), "-o", out, "--split-below", "1.5"});
+  EXPECT_EQ(split.exit_code, 2);
+  EXPECT_NE(split.err.find("--split-below"), std::string::npos) << split.err;
   EXPECT_EQ(run_cli({"decompose", input.string()}).exit_code, 2);  // no -o
   const auto missing = run_cli({"decompose", (dir / "nothing.obj").string(), "-o", out});
   EXPECT_EQ(missing.exit_code, 3);

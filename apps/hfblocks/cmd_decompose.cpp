@@ -201,6 +201,13 @@ void add_decompose_command(CLI::App& root, int& exit_status) {
                     "blocks under 5 % of the solid are split between two neighbours that take "
                     "the parts)");
   command
+      ->add_option("--split-below", args->options.split_below,
+                   "With merging: a block under this fraction of the solid's volume that no "
+                   "neighbour takes whole may be split in two parts that two neighbours take; "
+                   "[0, 1], 0 = never")
+      ->check(CLI::Range(0.0, 1.0))
+      ->default_str("0.05");
+  command
       ->add_option("--grid-spacing", args->options.field.grid.spacing_scale,
                    "Field grid spacing as a multiple of the mean edge length (0, 100]")
       ->default_str("1");

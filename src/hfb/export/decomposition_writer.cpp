@@ -65,6 +65,8 @@ json options_json(const DecomposeOptions& o) {
       {"random_seed", o.grow.random_seed},
       {"candidate_sets", o.candidate_sets},
       {"reseed_below", o.grow.reseed_below},
+      {"merge_blocks", o.merge_blocks},
+      {"split_below", o.split_below},
       {"cover_time_limit_seconds", o.cover.time_limit_seconds},
       {"angle_tolerance_degrees", o.validate.angle_tolerance_deg},
   };
