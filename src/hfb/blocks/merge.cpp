@@ -260,12 +260,18 @@ bool one_sound_solid(const ClippedSolid& cut) {
          topology::face_components(cut.mesh, topology::build_edge_table(cut.mesh)).count == 1;
 }
 
+// The cells of both blocks (those of their union, Block::cells); empty unless both are known.
+std::vector<Box> joined_cells(const Block& a, const Block& b) {
+  if (a.cells.empty() || b.cells.empty()) return {};
+  std::vector<Box> cells = a.cells;
+  cells.insert(cells.end(), b.cells.begin(), b.cells.end());
+  return cells;
+}
+
 // The solid inside the cells of both blocks, which is exactly their union (Block::cells):
 // one clip of the solid, with no coplanar contact faces for a boolean to intersect.
 std::optional<Mesh> clipped_union(const RegionClipper& solid, const Block& a, const Block& b) {
-  std::vector<Box> cells = a.cells;
-  cells.insert(cells.end(), b.cells.begin(), b.cells.end());
-  const std::optional<Region> region = Region::union_of(cells, max_union_cells);
+  const std::optional<Region> region = Region::union_of(joined_cells(a, b), max_union_cells);
   if (!region) return std::nullopt;
   ClippedSolid cut = solid.clip(*region);
   const double volume = a.volume + b.volume;
@@ -325,10 +331,7 @@ Block merged_block(const Block& a, const Block& b, Merged merged) {
                              second.merged_orders.end());
   std::sort(block.merged_orders.begin(), block.merged_orders.end());
   block.volume = signed_volume(block.mesh);
-  if (!a.cells.empty() && !b.cells.empty()) {
-    block.cells = a.cells;
-    block.cells.insert(block.cells.end(), b.cells.begin(), b.cells.end());
-  }
+  block.cells = joined_cells(a, b);
   return block;
 }
 

@@ -28,7 +28,7 @@ Region::Region(const Box& box, const std::vector<Box>& removed) : box_(box) {
         const bool cut = std::any_of(removed.begin(), removed.end(), [&](const Box& r) {
           return r.overlaps_interior(box) && r.contains(centre);
         });
-        in_[(static_cast<std::size_t>(k) * ny + j) * nx + i] = cut ? 0 : 1;
+        in_[cell_index(i, j, k)] = cut ? 0 : 1;
       }
     }
   }
@@ -50,7 +50,6 @@ std::optional<Region> Region::union_of(const std::vector<Box>& cells, std::size_
     count *= planes.size() - 1;
   }
   if (count > max_cells) return std::nullopt;
-  const int nx = region.cell_count(0), ny = region.cell_count(1);
   region.in_.assign(count, 0);
   // Each box marks the cells between its planes.
   const auto index = [&](int a, double p) {
@@ -61,7 +60,7 @@ std::optional<Region> Region::union_of(const std::vector<Box>& cells, std::size_
     for (int k = index(2, c.lo[2]); k < index(2, c.hi[2]); ++k) {
       for (int j = index(1, c.lo[1]); j < index(1, c.hi[1]); ++j) {
         for (int i = index(0, c.lo[0]); i < index(0, c.hi[0]); ++i)
-          region.in_[(static_cast<std::size_t>(k) * ny + j) * nx + i] = 1;
+          region.in_[region.cell_index(i, j, k)] = 1;
       }
     }
   }
@@ -71,7 +70,7 @@ std::optional<Region> Region::union_of(const std::vector<Box>& cells, std::size_
 bool Region::inside(int i, int j, int k) const {
   const int nx = cell_count(0), ny = cell_count(1), nz = cell_count(2);
   if (i < 0 || j < 0 || k < 0 || i >= nx || j >= ny || k >= nz) return false;
-  return in_[(static_cast<std::size_t>(k) * ny + j) * nx + i] != 0;
+  return in_[cell_index(i, j, k)] != 0;
 }
 
 bool Region::empty() const {
@@ -116,8 +115,7 @@ std::vector<Box> Region::box_partition(const std::vector<char>& selected) const 
         while (k1 < nz && slab_free(k1)) ++k1;
         for (int kk = k; kk < k1; ++kk) {
           for (int jj = j; jj < j1; ++jj) {
-            for (int ii = i; ii < i1; ++ii)
-              taken[(static_cast<std::size_t>(kk) * ny + jj) * nx + ii] = 1;
+            for (int ii = i; ii < i1; ++ii) taken[cell_index(ii, jj, kk)] = 1;
           }
         }
         boxes.push_back({Vec3(planes_[0][i], planes_[1][j], planes_[2][k]),

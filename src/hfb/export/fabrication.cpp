@@ -130,11 +130,11 @@ std::vector<std::string> check_thin(const Decomposition& d, const std::vector<Po
     const double volume = d.blocks.blocks[i].volume;
     char text[192];
     std::snprintf(text, sizeof text,
-                  ") is %.3f mm thin, under %.3g mm: hard to clamp and mill; it holds %.3g mm^3, "
+                  "is %.3f mm thin, under %.3g mm: hard to clamp and mill; it holds %.3g mm^3, "
                   "%.2g of all blocks",
                   stock.minCoeff(), thin_stock_mm, volume * std::pow(mm_per_unit, 3),
                   total > 0.0 ? volume / total : 0.0);
-    warnings.push_back(blocks[i].laid.name + " (stock " + stock_text(stock) + text);
+    warnings.push_back(blocks[i].laid.name + " (stock " + stock_text(stock) + ") " + text);
   }
   return warnings;
 }
