@@ -285,29 +285,39 @@ TEST(BuildBlocks, DisconnectedRegionsGiveOneBlockPerPiece) {
   EXPECT_LT(result.blocks[1].mesh.vertices[0].x() * result.blocks[2].mesh.vertices[0].x(), 0.0);
 }
 
-TEST(BuildBlocks, ABlockKnowsItsCellsWhenItIsItsRegionsOnlyPiece) {
+TEST(BuildBlocks, ABlockKnowsItsCells) {
   const Mesh torus = shapes::torus();
   const BlocksResult pieces = build_blocks(
       torus, resolved({box(-2, 0.5, -1, 2, 2, 1), box(-2, -0.1, -1, 2, 2, 1)}, Direction::pos_z));
   ASSERT_EQ(pieces.blocks.size(), 3u);
   EXPECT_EQ(pieces.blocks[0].cells, std::vector<Box>{box(-2, 0.5, -1, 2, 2, 1)});
-  EXPECT_TRUE(pieces.blocks[1].cells.empty());  // the slab's two pieces share its one cell
-  EXPECT_TRUE(pieces.blocks[2].cells.empty());
+  // The slab's two pieces share its one cell, which is sliced between them across x.
+  const RegionClipper clipper(torus);
+  const auto expect_exact_cells = [&](const Block& piece, const std::string& what) {
+    ASSERT_FALSE(piece.cells.empty()) << what;
+    const std::optional<Region> cells = Region::union_of(piece.cells, 1000);
+    ASSERT_TRUE(cells.has_value()) << what;
+    EXPECT_NEAR(signed_volume(clipper.clip(*cells).mesh), piece.volume, 1e-12) << what;
+    EXPECT_GT(piece.volume, 0.0) << what;
+  };
+  for (int k = 1; k < 3; ++k) {
+    expect_exact_cells(pieces.blocks[k], "slab piece " + std::to_string(k));
+    ASSERT_EQ(pieces.blocks[k].cells.size(), 1u);
+    const Box& slab = pieces.blocks[k].cells[0];
+    EXPECT_EQ(slab.lo.y(), -0.1);
+    EXPECT_EQ(slab.hi.y(), 0.5);
+    EXPECT_TRUE(slab.lo.x() == -2 || slab.hi.x() == 2) << "a slab reaches the cell's wall";
+  }
+  EXPECT_EQ(pieces.blocks[1].cells[0].hi.x() == pieces.blocks[2].cells[0].lo.x() ||
+                pieces.blocks[2].cells[0].hi.x() == pieces.blocks[1].cells[0].lo.x(),
+            true);
 
   // With a slab through the axis taken first, the ring's halves lie in cells of their own:
   // each knows them, and the solid inside them is that half.
   const BlocksResult halves = build_blocks(
       torus, resolved({box(-0.2, -2, -1, 0.2, 2, 1), box(-2, -2, -1, 2, 2, 1)}, Direction::pos_z));
   ASSERT_EQ(halves.blocks.size(), 4u);  // two bits of the ring in the slab, two halves
-  const RegionClipper clipper(torus);
-  for (int k = 2; k < 4; ++k) {
-    const Block& half = halves.blocks[k];
-    ASSERT_FALSE(half.cells.empty()) << k;
-    const std::optional<Region> cells = Region::union_of(half.cells, 1000);
-    ASSERT_TRUE(cells.has_value());
-    EXPECT_NEAR(signed_volume(clipper.clip(*cells).mesh), half.volume, 1e-12);
-    EXPECT_GT(half.volume, 0.0);
-  }
+  for (int k = 2; k < 4; ++k) expect_exact_cells(halves.blocks[k], "half " + std::to_string(k));
 
   const Mesh solid = shapes::box();  // [0, 2]^3: a corner bite, then the rest
   const BlocksResult corner = build_blocks(

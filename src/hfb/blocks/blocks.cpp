@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <map>
 #include <numeric>
 #include <optional>
 #include <string>
@@ -162,10 +163,74 @@ std::vector<char> reachable_cells(const Region& region, const std::vector<int>& 
   return selected;
 }
 
+// A cell holding faces of several pieces, cut across one axis into slabs of which each holds
+// the faces of one piece only: the solid in such a slab is that piece's (a part of the solid
+// in it without faces there would fill it). Found when the pieces' extents along the axis
+// are apart; the cuts lie halfway between them.
+struct SlicedCell {
+  int axis = 0;
+  std::vector<std::pair<int, Box>> slabs;  // piece, slab; along the axis
+};
+
+std::optional<SlicedCell> slice_cell(const Box& cell, std::vector<std::pair<int, Box>> extents) {
+  for (int axis = 0; axis < 3; ++axis) {
+    std::sort(extents.begin(), extents.end(),
+              [&](const auto& x, const auto& y) { return x.second.lo[axis] < y.second.lo[axis]; });
+    bool apart = true;
+    for (std::size_t k = 0; k + 1 < extents.size() && apart; ++k) {
+      apart = extents[k].second.hi[axis] < extents[k + 1].second.lo[axis];
+    }
+    if (!apart) continue;
+    SlicedCell sliced{axis, {}};
+    Box slab = cell;
+    for (std::size_t k = 0; k < extents.size(); ++k) {
+      slab.hi[axis] = k + 1 < extents.size()
+                          ? 0.5 * (extents[k].second.hi[axis] + extents[k + 1].second.lo[axis])
+                          : cell.hi[axis];
+      sliced.slabs.emplace_back(extents[k].first, slab);
+      slab.lo[axis] = slab.hi[axis];
+    }
+    return sliced;
+  }
+  return std::nullopt;
+}
+
+Box cell_box(const Region& region, const std::array<int, 3>& cell) {
+  Box box;
+  for (int axis = 0; axis < 3; ++axis) {
+    box.lo[axis] = region.planes()[axis][cell[axis]];
+    box.hi[axis] = region.planes()[axis][cell[axis] + 1];
+  }
+  return box;
+}
+
+// Piece p's slab of a sliced cell, and the faceless cells beyond the cell's walls across the
+// slicing axis that only that slab touches (the first slab's low wall, the last's high one),
+// to start the search for p's faceless cells from.
+void add_slab(const Region& region, const SlicedCell& sliced, const std::array<int, 3>& cell, int p,
+              const std::vector<int>& owner, std::vector<std::size_t>& start,
+              std::vector<Box>& slabs) {
+  const int last = static_cast<int>(sliced.slabs.size()) - 1;
+  for (int k = 0; k <= last; ++k) {
+    if (sliced.slabs[k].first != p) continue;
+    slabs.push_back(sliced.slabs[k].second);
+    for (const auto& [end, step] : {std::pair{0, -1}, std::pair{last, 1}}) {
+      if (k != end) continue;
+      std::array<int, 3> next = cell;
+      next[sliced.axis] += step;
+      if (!region.inside(next[0], next[1], next[2])) continue;
+      const std::size_t index = region.cell_index(next[0], next[1], next[2]);
+      if (owner[index] == no_piece) start.push_back(index);
+    }
+  }
+}
+
 // Per piece of a clip of `region`, boxes in which the solid is exactly that piece: the cells
-// holding its faces (each holding no other piece's) and the cells without faces reachable
-// from them through such cells (wholly inside the solid, so the piece's, or wholly outside);
-// empty for a piece sharing a cell with another.
+// holding its faces (each holding no other piece's, or its slab of a cell that several share,
+// slice_cell) and the cells without faces reachable from them through such cells (wholly
+// inside the solid, so the piece's, or wholly outside); empty for a piece sharing a cell that
+// does not slice. Merging checks the volume of what these cells clip, so cells that miss
+// material only cost a slower union.
 std::vector<std::vector<Box>> piece_cells(const Region& region, const ClippedSolid& cut,
                                           const std::vector<Piece>& pieces) {
   const int count = static_cast<int>(pieces.size());
@@ -176,20 +241,47 @@ std::vector<std::vector<Box>> piece_cells(const Region& region, const ClippedSol
   }
   std::vector<int> owner(region.cell_total(), no_piece);
   std::vector<std::vector<std::size_t>> own(count);
+  // Per cell, the extent of each piece's faces in it.
+  std::map<std::size_t, std::map<int, Box>> extents;
+  std::map<std::size_t, std::array<int, 3>> position;
   for (int p = 0; p < count; ++p) {
     for (int f : pieces[p].faces) {
-      const auto cell = face_cell(region, cut.mesh, cut.mesh.faces[f]);
+      const Triangle& t = cut.mesh.faces[f];
+      const auto cell = face_cell(region, cut.mesh, t);
       if (!cell) return cells;
       const std::size_t index = region.cell_index((*cell)[0], (*cell)[1], (*cell)[2]);
       int& o = owner[index];
       o = o == no_piece || o == p ? p : shared_cell;
       own[p].push_back(index);
+      position[index] = *cell;
+      for (int v : t) extents[index][p].extend(cut.mesh.vertices[v]);
     }
   }
+  std::map<std::size_t, SlicedCell> sliced;
+  for (const auto& [index, by_piece] : extents) {
+    if (owner[index] != shared_cell) continue;
+    const auto s =
+        slice_cell(cell_box(region, position[index]), {by_piece.begin(), by_piece.end()});
+    if (s) sliced[index] = *s;
+  }
   for (int p = 0; p < count; ++p) {
-    if (std::any_of(own[p].begin(), own[p].end(), [&](std::size_t i) { return owner[i] != p; }))
-      continue;
-    cells[p] = region.box_partition(reachable_cells(region, owner, own[p]));
+    std::sort(own[p].begin(), own[p].end());
+    own[p].erase(std::unique(own[p].begin(), own[p].end()), own[p].end());
+    std::vector<std::size_t> start;
+    std::vector<Box> slabs;
+    bool known = true;
+    for (std::size_t index : own[p]) {
+      if (owner[index] == p) {
+        start.push_back(index);
+      } else if (const auto it = sliced.find(index); it == sliced.end()) {
+        known = false;
+      } else {
+        add_slab(region, it->second, position[index], p, owner, start, slabs);
+      }
+    }
+    if (!known) continue;
+    cells[p] = region.box_partition(reachable_cells(region, owner, start));
+    cells[p].insert(cells[p].end(), slabs.begin(), slabs.end());
   }
   return cells;
 }
