@@ -12,10 +12,12 @@
 #include "hfb/blocks/region.hpp"
 #include "hfb/blocks/region_clip.hpp"
 #include "hfb/mesh/check.hpp"
+#include "hfb/mesh/repair.hpp"
 #include "hfb/shapes/shapes.hpp"
 #include "hfb/validate/validate.hpp"
 
 #include "support/box_union.hpp"
+#include "support/meshes.hpp"
 #include "support/support.hpp"
 
 namespace hfb {
@@ -516,6 +518,48 @@ TEST(MergeBlocks, TheUnionMustFitTheChamber) {
   EXPECT_EQ(blocks.size(), 2u);
   blocks = halves;
   EXPECT_EQ(merge_blocks(blocks, {SizeLimits{bounding_box(solid), Vec3(3, 3, 2)}}).merged, 1);
+}
+
+TEST(MergeBlocks, ABlockThatIsNoManifoldIsUnitedOnlyByClipping) {
+  // An L of three unit cubes standing on z = 0: the block of two cubes sharing an edge (as a
+  // box's clip comes out where the solid touches itself) and the cube filling the corner.
+  // Their union is a valid block, but CGAL's corefinement requires manifold inputs (on a
+  // pinched vertex it can loop forever), so only the clip of the solid may unite them.
+  Mesh pinched = test::combined(test::cube(Vec3(0, 0, 0)), test::cube(Vec3(1, 1, 0)));
+  merge_duplicate_vertices(pinched);
+  ASSERT_FALSE(is_closed_manifold(pinched));
+  Block two;
+  two.mesh = pinched;
+  two.direction = up;
+  two.box = box(0, 0, 0, 2, 2, 1);
+  two.order = 0;
+  two.volume = 2.0;
+  two.cells = {box(0, 0, 0, 1, 1, 1), box(1, 1, 0, 2, 2, 1)};
+  Block corner;
+  corner.mesh = test::cube(Vec3(1, 0, 0));
+  corner.direction = up;
+  corner.box = box(1, 0, 0, 2, 1, 1);
+  corner.order = 1;
+  corner.volume = 1.0;
+  corner.cells = {corner.box};
+  // The L as one closed mesh: the lower half of the box [0, 2]^3 without its x < 1, y > 1 part.
+  const Mesh solid = RegionClipper(shapes::box())
+                         .clip(Region(box(-1, -1, -1, 3, 3, 1), {box(-1, 1, -1, 1, 3, 2)}))
+                         .mesh;
+  ASSERT_TRUE(check_solid(solid).usable());
+  ASSERT_NEAR(signed_volume(solid), 3.0, 1e-12);
+
+  std::vector<Block> blocks{two, corner};
+  EXPECT_EQ(merge_blocks(blocks, no_chamber(solid)).merged, 0);
+  EXPECT_EQ(blocks.size(), 2u);
+
+  blocks = {two, corner};
+  const MergeStats clipped = merge_blocks(blocks, no_chamber(solid), &solid);
+  EXPECT_EQ(clipped.merged, 1);
+  EXPECT_EQ(clipped.clipped, 1);
+  ASSERT_EQ(blocks.size(), 1u);
+  EXPECT_NEAR(blocks[0].volume, 3.0, 1e-12);
+  expect_proper_solid(blocks[0].mesh, "the L");
 }
 
 TEST(MergeBlocks, ASliverNoNeighbourTakesWholeIsSplitBetweenTwo) {

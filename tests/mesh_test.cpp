@@ -491,6 +491,25 @@ TEST(CheckSolid, FlippedFaceIsMisoriented) {
   EXPECT_NE(describe_problems(check).find("disagree in orientation"), std::string::npos);
 }
 
+TEST(CheckSolid, ClosedManifoldIsTheTopologyPartOfTheCheck) {
+  EXPECT_TRUE(is_closed_manifold(torus()));
+  EXPECT_TRUE(is_closed_manifold(combined(cube(), cube(Vec3(2, 0, 0)))));
+  // Interpenetrating cubes are a closed manifold: intersections are not its business.
+  EXPECT_TRUE(is_closed_manifold(combined(cube(), cube(Vec3(0.5, 0.5, 0.5)))));
+  Mesh hole = cube();
+  hole.faces.pop_back();
+  EXPECT_FALSE(is_closed_manifold(hole));
+  Mesh flipped = cube();
+  std::swap(flipped.faces[0][1], flipped.faces[0][2]);
+  EXPECT_FALSE(is_closed_manifold(flipped));
+  Mesh pinched = combined(cube(), cube(Vec3(1, 1, 1)));
+  merge_duplicate_vertices(pinched);
+  EXPECT_FALSE(is_closed_manifold(pinched));
+  Mesh edge = combined(cube(), cube(Vec3(1, 1, 0)));
+  merge_duplicate_vertices(edge);
+  EXPECT_FALSE(is_closed_manifold(edge));
+}
+
 TEST(CheckSolid, InterpenetratingCubesIntersect) {
   const SolidCheck check = check_solid(combined(cube(), cube(Vec3(0.5, 0.5, 0.5))));
   EXPECT_TRUE(check.closed_manifold());

@@ -289,6 +289,9 @@ std::optional<Merged> sound_union_of(const Block& a, const Block& b, const Regio
     std::optional<Mesh> mesh = clipped_union(*solid, a, b);
     if (mesh) return Merged{std::move(*mesh), a.direction, true};
   }
+  // A block cut from a box whose clip has a pinched vertex is no block (the validator rejects
+  // its candidate set); corefinement must not see it.
+  if (!is_closed_manifold(a.mesh) || !is_closed_manifold(b.mesh)) return std::nullopt;
   std::optional<Mesh> mesh = exact_union(a.mesh, b.mesh);
   if (!mesh) return std::nullopt;
   if (!sound_union(*mesh, volume)) {
@@ -369,32 +372,24 @@ std::vector<Candidate> candidates(const std::vector<Block>& blocks,
   return result;
 }
 
-// The two closed parts of `mesh` on either side of the plane p[axis] = c (`clipper`, the exact
-// region clipper of `mesh` without snapping, so the parts are the block to the last bit);
-// nullopt unless both
-// are single sound solids whose volumes add up to `volume`.
-std::optional<std::array<Mesh, 2>> split_at(const RegionClipper& clipper, const Mesh& mesh,
-                                            int axis, double c, double volume) {
-  Box around = bounding_box(mesh);
-  const Vec3 margin = around.extent().array() + 1.0;
-  around.lo -= margin;
-  around.hi += margin;
-  std::array<Mesh, 2> parts;
-  for (int side = 0; side < 2; ++side) {
-    Box half = around;
-    (side == 0 ? half.hi : half.lo)[axis] = c;
-    ClippedSolid cut = clipper.clip(Region(half, {}));
-    if (!one_sound_solid(cut)) return std::nullopt;
-    parts[side] = std::move(cut.mesh);
-  }
-  const double total = signed_volume(parts[0]) + signed_volume(parts[1]);
-  if (std::abs(total - volume) > 1e-9 * volume) return std::nullopt;
-  return parts;
+// The closed part of `mesh` on one side of the plane p[axis] = c (side 0: below; `clipper`,
+// the exact region clipper of `mesh` without snapping, so the part is the block to the last
+// bit); nullopt unless it is one sound solid.
+std::optional<Mesh> part_on_side(const RegionClipper& clipper, const Mesh& mesh, int axis, double c,
+                                 int side) {
+  Box half = bounding_box(mesh);
+  const Vec3 margin = half.extent().array() + 1.0;
+  half.lo -= margin;
+  half.hi += margin;
+  (side == 0 ? half.hi : half.lo)[axis] = c;
+  ClippedSolid cut = clipper.clip(Region(half, {}));
+  if (!one_sound_solid(cut)) return std::nullopt;
+  return std::move(cut.mesh);
 }
 
 // Per face of a block: its extent and the directions it rules out for any part holding it
 // (it faces against them and is not perpendicular to them), to discard split planes before
-// clipping: a part keeps every face lying wholly on its side.
+// clipping: a part keeps every face reaching into its side.
 struct FaceSides {
   std::vector<Box> extents;
   std::vector<std::uint8_t> ruled_out;  // bit d: Direction d
@@ -413,11 +408,12 @@ struct FaceSides {
     }
   }
 
-  // Directions that the faces wholly on one side of p[axis] = c rule out (side 0: below).
+  // Directions that the faces reaching into one side of p[axis] = c rule out (side 0: below):
+  // the part on that side keeps them, cut or whole, with their normals.
   [[nodiscard]] std::uint8_t ruled_out_on(int axis, double c, int side) const {
     std::uint8_t bits = 0;
     for (std::size_t f = 0; f < extents.size(); ++f) {
-      if (side == 0 ? extents[f].hi[axis] <= c : extents[f].lo[axis] >= c) bits |= ruled_out[f];
+      if (side == 0 ? extents[f].lo[axis] < c : extents[f].hi[axis] > c) bits |= ruled_out[f];
     }
     return bits;
   }
@@ -559,19 +555,23 @@ class Merger {
     Profile profile;
   };
 
-  // Both parts of block t split at (axis, c), when each has a possible taker.
+  // Both parts of block t split at (axis, c), when each has a possible taker (the second
+  // part is not clipped when the first has none) and their volumes add up to the block's.
   std::optional<std::array<Part, 2>> split_parts(const RegionClipper& clipper, int t, int axis,
                                                  double c) const {
-    const auto meshes = split_at(clipper, blocks_[t].mesh, axis, c, blocks_[t].volume);
-    if (!meshes) return std::nullopt;
     std::array<Part, 2> parts{Part{blocks_[t], {}}, Part{blocks_[t], {}}};
     for (int k = 0; k < 2; ++k) {
-      parts[k].block.mesh = (*meshes)[k];
+      std::optional<Mesh> mesh = part_on_side(clipper, blocks_[t].mesh, axis, c, k);
+      if (!mesh) return std::nullopt;
+      parts[k].block.mesh = std::move(*mesh);
       parts[k].block.cells = cells_on_side(blocks_[t].cells, axis, c, k);
       parts[k].block.volume = signed_volume(parts[k].block.mesh);
       parts[k].profile = profile(parts[k].block.mesh, overhang());
       if (!has_taker(t, parts[k].block, parts[k].profile)) return std::nullopt;
     }
+    const double volume = blocks_[t].volume;
+    if (std::abs(parts[0].block.volume + parts[1].block.volume - volume) > 1e-9 * volume)
+      return std::nullopt;
     return parts;
   }
 

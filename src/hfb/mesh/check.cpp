@@ -221,6 +221,15 @@ bool SolidCheck::usable() const {
          intersections_tested && intersecting_face_pairs == 0 && nested_components.empty();
 }
 
+bool is_closed_manifold(const Mesh& mesh) {
+  const EdgeTable edges = topology::build_edge_table(mesh);
+  for (int e = 0; e < edges.edge_count(); ++e) {
+    if (!edges.is_manifold_edge(e)) return false;
+  }
+  const std::vector<bool> pinched = non_manifold_vertices(mesh, edges);
+  return std::none_of(pinched.begin(), pinched.end(), [](bool p) { return p; });
+}
+
 SolidCheck check_solid(const Mesh& mesh) {
   SolidCheck check;
   check.faces = static_cast<int>(mesh.faces.size());

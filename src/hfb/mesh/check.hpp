@@ -64,6 +64,12 @@ struct SolidCheck {
 /// existing vertices and coordinates must be finite (read_polygon_soup guarantees both).
 SolidCheck check_solid(const Mesh& mesh);
 
+/// The faces form a closed, consistently oriented 2-manifold: every edge has two faces running
+/// opposite ways along it and every vertex's faces form one fan (topology only, no
+/// intersection test; SolidCheck::closed_manifold without the rest of check_solid). CGAL's
+/// corefinement requires it of its inputs: on a pinched vertex it can loop forever.
+bool is_closed_manifold(const Mesh& mesh);
+
 /// Pairs of faces (indices, first < second, sorted) that intersect other than in a shared
 /// edge or vertex (CGAL, exact predicates); faces with a repeated index are skipped. nullopt
 /// when the faces do not form an oriented 2-manifold surface that could be tested.
