@@ -195,6 +195,18 @@ Box part(const Box& whole, Vec3 from, Vec3 to) {
   return {whole.lo + from.cwiseProduct(e), whole.lo + to.cwiseProduct(e)};
 }
 
+TEST(Material, AThinBoxHoldsMaterialWhenItsMidPlaneMeetsTheSolid) {
+  const Mesh sphere = shapes::sphere();  // radius 1
+  const MaterialProbe material(sphere);
+  // Slivers 0.01 thick (thinnest along x, y or z), inside, across the surface and outside.
+  EXPECT_TRUE(material.mid_plane_meets_interior({Vec3(0.2, -0.3, -0.3), Vec3(0.21, 0.3, 0.3)}));
+  EXPECT_TRUE(material.mid_plane_meets_interior({Vec3(-0.3, 0.5, -0.3), Vec3(0.3, 0.51, 0.3)}));
+  EXPECT_TRUE(material.mid_plane_meets_interior({Vec3(-0.5, -0.5, 0.7), Vec3(0.5, 0.5, 0.71)}));
+  EXPECT_TRUE(material.mid_plane_meets_interior({Vec3(-0.3, -0.3, 0.95), Vec3(0.3, 0.3, 0.96)}));
+  EXPECT_FALSE(material.mid_plane_meets_interior({Vec3(-0.3, -0.3, 1.1), Vec3(0.3, 0.3, 1.11)}));
+  EXPECT_FALSE(material.mid_plane_meets_interior({Vec3(0.9, 0.9, -0.3), Vec3(0.91, 1.2, 0.3)}));
+}
+
 TEST(Conflicts, BoxesWhoseTopsAreLevelDoNotConflict) {  // Fig. 7a
   const Mesh solid = shapes::box({.size_x = 3, .size_y = 1, .size_z = 1});
   const Box bb = bounding_box(solid);

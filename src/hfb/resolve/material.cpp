@@ -35,6 +35,15 @@ bool MaterialProbe::strictly_inside(const Vec3& p) const {
   return (*impl_->side)(cgal::Epick::Point_3(p.x(), p.y(), p.z())) == CGAL::ON_BOUNDED_SIDE;
 }
 
+bool MaterialProbe::mid_plane_meets_interior(const Box& box) const {
+  const Vec3 extent = box.extent();
+  int thin = 0;
+  for (int axis = 1; axis < 3; ++axis) {
+    if (extent[axis] < extent[thin]) thin = axis;
+  }
+  return rectangle_meets_interior(thin, box.center()[thin], box);
+}
+
 bool MaterialProbe::rectangle_meets_interior(int axis, double value, const Box& rect) const {
   Box region = rect;
   region.lo[axis] = region.hi[axis] = value;

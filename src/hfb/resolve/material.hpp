@@ -26,6 +26,12 @@ class MaterialProbe {
   /// plane do not.
   [[nodiscard]] bool rectangle_meets_interior(int axis, double value, const Box& rect) const;
 
+  /// Does the box's mid-plane across its thinnest side (the open rectangle of the box's other
+  /// two sides, halfway along that one) meet the solid's interior, as
+  /// rectangle_meets_interior? A box too thin for a volume estimate on a grid still holds
+  /// material then.
+  [[nodiscard]] bool mid_plane_meets_interior(const Box& box) const;
+
   /// Exact: is the point strictly inside the solid?
   [[nodiscard]] bool strictly_inside(const Vec3& p) const;
 

@@ -35,11 +35,14 @@ struct SplitChoice {
   }
 };
 
-SplitChoice score(int victim, std::vector<Box> pieces, const MaterialVolume& volume) {
+SplitChoice score(int victim, std::vector<Box> pieces, const MaterialVolume& volume,
+                  const MaterialProbe& material) {
   SplitChoice choice{victim, std::move(pieces), 0, std::numeric_limits<double>::infinity()};
   for (const Box& p : choice.pieces) {
     const double v = volume(p);
-    if (v > 0.0) {
+    // A piece too thin for the grid's estimate still becomes a block (a sliver) when it holds
+    // material: counting it keeps splits that make slivers from looking cheaper.
+    if (v > 0.0 || material.mid_plane_meets_interior(p)) {
       ++choice.material_pieces;
       choice.smallest = std::min(choice.smallest, v);
     }
@@ -50,18 +53,19 @@ SplitChoice score(int victim, std::vector<Box> pieces, const MaterialVolume& vol
 // The best way to cut b2 so that b1's face is no longer inside it: along the milling direction
 // around b1 (two orders of the side cuts) or, with `cut_across`, across it at b1's face.
 SplitChoice best_split(const std::vector<WorkingBox>& boxes, int b1, int b2,
-                       const MaterialVolume& volume, bool cut_across) {
+                       const MaterialVolume& volume, const MaterialProbe& material,
+                       bool cut_across) {
   const Box& outer = boxes[b2].placed.box;
   const Box& inner = boxes[b1].placed.box;
   const Direction d = boxes[b2].placed.direction;
   SplitChoice best;
   for (int first_axis = 0; first_axis < 3; ++first_axis) {
     if (first_axis == axis_of(d)) continue;
-    SplitChoice choice = score(b2, split_around(outer, inner, d, first_axis), volume);
+    SplitChoice choice = score(b2, split_around(outer, inner, d, first_axis), volume, material);
     if (choice.better_than(best)) best = std::move(choice);
   }
   if (cut_across) {
-    SplitChoice choice = score(b2, split_across(outer, inner, d), volume);
+    SplitChoice choice = score(b2, split_across(outer, inner, d), volume, material);
     if (choice.better_than(best)) best = std::move(choice);
   }
   return best;
@@ -70,10 +74,10 @@ SplitChoice best_split(const std::vector<WorkingBox>& boxes, int b1, int b2,
 // Splits one box on a cycle: of every edge on a cycle and every way to cut, the one that makes
 // the fewest blocks, then the largest smallest block.
 void break_one_cycle(std::vector<WorkingBox>& boxes, const std::vector<std::pair<int, int>>& edges,
-                     const MaterialVolume& volume, bool cut_across) {
+                     const MaterialVolume& volume, const MaterialProbe& material, bool cut_across) {
   SplitChoice best;
   for (const auto& [b1, b2] : edges) {
-    SplitChoice choice = best_split(boxes, b1, b2, volume, cut_across);
+    SplitChoice choice = best_split(boxes, b1, b2, volume, material, cut_across);
     if (choice.better_than(best)) best = std::move(choice);
   }
   const WorkingBox victim = boxes[best.victim];
@@ -131,7 +135,7 @@ ResolveResult resolve_overlaps(const std::vector<PlacedBox>& input, const Materi
       throw SolverError("overlap resolution: " + std::to_string(options.max_splits) +
                         " splits did not remove every cycle of the conflict graph; this is a bug");
     }
-    break_one_cycle(boxes, edges, volume, options.cut_across);
+    break_one_cycle(boxes, edges, volume, material, options.cut_across);
     ++result.stats.splits;
     graph = conflict_graph(placed_boxes(boxes), material);
   }
