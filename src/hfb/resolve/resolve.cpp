@@ -122,6 +122,7 @@ ResolveResult resolve_overlaps(const std::vector<PlacedBox>& input, const Materi
   std::vector<PlacedBox> placed = input;
   if (snap != nullptr) result.stats.snap = snap_and_shrink(placed, *snap, options.snap);
   std::vector<WorkingBox> boxes;
+  boxes.reserve(placed.size());
   for (int i = 0; i < static_cast<int>(placed.size()); ++i) boxes.push_back({placed[i], i});
 
   Digraph graph = conflict_graph(placed_boxes(boxes), material);
@@ -143,6 +144,7 @@ ResolveResult resolve_overlaps(const std::vector<PlacedBox>& input, const Materi
   // Kahn's order; "smallest" is the material the box would get after the boxes before it.
   const auto remaining_volume = [&](int v, const std::vector<int>& before) {
     std::vector<Box> removed;
+    removed.reserve(before.size());
     for (int u : before) removed.push_back(boxes[u].placed.box);
     return measure_region(boxes[v].placed.box, removed, volume).volume;
   };
