@@ -133,17 +133,22 @@ std::optional<std::array<int, 3>> face_cell(const Region& region, const Mesh& me
 // Owners of a region's cells (piece_cells): a piece's index, or one of these.
 constexpr int no_piece = -1, shared_cell = -2;
 
+// The grid position of the cell with index `index` (Region::cell_index).
+std::array<int, 3> cell_at(const Region& region, std::size_t index) {
+  const std::size_t nx = region.cell_count(0), ny = region.cell_count(1);
+  return {static_cast<int>(index % nx), static_cast<int>(index / nx % ny),
+          static_cast<int>(index / nx / ny)};
+}
+
 // The cells `start` and the cells owned by no piece reachable from them through such cells.
 std::vector<char> reachable_cells(const Region& region, const std::vector<int>& owner,
                                   const std::vector<std::size_t>& start) {
   std::vector<char> selected(region.cell_total(), 0);
   std::vector<std::array<int, 3>> stack;
-  const std::size_t nx = region.cell_count(0), ny = region.cell_count(1);
   for (std::size_t index : start) {
     if (selected[index]) continue;
     selected[index] = 1;
-    stack.push_back({static_cast<int>(index % nx), static_cast<int>(index / nx % ny),
-                     static_cast<int>(index / nx / ny)});
+    stack.push_back(cell_at(region, index));
   }
   while (!stack.empty()) {
     const std::array<int, 3> at = stack.back();
@@ -243,7 +248,6 @@ std::vector<std::vector<Box>> piece_cells(const Region& region, const ClippedSol
   std::vector<std::vector<std::size_t>> own(count);
   // Per cell, the extent of each piece's faces in it.
   std::map<std::size_t, std::map<int, Box>> extents;
-  std::map<std::size_t, std::array<int, 3>> position;
   for (int p = 0; p < count; ++p) {
     for (int f : pieces[p].faces) {
       const Triangle& t = cut.mesh.faces[f];
@@ -253,7 +257,6 @@ std::vector<std::vector<Box>> piece_cells(const Region& region, const ClippedSol
       int& o = owner[index];
       o = o == no_piece || o == p ? p : shared_cell;
       own[p].push_back(index);
-      position[index] = *cell;
       for (int v : t) extents[index][p].extend(cut.mesh.vertices[v]);
     }
   }
@@ -261,7 +264,7 @@ std::vector<std::vector<Box>> piece_cells(const Region& region, const ClippedSol
   for (const auto& [index, by_piece] : extents) {
     if (owner[index] != shared_cell) continue;
     const auto s =
-        slice_cell(cell_box(region, position[index]), {by_piece.begin(), by_piece.end()});
+        slice_cell(cell_box(region, cell_at(region, index)), {by_piece.begin(), by_piece.end()});
     if (s) sliced[index] = *s;
   }
   for (int p = 0; p < count; ++p) {
@@ -276,7 +279,7 @@ std::vector<std::vector<Box>> piece_cells(const Region& region, const ClippedSol
       } else if (const auto it = sliced.find(index); it == sliced.end()) {
         known = false;
       } else {
-        add_slab(region, it->second, position[index], p, owner, start, slabs);
+        add_slab(region, it->second, cell_at(region, index), p, owner, start, slabs);
       }
     }
     if (!known) continue;
