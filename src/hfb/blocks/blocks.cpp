@@ -245,24 +245,29 @@ std::vector<std::vector<Box>> piece_cells(const Region& region, const ClippedSol
     return cells;
   }
   std::vector<int> owner(region.cell_total(), no_piece);
-  std::vector<std::vector<std::size_t>> own(count);
-  // Per cell, the extent of each piece's faces in it.
-  std::map<std::size_t, std::map<int, Box>> extents;
+  std::vector<std::vector<std::size_t>> own(count);  // per face of each piece, its cell
   for (int p = 0; p < count; ++p) {
     for (int f : pieces[p].faces) {
-      const Triangle& t = cut.mesh.faces[f];
-      const auto cell = face_cell(region, cut.mesh, t);
+      const auto cell = face_cell(region, cut.mesh, cut.mesh.faces[f]);
       if (!cell) return cells;
       const std::size_t index = region.cell_index((*cell)[0], (*cell)[1], (*cell)[2]);
       int& o = owner[index];
       o = o == no_piece || o == p ? p : shared_cell;
       own[p].push_back(index);
-      for (int v : t) extents[index][p].extend(cut.mesh.vertices[v]);
+    }
+  }
+  // Per shared cell, the extent of each piece's faces in it.
+  std::map<std::size_t, std::map<int, Box>> extents;
+  for (int p = 0; p < count; ++p) {
+    for (std::size_t k = 0; k < own[p].size(); ++k) {
+      if (owner[own[p][k]] != shared_cell) continue;
+      for (int v : cut.mesh.faces[pieces[p].faces[k]]) {
+        extents[own[p][k]][p].extend(cut.mesh.vertices[v]);
+      }
     }
   }
   std::map<std::size_t, SlicedCell> sliced;
   for (const auto& [index, by_piece] : extents) {
-    if (owner[index] != shared_cell) continue;
     const auto s =
         slice_cell(cell_box(region, cell_at(region, index)), {by_piece.begin(), by_piece.end()});
     if (s) sliced[index] = *s;
