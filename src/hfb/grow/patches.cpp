@@ -75,22 +75,35 @@ std::vector<Patch> split_into_patches(const Mesh& mesh,
       if (j >= 0) parent[find_root(parent, i)] = find_root(parent, j);
     }
   }
-  std::map<int, Box> group_boxes;  // by root, ordered: deterministic
+  struct Group {
+    Box box;
+    std::vector<int> covered;  // increasing, as `covered`
+  };
+  std::map<int, Group> groups;  // by root, ordered: deterministic
   for (int f : covered) {
     assert(slot(f) >= 0);  // a covered face lies in the closed box
-    group_boxes[find_root(parent, slot(f))].extend(face_box(mesh, f));
+    Group& group = groups[find_root(parent, slot(f))];
+    group.box.extend(face_box(mesh, f));
+    group.covered.push_back(f);
   }
-  if (group_boxes.size() <= 1) return {{box, covered}};
+  if (groups.size() <= 1) return {{box, covered}};
   std::vector<Patch> patches;
   const int milling = axis_of(d);
-  for (const auto& [root, faces_box] : group_boxes) {
+  for (const auto& [root, group] : groups) {
     Box narrowed = box;
     for (int axis = 0; axis < 3; ++axis) {
       if (axis == milling) continue;
-      narrowed.lo[axis] = faces_box.lo[axis];
-      narrowed.hi[axis] = faces_box.hi[axis];
+      narrowed.lo[axis] = group.box.lo[axis];
+      narrowed.hi[axis] = group.box.hi[axis];
     }
-    patches.push_back({narrowed, coverage.covered_faces(narrowed)});
+    std::vector<int> narrowed_covered = coverage.covered_faces(narrowed);
+    // A group lying in a wall plane of the box narrows to a flat box, which carries no
+    // material and so covers none of its faces: the box then stays whole.
+    if (!std::includes(narrowed_covered.begin(), narrowed_covered.end(), group.covered.begin(),
+                       group.covered.end())) {
+      return {{box, covered}};
+    }
+    patches.push_back({narrowed, std::move(narrowed_covered)});
   }
   return patches;
 }
