@@ -166,6 +166,37 @@ TEST(CandidateSets, WrappedBlocksOfATurnedTorusAreValidated) {
   EXPECT_EQ(d.validation->overlap.pairs_not_computed, 0);
 }
 
+// A faceted torus turned in floating point and turned back: its flat facets lie a few ulps off
+// the box walls, and clipping left films 1e-16 thick between them, blocks that rounding made
+// self-intersecting (INVALID, 10 blocks). Films are dropped; the two real blocks stay.
+TEST(CandidateSets, FilmsThatRoundingLeavesOnATurnedFacetedTorusAreNoBlocks) {
+  const Mesh torus = shapes::torus({1.0, 0.6, 22, 14});
+  const Mesh turned = apply_rotation(torus, parse_rotation("75.546448,138.743248,70.221713"));
+  DecomposeOptions options;
+  options.candidate_sets = 1;
+  const Decomposition d = decompose(turned, options);
+  ASSERT_TRUE(d.validation);
+  EXPECT_TRUE(d.validation->valid) << to_text(*d.validation);
+  EXPECT_GT(d.blocks.stats.films, 0);
+  const double film = film_thickness * bounding_box(turned).diagonal();
+  for (const Block& b : d.blocks.blocks) EXPECT_GT(2 * b.volume, 1e3 * film * surface_area(b.mesh));
+}
+
+// Stairs turned in floating point and turned back: a riser lying (up to rounding) in a wall
+// plane of a candidate box, its neighbours a few ulps outside, made a separate surface piece,
+// and narrowing the box to it gave a flat box covering no face (SIGSEGV). Such a box now
+// stays whole.
+TEST(CandidateSets, ATurnedStaircaseIsOneBlock) {
+  const Mesh stairs = shapes::stairs({7, 0.5, 0.5, 1.0, 19});
+  const Mesh turned = apply_rotation(stairs, parse_rotation("81.614109,346.426213,45.479124"));
+  DecomposeOptions options;
+  options.field.overhang_degrees = 1e-6;
+  const Decomposition d = decompose(turned, options);
+  ASSERT_TRUE(d.validation);
+  EXPECT_TRUE(d.validation->valid) << to_text(*d.validation);
+  EXPECT_EQ(d.blocks.blocks.size(), 1U);
+}
+
 // A model with walls along the axes, turned in floating point and turned back by the
 // orientation: rounding tilts the walls, so that no axis sees some faces. The error says so
 // and what to do; a 1e-6 degree overhang then decomposes it.

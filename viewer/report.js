@@ -305,6 +305,7 @@ function summarySection(manifest) {
     ['conflicts / cycles / splits', `${f.conflict_edges} / ${f.cycles} / ${f.splits}`],
     ['blocks', String(f.blocks)],
     ['inner pieces dropped', `${f.inner_pieces} (${fmt(f.inner_volume)} ${manifest.unit}³)`],
+    ['films dropped', String(f.films ?? 0)],
   ];
   return table(['', ''], rows.map(([name, value]) => element('tr', {},
       element('td', {text: name}), element('td', {class: 'text', text: String(value)}))));

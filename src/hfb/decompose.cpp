@@ -436,7 +436,8 @@ CandidateSet grow_to_blocks(const GrowthInputs& in, const DecomposeOptions& opti
     set.blocks = cut_blocks(set.candidates.mesh, set.resolve.order, options, stages.counter());
     const BlocksStats& b = set.blocks.stats;
     return concat(set.blocks.blocks.size(), " blocks, ", b.inner_pieces, " inner pieces dropped, ",
-                  b.partitioned_regions, " regions partitioned, ", b.merged, " removed by merging");
+                  b.films, " films dropped, ", b.partitioned_regions, " regions partitioned, ",
+                  b.merged, " removed by merging");
   });
   return set;
 }

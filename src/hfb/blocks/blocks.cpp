@@ -299,9 +299,17 @@ struct RegionResult {
   BlocksStats stats;
 };
 
-// The pieces of a clip of `region` that carry input surface, as blocks of `box`.
+// What a region's blocks are cut from.
+struct Cutting {
+  const RegionClipper& clipper;
+  const std::vector<ResolvedBox>& order;
+  double film;  ///< film_thickness in model units
+};
+
+// The pieces of a clip of `region` that carry input surface and are no film, as blocks of
+// `box`.
 void add_pieces(const Region& region, const ClippedSolid& cut, const std::vector<Piece>& pieces,
-                const ResolvedBox& box, int order, RegionResult& out) {
+                const ResolvedBox& box, int order, double film, RegionResult& out) {
   const std::vector<std::vector<Box>> cells = piece_cells(region, cut, pieces);
   for (std::size_t k = 0; k < pieces.size(); ++k) {
     const Piece& p = pieces[k];
@@ -310,6 +318,10 @@ void add_pieces(const Region& region, const ClippedSolid& cut, const std::vector
     if (!p.carries_surface) {
       ++out.stats.inner_pieces;
       out.stats.inner_volume += volume;
+      continue;
+    }
+    if (2 * volume < film * surface_area(mesh)) {
+      ++out.stats.films;
       continue;
     }
     Block block;
@@ -331,8 +343,8 @@ void add_pieces(const Region& region, const ClippedSolid& cut, const std::vector
 // The region's block pieces; a region whose clip is not a proper mesh or whose pieces are not
 // all height fields is cut into boxes, each of which is a sub-box of a valid box and so a
 // valid height field (paper, Appendix B).
-RegionResult region_blocks(const RegionClipper& clipper, const std::vector<ResolvedBox>& order,
-                           int i) {
+RegionResult region_blocks(const Cutting& cutting, int i) {
+  const std::vector<ResolvedBox>& order = cutting.order;
   RegionResult out;
   std::vector<Box> earlier;
   earlier.reserve(i);
@@ -342,7 +354,7 @@ RegionResult region_blocks(const RegionClipper& clipper, const std::vector<Resol
     ++out.stats.empty_regions;
     return out;
   }
-  const ClippedSolid cut = clipper.clip(region);
+  const ClippedSolid cut = cutting.clipper.clip(region);
   if (cut.defects.ok()) {
     if (cut.mesh.empty()) {
       ++out.stats.empty_regions;
@@ -353,20 +365,21 @@ RegionResult region_blocks(const RegionClipper& clipper, const std::vector<Resol
       return is_height_field(cut, p, order[i].direction);
     });
     if (valid) {
-      add_pieces(region, cut, pieces, order[i], i, out);
+      add_pieces(region, cut, pieces, order[i], i, cutting.film, out);
       return out;
     }
   }
   ++out.stats.partitioned_regions;
   for (const Box& part : region.box_partition()) {
     const Region box_region(part, {});
-    const ClippedSolid cell = clipper.clip(box_region);
+    const ClippedSolid cell = cutting.clipper.clip(box_region);
     if (!cell.defects.cut_ok()) {
       throw SolverError("blocks: the solid inside a box of region " + std::to_string(i) +
                         " is not a 2-manifold (the solid touches itself along the box's " +
                         "boundary); try other box options");
     }
-    if (!cell.mesh.empty()) add_pieces(box_region, cell, split_pieces(cell), order[i], i, out);
+    if (!cell.mesh.empty())
+      add_pieces(box_region, cell, split_pieces(cell), order[i], i, cutting.film, out);
   }
   return out;
 }
@@ -377,9 +390,10 @@ BlocksResult build_blocks(const Mesh& solid, const std::vector<ResolvedBox>& ord
                           WorkCounter* counter) {
   count_start(counter, static_cast<std::int64_t>(order.size()), "regions");
   const RegionClipper clipper(solid);
+  const Cutting cutting{clipper, order, film_thickness * bounding_box(solid).diagonal()};
   std::vector<RegionResult> results(order.size());
   tbb::parallel_for(0, static_cast<int>(order.size()), [&](int i) {
-    results[i] = region_blocks(clipper, order, i);
+    results[i] = region_blocks(cutting, i);
     count_add(counter);
   });
   BlocksResult result;
@@ -389,6 +403,7 @@ BlocksResult build_blocks(const Mesh& solid, const std::vector<ResolvedBox>& ord
     result.stats.empty_regions += r.stats.empty_regions;
     result.stats.inner_pieces += r.stats.inner_pieces;
     result.stats.inner_volume += r.stats.inner_volume;
+    result.stats.films += r.stats.films;
     result.stats.partitioned_regions += r.stats.partitioned_regions;
   }
   return result;

@@ -28,10 +28,19 @@ struct Block {
   std::vector<Box> cells;
 };
 
+/// A piece whose mean thickness (twice its volume over its area) is under this fraction of the
+/// solid's bounding-box diagonal is a film, not a block (1e-9: a nanometre on a metre-sized
+/// part). Such films arise in models turned in floating point, whose flat faces lie a few ulps
+/// off the box walls; rounded to doubles they are often not even manifold.
+constexpr double film_thickness = 1e-9;
+
 struct BlocksStats {
-  int empty_regions = 0;        ///< regions with no material
-  int inner_pieces = 0;         ///< pieces that carry no input surface (not blocks, Fig. 2)
-  double inner_volume = 0.0;    ///< their volume, model units cubed
+  int empty_regions = 0;      ///< regions with no material
+  int inner_pieces = 0;       ///< pieces that carry no input surface (not blocks, Fig. 2)
+  double inner_volume = 0.0;  ///< their volume, model units cubed
+  /// Pieces thinner than `film_thickness` (films that rounding leaves where a box wall grazes
+  /// faces lying nearly in it: nothing to mill, their surface lies on a neighbour's), dropped.
+  int films = 0;
   int partitioned_regions = 0;  ///< regions cut into boxes because they were no valid block
   int merged = 0;               ///< blocks fewer after merging (merge.hpp)
 };

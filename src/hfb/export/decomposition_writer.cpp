@@ -121,6 +121,7 @@ json figures_json(const Decomposition& d) {
       {"empty_regions", d.blocks.stats.empty_regions},
       {"inner_pieces", d.blocks.stats.inner_pieces},
       {"inner_volume", d.blocks.stats.inner_volume},
+      {"films", d.blocks.stats.films},
       {"partitioned_regions", d.blocks.stats.partitioned_regions},
       {"merged_pairs", d.blocks.stats.merged},
       {"orientation_objective_before", d.objective_before},
