@@ -587,6 +587,36 @@ TEST(Repair, DuplicateVerticesAlongASeamAreMerged) {
   EXPECT_TRUE(check_solid(mesh).usable());
 }
 
+TEST(Repair, VerticesWithinTheToleranceAreWeldedIntoTheLowestIndex) {
+  Mesh mesh;
+  mesh.vertices = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1e-13, 0, 0), Vec3(2e-13, 1e-13, 0)};
+  mesh.faces = {{0, 1, 3}, {2, 1, 3}};
+  // 0-2 and 2-3 are within 1e-13 on every axis, 0-3 is not: one chain all the same.
+  EXPECT_EQ(weld_close_vertices(mesh, 1e-13), 2);
+  ASSERT_EQ(mesh.vertices.size(), 2U);
+  EXPECT_EQ(mesh.vertices[0], Vec3(0, 0, 0));
+  EXPECT_EQ(mesh.faces[0], (Triangle{0, 1, 0}));
+  EXPECT_EQ(weld_close_vertices(mesh, 0.5), 0);  // 0 and 1 are 1 apart
+}
+
+// A cube whose corner was copied an ulp away for one face, as rotating can leave a block:
+// open until the copy is welded back.
+TEST(Repair, RoundingNoiseIsWeldedWhenThatMakesTheSolidUsable) {
+  Mesh mesh = cube();
+  const int copy = static_cast<int>(mesh.vertices.size());
+  mesh.vertices.push_back(
+      Vec3(std::nextafter(mesh.vertices[0].x(), 1.0), mesh.vertices[0].y(), mesh.vertices[0].z()));
+  for (int k = 0; k < 3; ++k) {
+    if (mesh.faces[0][k] == 0) mesh.faces[0][k] = copy;
+  }
+  ASSERT_FALSE(check_solid(mesh).usable());
+  const std::optional<Mesh> welded = weld_rounding_noise(mesh);
+  ASSERT_TRUE(welded);
+  EXPECT_TRUE(check_solid(*welded).usable());
+  EXPECT_EQ(welded->vertices.size(), cube().vertices.size());
+  EXPECT_FALSE(weld_rounding_noise(cube()));  // nothing that close
+}
+
 TEST(Repair, DegenerateFacesThatCancelAreRemoved) {
   Mesh mesh = cube();
   mesh.faces.push_back({0, 0, 5});        // repeated index

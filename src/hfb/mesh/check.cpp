@@ -1,6 +1,7 @@
 #include "hfb/mesh/check.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <memory>
 #include <numeric>
 
@@ -332,6 +333,20 @@ std::string describe_problems(const SolidCheck& check) {
                        "component");
   }
   return join(problems, "; ");
+}
+
+std::optional<Mesh> weld_rounding_noise(const Mesh& mesh) {
+  double magnitude = 0.0;
+  for (const Vec3& p : mesh.vertices) magnitude = std::max(magnitude, p.cwiseAbs().maxCoeff());
+  const double ulp = magnitude * std::numeric_limits<double>::epsilon();
+  for (double ulps : {1.0, 4.0, 16.0, 64.0, 256.0, 4096.0}) {
+    Mesh welded = mesh;
+    if (weld_close_vertices(welded, ulps * ulp) == 0) continue;
+    remove_degenerate_faces(welded);
+    remove_unreferenced_vertices(welded);
+    if (check_solid(welded).usable()) return welded;
+  }
+  return std::nullopt;
 }
 
 }  // namespace hfb

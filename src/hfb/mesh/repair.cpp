@@ -103,6 +103,37 @@ int merge_duplicate_vertices(Mesh& mesh) {
   return merged;
 }
 
+int weld_close_vertices(Mesh& mesh, double tolerance) {
+  assert(tolerance >= 0.0);
+  std::vector<int> by_x = identity(mesh.vertices.size());
+  std::sort(by_x.begin(), by_x.end(),
+            [&](int a, int b) { return mesh.vertices[a].x() < mesh.vertices[b].x(); });
+  std::vector<int> root = identity(mesh.vertices.size());
+  const auto find = [&](int v) {
+    while (root[v] != v) v = root[v] = root[root[v]];
+    return v;
+  };
+  for (std::size_t i = 0; i < by_x.size(); ++i) {
+    const Vec3& p = mesh.vertices[by_x[i]];
+    for (std::size_t j = i + 1; j < by_x.size() && mesh.vertices[by_x[j]].x() - p.x() <= tolerance;
+         ++j) {
+      if ((mesh.vertices[by_x[j]] - p).cwiseAbs().maxCoeff() > tolerance) continue;
+      const int a = find(by_x[i]), b = find(by_x[j]);
+      root[std::max(a, b)] = std::min(a, b);  // the lowest index stays the root
+    }
+  }
+  std::vector<int> remap(mesh.vertices.size());
+  std::vector<bool> keep(mesh.vertices.size());
+  int merged = 0;
+  for (int v = 0; v < static_cast<int>(mesh.vertices.size()); ++v) {
+    remap[v] = find(v);
+    keep[v] = remap[v] == v;
+    merged += keep[v] ? 0 : 1;
+  }
+  if (merged > 0) compact_vertices(mesh, keep, remap);
+  return merged;
+}
+
 int remove_degenerate_faces(Mesh& mesh) {
   std::vector<bool> remove(mesh.faces.size(), false);
   std::vector<int> zero_area;

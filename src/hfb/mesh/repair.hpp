@@ -35,6 +35,13 @@ int remove_unreferenced_vertices(Mesh& mesh);
 /// Returns the number of vertices removed. Coordinates must be finite.
 int merge_duplicate_vertices(Mesh& mesh);
 
+/// Merges every chain of vertices closer than `tolerance` (model units, >= 0, on every axis)
+/// into its lowest-index member and removes the others; faces left with a repeated vertex are
+/// for remove_degenerate_faces. Unlike merge_duplicate_vertices this moves vertices (by up to
+/// the chain's length) and can change the solid: callers check the result. Returns the number
+/// of vertices removed.
+int weld_close_vertices(Mesh& mesh, double tolerance);
+
 /// Removes faces with a repeated vertex (their edges cancel) and sets of zero-area faces whose
 /// edges cancel each other (exact test), so that no edge loses a face it was paired with:
 /// the mesh is never opened. Zero-area faces needed to keep it closed stay. Returns how many
