@@ -141,11 +141,14 @@ Mesh to_input_frame(const Mesh& mesh, const Eigen::Matrix3d& rotation) {
   return is_identity(rotation) ? mesh : apply_inverse_rotation(mesh, rotation);
 }
 
-// Rotating a block back rounds its vertices again: two a few ulps apart can land on one
-// point, leaving the faces between them without area (a defect of the written file). Such
-// vertices are merged and those faces dropped, as the clipper does for its own rounding.
+// Rotating a block back rounds its vertices again. Vertices a few ulps apart (where a box
+// wall grazes a vertex or facet of the solid) can land on one point or swap sides, leaving
+// faces without area or folding the surface: a defect of the written file that the milling
+// frame's exact mesh does not have. Such vertices are welded (weld_rounding_noise); when no
+// weld gives a usable solid, only exactly equal ones are merged.
 Mesh block_in_input_frame(const Mesh& block, const Eigen::Matrix3d& rotation) {
   Mesh mesh = to_input_frame(block, rotation);
+  if (std::optional<Mesh> welded = weld_rounding_noise(mesh)) return std::move(*welded);
   if (merge_duplicate_vertices(mesh) > 0) {
     remove_degenerate_faces(mesh);
     remove_unreferenced_vertices(mesh);
