@@ -542,6 +542,19 @@ TEST(Overlap, TouchingBlocksHaveZeroOverlap) {
   EXPECT_NEAR(intersection_volume(a, union_of_boxes({box(0, 0, 0, 0.5, 1, 1)})).volume, 0.5, 1e-15);
 }
 
+// CGAL's corefinement crashes (release builds) or loops on inputs that are no closed,
+// self-intersection-free 2-manifold; such a pair is reported as not computed instead.
+TEST(Overlap, APairThatCorefinementCannotTakeIsNotComputed) {
+  const Mesh a = union_of_boxes({box(0, 0, 0, 1, 1, 1)});
+  Mesh folded = a;
+  const auto top = std::max_element(folded.vertices.begin(), folded.vertices.end(),
+                                    [](const Vec3& p, const Vec3& q) { return p.sum() < q.sum(); });
+  *top = Vec3(0.4, 0.3, -0.5);  // the top corner pushed through the bottom
+  const OverlapVolume v =
+      corefined_intersection_volume(folded, union_of_boxes({box(0.5, 0, 0, 2, 1, 1)}));
+  EXPECT_FALSE(v.computed);
+}
+
 TEST(Overlap, NonManifoldIntersectionIsMeasuredAnotherWay) {
   // Two L-shaped slabs whose intersection is two unit squares meeting along an edge.
   const Mesh a = union_of_boxes({box(0, 0, 0, 1, 2, 1), box(1, 1, 0, 2, 2, 1)});

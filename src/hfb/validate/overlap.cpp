@@ -6,6 +6,7 @@
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #pragma GCC diagnostic pop
 #include <algorithm>
 #include <array>
@@ -15,6 +16,7 @@
 #include <tbb/parallel_for.h>
 
 #include "hfb/mesh/cgal_mesh.hpp"
+#include "hfb/mesh/check.hpp"
 #include "hfb/validate/checks.hpp"
 
 namespace hfb {
@@ -33,9 +35,18 @@ using cgal::ExactMesh;
 
 enum class Boolean { intersection, difference, union_ };
 
+/// A closed surface mesh with valid connectivity, as corefinement requires of its inputs
+/// (checked by CGAL only in debug builds; a release build crashes instead).
+bool valid_closed(const ExactMesh& mesh) {
+  return CGAL::is_valid_polygon_mesh(mesh) && CGAL::is_closed(mesh);
+}
+
 /// One corefinement boolean on copies of `a` and `b`; nullopt when CGAL cannot produce a
-/// manifold result.
+/// manifold result. CGAL can report success with a result that is no valid polygon mesh
+/// (seen clipping two blocks of a turned, faceted torus to their common box): such a result
+/// is refused too, so that it never becomes the input of another boolean.
 std::optional<ExactMesh> boolean(ExactMesh a, ExactMesh b, Boolean op) {
+  if (!valid_closed(a) || !valid_closed(b)) return std::nullopt;
   ExactMesh result;
   bool ok = false;
   switch (op) {
@@ -49,7 +60,7 @@ std::optional<ExactMesh> boolean(ExactMesh a, ExactMesh b, Boolean op) {
       ok = PMP::corefine_and_compute_union(a, b, result);
       break;
   }
-  if (!ok) return std::nullopt;
+  if (!ok || !valid_closed(result)) return std::nullopt;
   return result;
 }
 
@@ -160,7 +171,30 @@ std::optional<ExactMesh> clipped(const ExactMesh& mesh, const Box& own, const Bo
     }
   }
   if (!cuts) return mesh;
-  return boolean(mesh, cgal::to_surface_mesh<ExactMesh>(box_mesh(cutter)), Boolean::intersection);
+  auto result =
+      boolean(mesh, cgal::to_surface_mesh<ExactMesh>(box_mesh(cutter)), Boolean::intersection);
+  // The clip becomes the input of the overlap's booleans, which crash on a self-intersecting
+  // mesh; CGAL produced one clipping a block of a turned, faceted torus.
+  if (result && PMP::does_self_intersect(*result)) return std::nullopt;
+  return result;
+}
+
+// What CGAL's corefinement requires of its inputs, and crashes or loops without: a closed
+// 2-manifold without degenerate faces or self-intersections. Snapping coordinates together
+// can break this in a block that passed its own checks.
+bool corefinable(const Mesh& mesh) {
+  return check_solid(mesh).usable();
+}
+
+// Block i as corefinement can measure it: snapped if that copy is corefinable, else as given,
+// else as given with its rounding noise welded (a block rotated into the milling frame can
+// fold where its vertices lie a few ulps apart; the weld moves them by at most 4096 ulps,
+// far below the overlap tolerance). As given when none is: corefinement then refuses it.
+Mesh measurable(const std::vector<Mesh>& snapped, const std::vector<Mesh>& given, int i) {
+  if (corefinable(snapped[i])) return snapped[i];
+  if (corefinable(given[i])) return given[i];
+  if (std::optional<Mesh> welded = weld_rounding_noise(given[i])) return std::move(*welded);
+  return given[i];
 }
 
 // The pairs of blocks whose bounding boxes share interior points: the only ones that can
@@ -189,6 +223,7 @@ OverlapVolume corefined_intersection_volume(const Mesh& a, const Mesh& b) {
   const Box box_a = bounding_box(a);
   const Box box_b = bounding_box(b);
   if (!box_a.overlaps_interior(box_b)) return {0.0, true};
+  if (!corefinable(a) || !corefinable(b)) return {0.0, false};
   const Box common = box_a.intersection(box_b);
   const ExactMesh exact_a = cgal::to_surface_mesh<ExactMesh>(a);
   const ExactMesh exact_b = cgal::to_surface_mesh<ExactMesh>(b);
@@ -241,7 +276,8 @@ OverlapReport check_overlaps(const std::vector<Mesh>& given_blocks, double snap_
     tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
       if (!candidates[k].overlap.upper_bound) return;
       candidates[k].overlap =
-          corefined_intersection_volume(blocks[candidates[k].first], blocks[candidates[k].second]);
+          corefined_intersection_volume(measurable(blocks, given_blocks, candidates[k].first),
+                                        measurable(blocks, given_blocks, candidates[k].second));
     });
   }
 

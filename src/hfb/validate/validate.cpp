@@ -62,7 +62,8 @@ void require_well_formed(const Mesh& mesh, const std::string& what) {
 }
 
 struct Component {
-  Mesh mesh;
+  Mesh mesh;     ///< in the milling frame
+  Mesh written;  ///< as given (in its file's frame): what the topology is checked on
   int input;
   int index;
 };
@@ -73,7 +74,7 @@ BlockReport check_block(const Component& c, const BlockInput& input, double plan
   report.name = input.name;
   report.input = c.input;
   report.component = c.index;
-  report.topology = check_topology(c.mesh);
+  report.topology = check_topology(c.written);
   if (input.direction) {
     report.height_field = check_height_field(c.mesh, *input.direction, plane_tolerance,
                                              angle_tolerance_deg, input.base);
@@ -254,9 +255,11 @@ ValidationReport validate_decomposition(const Mesh& input_solid,
 
   std::vector<Component> components;
   for (int i = 0; i < static_cast<int>(inputs.size()); ++i) {
-    std::vector<Mesh> parts = split_components(rotated(inputs[i].mesh, rotation));
+    // Split and checked as given: rotating rounds again, which can fold a surface whose
+    // vertices lie a few ulps apart, a defect of the copy that the file does not have.
+    std::vector<Mesh> parts = split_components(inputs[i].mesh);
     for (int k = 0; k < static_cast<int>(parts.size()); ++k)
-      components.push_back({std::move(parts[k]), i, k});
+      components.push_back({rotated(parts[k], rotation), std::move(parts[k]), i, k});
   }
   report.blocks.resize(components.size());
   count_start(counter, static_cast<std::int64_t>(components.size()) + 3, "checks");
