@@ -4,6 +4,7 @@
 // class of every run under a time limit). Each run is `hfblocks decompose` in a child process,
 // killed at the time limit; its figures are read from OUTDIR/decomposition.json. Writes
 // bench/results/<date>-<label>.md and .csv. Usage and columns: docs/bench.md.
+#include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <cstdio>
@@ -27,7 +28,10 @@
 #include <nlohmann/json.hpp>
 
 #include "hfb/core/error.hpp"
+#include "hfb/core/random.hpp"
+#include "hfb/mesh/io.hpp"
 #include "hfb/mesh/load.hpp"
+#include "hfb/orient/rotation.hpp"
 #include "hfb/shapes/registry.hpp"
 
 namespace fs = std::filesystem;
@@ -41,6 +45,7 @@ struct Settings {
   std::vector<std::string> filters;      ///< run names must contain one of them; empty: all
   std::string orientation = "auto";      ///< --orientation of decompose: auto or none
   int orientations = 1;                  ///< --orientations of decompose, 1..13
+  int turned = 0;                        ///< generated shapes with random parameters, turned
   fs::path hfblocks = HFB_CLI_PATH;      ///< the CLI binary
   fs::path source_dir = HFB_SOURCE_DIR;  ///< the repository root
   fs::path work_dir = HFB_BENCH_WORK_DIR;
@@ -57,6 +62,8 @@ struct Job {
   fs::path input;
   std::optional<double> max_height;  ///< fraction of the bounding-box diagonal
   std::optional<PaperFigures> paper;
+  std::vector<std::string> extra_args;  ///< further decompose options
+  std::string note;                     ///< how the input was made, for the tables
 };
 
 struct ChildResult {
@@ -171,8 +178,12 @@ std::vector<Job> paper_jobs(const fs::path& models) {
     PaperFigures paper{std::stoi(cell("paper_blocks")), std::stod(cell("paper_s_growth")),
                        std::stod(cell("paper_s_cover")), std::stod(cell("paper_s_resolve")),
                        std::stod(cell("paper_s_csg"))};
-    jobs.push_back(
-        {cell("model"), models / file, number_field(cell("max_height_diag_fraction")), paper});
+    jobs.push_back({cell("model"),
+                    models / file,
+                    number_field(cell("max_height_diag_fraction")),
+                    paper,
+                    {},
+                    {}});
   }
   return jobs;
 }
@@ -201,7 +212,84 @@ std::vector<Job> shape_jobs(const Settings& s) {
                 << exit_class(made) << "); skipped\n";
       continue;
     }
-    jobs.push_back({"shape " + shape.name, file, std::nullopt, std::nullopt});
+    jobs.push_back({"shape " + shape.name, file, std::nullopt, std::nullopt, {}, {}});
+  }
+  return jobs;
+}
+
+// A shape with parameters drawn for a turned case, and whether its walls lie along the axes
+// (turned in floating point, they need decompose's --overhang 1e-6, docs/grow.md).
+struct TurnedShape {
+  std::string name;
+  std::map<std::string, std::string> parameters;
+  bool axis_walls = false;
+};
+
+TurnedShape draw_shape(hfb::SplitMix64& rng) {
+  const auto integer = [&](int lo, int hi) {
+    return std::to_string(lo + static_cast<int>(rng.below(hi - lo + 1)));
+  };
+  const auto real = [&](double lo, double hi) {
+    std::ostringstream text;
+    text.precision(3);
+    text << lo + (hi - lo) * rng.uniform();
+    return text.str();
+  };
+  switch (rng.below(9)) {
+    case 0:
+      return {"sphere", {{"subdivisions", integer(2, 4)}}};
+    case 1:
+      return {"noisy-sphere",
+              {{"subdivisions", integer(2, 4)},
+               {"seed", integer(0, 99999)},
+               {"amplitude", real(0.0, 0.25)}}};
+    case 2:
+      return {"torus",
+              {{"minor_radius", real(0.2, 0.7)},
+               {"major_segments", integer(12, 72)},
+               {"minor_segments", integer(6, 24)}}};
+    case 3:
+      return {"blob", {{"seed", integer(0, 99999)}, {"resolution", integer(12, 40)}}};
+    case 4:
+      return {"mushroom", {{"dome_height", real(0.0, 0.4)}, {"resolution", integer(6, 24)}}, true};
+    case 5:
+      return {"stairs", {{"steps", integer(1, 7)}, {"resolution", integer(6, 24)}}, true};
+    case 6:
+      return {"l-shape", {{"thickness", real(0.2, 0.8)}, {"resolution", integer(6, 24)}}, true};
+    case 7:
+      return {"holed-slab", {{"holes", integer(1, 5)}, {"resolution", integer(16, 44)}}, true};
+    default:
+      return {"spiky-cube", {{"spikes", integer(1, 3)}, {"resolution", integer(6, 16)}}, true};
+  }
+}
+
+// `s.turned` cases that no model on the project's machine resembles by construction: a
+// generated shape with random parameters, turned by a random rotation in floating point (as a
+// model exported in another frame is), each from its own seed (the case number).
+std::vector<Job> turned_jobs(const Settings& s) {
+  const fs::path folder = s.work_dir / "turned";
+  fs::create_directories(folder);
+  std::vector<Job> jobs;
+  for (int k = 1; k <= s.turned; ++k) {
+    hfb::SplitMix64 rng(static_cast<std::uint64_t>(k));
+    const TurnedShape shape = draw_shape(rng);
+    const std::string name = "turned " + std::to_string(k) + " " + shape.name;
+    if (!selected(s, name)) continue;
+    std::ostringstream angles;
+    for (int axis = 0; axis < 3; ++axis)
+      angles << (axis ? "," : "") << static_cast<int>(rng.below(360));
+    const fs::path file = folder / (std::to_string(k) + "-" + shape.name + ".obj");
+    hfb::write_mesh(hfb::apply_rotation(hfb::shapes::generate_shape(shape.name, shape.parameters),
+                                        hfb::parse_rotation(angles.str())),
+                    file);
+    Job job{name, file, std::nullopt, std::nullopt, {}, {}};
+    for (const auto& [key, value] : shape.parameters) job.note += key + "=" + value + " ";
+    job.note += "turned " + angles.str();
+    if (shape.axis_walls) {
+      job.extra_args = {"--overhang", "1e-6"};
+      job.note += ", --overhang 1e-6";
+    }
+    jobs.push_back(std::move(job));
   }
   return jobs;
 }
@@ -216,7 +304,8 @@ std::optional<std::size_t> face_count(const fs::path& input) {
 }
 
 RunResult run_job(const Settings& s, const Job& job) {
-  const std::string folder_name = split(job.name, ' ').back();
+  std::string folder_name = job.name;
+  std::replace(folder_name.begin(), folder_name.end(), ' ', '-');
   const fs::path outdir = s.work_dir / "out" / folder_name;
   fs::remove_all(outdir);
   fs::create_directories(outdir.parent_path());
@@ -234,6 +323,7 @@ RunResult run_job(const Settings& s, const Job& job) {
     value << *job.max_height;
     args.insert(args.end(), {"--max-height", value.str()});
   }
+  args.insert(args.end(), job.extra_args.begin(), job.extra_args.end());
   RunResult result;
   result.job = job;
   result.faces = face_count(job.input);
@@ -381,6 +471,16 @@ void write_markdown(const Settings& s, const std::vector<RunResult>& runs, const
   md << "\nRuns: " << runs.size();
   for (const auto& [name, count] : classes) md << "; " << name << ": " << count;
   md << ".\n";
+
+  bool notes = false;
+  for (const RunResult& r : runs) {
+    if (r.job.note.empty()) continue;
+    if (!notes)
+      md << "\n## Inputs made for this run\n\n| run | parameters, rotation (degrees) "
+            "|\n|---|---|\n";
+    notes = true;
+    md << "| " << r.job.name << " | " << r.job.note << " |\n";
+  }
 }
 
 void write_csv(const Settings& s, const std::vector<RunResult>& runs, const fs::path& path) {
@@ -436,6 +536,10 @@ int main(int argc, char** argv) {
   app.add_option("--orientations", s.orientations, "decompose --orientations K, 1..13")
       ->check(CLI::Range(1, 13))
       ->default_str("1");
+  app.add_option("--turned", s.turned,
+                 "Also N generated shapes with random parameters, turned at random, 0..1000")
+      ->check(CLI::Range(0, 1000))
+      ->default_str("0");
   app.add_option("--hfblocks", s.hfblocks, "The hfblocks binary")->default_str(HFB_CLI_PATH);
   CLI11_PARSE(app, argc, argv);
   s.work_dir /= s.label;  // runs with different labels may go on at the same time
@@ -453,6 +557,7 @@ int main(int argc, char** argv) {
     models_note = "The shared models were not found and are skipped.";
   }
   for (Job& job : shape_jobs(s)) jobs.push_back(std::move(job));
+  for (Job& job : turned_jobs(s)) jobs.push_back(std::move(job));
 
   std::vector<RunResult> runs;
   for (const Job& job : jobs) {
