@@ -166,10 +166,33 @@ TEST(CandidateSets, WrappedBlocksOfATurnedTorusAreValidated) {
   EXPECT_EQ(d.validation->overlap.pairs_not_computed, 0);
 }
 
-// A faceted torus turned in floating point and turned back: its flat facets lie a few ulps off
-// the box walls, and clipping left films 1e-16 thick between them, blocks that rounding made
-// self-intersecting (INVALID, 10 blocks). Films are dropped; the two real blocks stay.
-TEST(CandidateSets, FilmsThatRoundingLeavesOnATurnedFacetedTorusAreNoBlocks) {
+// `mesh` turned by `rotation` in floating point and turned back: a model exported in another
+// frame and back, whose walls along the axes rounding left tilted by about 1e-14 degrees.
+Mesh turned_and_back(const Mesh& mesh, const std::string& rotation) {
+  const Eigen::Matrix3d r = parse_rotation(rotation);
+  return apply_inverse_rotation(apply_rotation(mesh, r), r);
+}
+
+// Such a faceted torus decomposed in its own frame: flat facets a few ulps off the box walls
+// left films 1e-16 thick between them, blocks that rounding made self-intersecting (INVALID).
+// Films are dropped; the real blocks stay.
+TEST(CandidateSets, FilmsThatRoundingLeavesOnATiltedFacetedTorusAreNoBlocks) {
+  const Mesh torus =
+      turned_and_back(shapes::torus({1.0, 0.6, 22, 14}), "75.546448,138.743248,70.221713");
+  DecomposeOptions options;
+  options.orientation = OrientationMode::none;
+  options.candidate_sets = 1;
+  const Decomposition d = decompose(torus, options);
+  ASSERT_TRUE(d.validation);
+  EXPECT_TRUE(d.validation->valid) << to_text(*d.validation);
+  EXPECT_GT(d.blocks.stats.films, 0);
+  const double film = film_thickness * bounding_box(torus).diagonal();
+  for (const Block& b : d.blocks.blocks) EXPECT_GT(2 * b.volume, 1e3 * film * surface_area(b.mesh));
+}
+
+// The same torus turned: the orientation turns it back and snaps the coordinates rounding
+// left a few ulps apart, so that its facets are flat again and no film arises.
+TEST(CandidateSets, ATurnedFacetedTorusIsSnappedFlatInTheMillingFrame) {
   const Mesh torus = shapes::torus({1.0, 0.6, 22, 14});
   const Mesh turned = apply_rotation(torus, parse_rotation("75.546448,138.743248,70.221713"));
   DecomposeOptions options;
@@ -177,40 +200,53 @@ TEST(CandidateSets, FilmsThatRoundingLeavesOnATurnedFacetedTorusAreNoBlocks) {
   const Decomposition d = decompose(turned, options);
   ASSERT_TRUE(d.validation);
   EXPECT_TRUE(d.validation->valid) << to_text(*d.validation);
-  EXPECT_GT(d.blocks.stats.films, 0);
-  const double film = film_thickness * bounding_box(turned).diagonal();
-  for (const Block& b : d.blocks.blocks) EXPECT_GT(2 * b.volume, 1e3 * film * surface_area(b.mesh));
+  EXPECT_EQ(d.blocks.stats.films, 0);
+  EXPECT_EQ(d.blocks.blocks.size(), 2U);
 }
 
-// Stairs turned in floating point and turned back: a riser lying (up to rounding) in a wall
+// Stairs turned and back, in their own frame: a riser lying (up to rounding) in a wall
 // plane of a candidate box, its neighbours a few ulps outside, made a separate surface piece,
 // and narrowing the box to it gave a flat box covering no face (SIGSEGV). Such a box now
 // stays whole.
 TEST(CandidateSets, ATurnedStaircaseIsOneBlock) {
-  const Mesh stairs = shapes::stairs({7, 0.5, 0.5, 1.0, 19});
-  const Mesh turned = apply_rotation(stairs, parse_rotation("81.614109,346.426213,45.479124"));
+  const Mesh stairs =
+      turned_and_back(shapes::stairs({7, 0.5, 0.5, 1.0, 19}), "81.614109,346.426213,45.479124");
   DecomposeOptions options;
+  options.orientation = OrientationMode::none;
   options.field.overhang_degrees = 1e-6;
-  const Decomposition d = decompose(turned, options);
+  const Decomposition d = decompose(stairs, options);
   ASSERT_TRUE(d.validation);
   EXPECT_TRUE(d.validation->valid) << to_text(*d.validation);
   EXPECT_EQ(d.blocks.blocks.size(), 1U);
 }
 
-// A model with walls along the axes, turned in floating point and turned back by the
-// orientation: rounding tilts the walls, so that no axis sees some faces. The error says so
-// and what to do; a 1e-6 degree overhang then decomposes it.
-TEST(CandidateSets, ATurnedModelWhoseWallsRoundingTiltsGetsAHint) {
+// A model with walls along the axes, turned in floating point: the orientation turns it back
+// and snaps its walls flat, so it decomposes strictly (before, rounding tilted them so that
+// no axis saw some faces, and the run stopped with exit 3).
+TEST(CandidateSets, ATurnedModelWithWallsAlongTheAxesDecomposesStrictly) {
   const Mesh turned = apply_rotation(shapes::spiky_cube(), parse_rotation("17,-23,41"));
+  const Decomposition d = decompose(turned, DecomposeOptions{});
+  ASSERT_TRUE(d.validation);
+  EXPECT_TRUE(d.validation->valid) << to_text(*d.validation);
+  EXPECT_EQ(d.validation->options.angle_tolerance_deg, 0.0);
+}
+
+// The same model turned and back, decomposed in its own frame: nothing is snapped there, no
+// axis sees some faces; the error says so and what to do, and a 1e-6 degree overhang then
+// decomposes it.
+TEST(CandidateSets, AModelWhoseWallsRoundingTiltedGetsAHint) {
+  const Mesh tilted = turned_and_back(shapes::spiky_cube(), "17,-23,41");
+  DecomposeOptions strict;
+  strict.orientation = OrientationMode::none;
   try {
-    decompose(turned, DecomposeOptions{});
+    decompose(tilted, strict);
     ADD_FAILURE() << "expected an InputError";
   } catch (const InputError& error) {
     EXPECT_NE(std::string(error.what()).find("--overhang 1e-6"), std::string::npos) << error.what();
   }
-  DecomposeOptions tolerant;
+  DecomposeOptions tolerant = strict;
   tolerant.field.overhang_degrees = 1e-6;
-  const Decomposition d = decompose(turned, tolerant);
+  const Decomposition d = decompose(tilted, tolerant);
   ASSERT_TRUE(d.validation);
   EXPECT_TRUE(d.validation->valid) << to_text(*d.validation);
 }

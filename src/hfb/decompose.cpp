@@ -473,6 +473,21 @@ void adopt(const CandidateSet& set, const Mesh& solid, Decomposition& d) {
 }
 
 // The pipeline after the orientation stage, in the milling frame given by `rotation`.
+// Rotating rounds: walls that lay along the axes (a CAD part exported in another frame, turned
+// back by the orientation) lean by about 1e-14 degrees, and some then face against every axis
+// that sees their neighbours (docs/grow.md). Coordinates within coordinate_snap (a fraction
+// of the diagonal, a nanometre on a metre-sized part) of each other along an axis are made
+// equal, which makes such walls exactly flat again; kept only when the solid stays usable.
+constexpr double coordinate_snap = 1e-12;
+
+Mesh in_milling_frame(const Mesh& input, const Eigen::Matrix3d& rotation) {
+  Mesh turned = apply_rotation(input, rotation);
+  Mesh snapped = turned;
+  if (snap_close_coordinates(snapped, coordinate_snap * bounding_box(turned).diagonal()) == 0)
+    return turned;
+  return check_solid(snapped).usable() ? snapped : turned;
+}
+
 Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientation,
                                  const DecomposeOptions& options, const Progress& progress,
                                  WorkCounter* counter, const Mesh* smoothed_input) {
@@ -480,7 +495,7 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
   d.rotation = orientation.rotation;
   d.objective_after = orientation.objective;
   Stages stages(d, progress, counter);
-  Mesh working = is_identity(d.rotation) ? input : apply_rotation(input, d.rotation);
+  Mesh working = is_identity(d.rotation) ? input : in_milling_frame(input, d.rotation);
 
   // With smoothing, `working` becomes the smoothed copy and `detailed` keeps the details.
   const bool smoothing = smoothed_input != nullptr || options.smooth.iterations > 0;

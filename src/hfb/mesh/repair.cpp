@@ -134,6 +134,27 @@ int weld_close_vertices(Mesh& mesh, double tolerance) {
   return merged;
 }
 
+int snap_close_coordinates(Mesh& mesh, double tolerance) {
+  assert(tolerance >= 0.0);
+  int changed = 0;
+  std::vector<int> order = identity(mesh.vertices.size());
+  for (int axis = 0; axis < 3; ++axis) {
+    std::sort(order.begin(), order.end(),
+              [&](int a, int b) { return mesh.vertices[a][axis] < mesh.vertices[b][axis]; });
+    double run_start = 0.0;
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      double& c = mesh.vertices[order[i]][axis];
+      if (i == 0 || c - run_start > tolerance) {
+        run_start = c;
+      } else if (c != run_start) {
+        c = run_start;
+        ++changed;
+      }
+    }
+  }
+  return changed;
+}
+
 int remove_degenerate_faces(Mesh& mesh) {
   std::vector<bool> remove(mesh.faces.size(), false);
   std::vector<int> zero_area;

@@ -42,6 +42,12 @@ int merge_duplicate_vertices(Mesh& mesh);
 /// of vertices removed.
 int weld_close_vertices(Mesh& mesh, double tolerance);
 
+/// Along each axis, makes vertex coordinates that lie within `tolerance` (model units, >= 0)
+/// of the smallest of their run equal to it: walls that rounding tilted off an axis plane
+/// become exactly flat again. Moves vertices by at most `tolerance` per axis and can change
+/// the solid: callers check the result. Returns the number of coordinates changed.
+int snap_close_coordinates(Mesh& mesh, double tolerance);
+
 /// Removes faces with a repeated vertex (their edges cancel) and sets of zero-area faces whose
 /// edges cancel each other (exact test), so that no edge loses a face it was paired with:
 /// the mesh is never opened. Zero-area faces needed to keep it closed stay. Returns how many
