@@ -62,8 +62,7 @@ struct Job {
   fs::path input;
   std::optional<double> max_height;  ///< fraction of the bounding-box diagonal
   std::optional<PaperFigures> paper;
-  std::vector<std::string> extra_args;  ///< further decompose options
-  std::string note;                     ///< how the input was made, for the tables
+  std::string note;  ///< how the input was made, for the tables
 };
 
 struct ChildResult {
@@ -212,17 +211,15 @@ std::vector<Job> shape_jobs(const Settings& s) {
                 << exit_class(made) << "); skipped\n";
       continue;
     }
-    jobs.push_back({"shape " + shape.name, file, std::nullopt, std::nullopt, {}, {}});
+    jobs.push_back({"shape " + shape.name, file, std::nullopt, std::nullopt, {}});
   }
   return jobs;
 }
 
-// A shape with parameters drawn for a turned case, and whether its walls lie along the axes
-// (turned in floating point, they need decompose's --overhang 1e-6, docs/grow.md).
+// A shape with parameters drawn for a turned case.
 struct TurnedShape {
   std::string name;
   std::map<std::string, std::string> parameters;
-  bool axis_walls = false;
 };
 
 TurnedShape draw_shape(hfb::SplitMix64& rng) {
@@ -251,15 +248,15 @@ TurnedShape draw_shape(hfb::SplitMix64& rng) {
     case 3:
       return {"blob", {{"seed", integer(0, 99999)}, {"resolution", integer(12, 40)}}};
     case 4:
-      return {"mushroom", {{"dome_height", real(0.0, 0.4)}, {"resolution", integer(6, 24)}}, true};
+      return {"mushroom", {{"dome_height", real(0.0, 0.4)}, {"resolution", integer(6, 24)}}};
     case 5:
-      return {"stairs", {{"steps", integer(1, 7)}, {"resolution", integer(6, 24)}}, true};
+      return {"stairs", {{"steps", integer(1, 7)}, {"resolution", integer(6, 24)}}};
     case 6:
-      return {"l-shape", {{"thickness", real(0.2, 0.8)}, {"resolution", integer(6, 24)}}, true};
+      return {"l-shape", {{"thickness", real(0.2, 0.8)}, {"resolution", integer(6, 24)}}};
     case 7:
-      return {"holed-slab", {{"holes", integer(1, 5)}, {"resolution", integer(16, 44)}}, true};
+      return {"holed-slab", {{"holes", integer(1, 5)}, {"resolution", integer(16, 44)}}};
     default:
-      return {"spiky-cube", {{"spikes", integer(1, 3)}, {"resolution", integer(6, 16)}}, true};
+      return {"spiky-cube", {{"spikes", integer(1, 3)}, {"resolution", integer(6, 16)}}};
   }
 }
 
@@ -282,13 +279,9 @@ std::vector<Job> turned_jobs(const Settings& s) {
     hfb::write_mesh(hfb::apply_rotation(hfb::shapes::generate_shape(shape.name, shape.parameters),
                                         hfb::parse_rotation(angles.str())),
                     file);
-    Job job{name, file, std::nullopt, std::nullopt, {}, {}};
+    Job job{name, file, std::nullopt, std::nullopt, {}};
     for (const auto& [key, value] : shape.parameters) job.note += key + "=" + value + " ";
     job.note += "turned " + angles.str();
-    if (shape.axis_walls) {
-      job.extra_args = {"--overhang", "1e-6"};
-      job.note += ", --overhang 1e-6";
-    }
     jobs.push_back(std::move(job));
   }
   return jobs;
@@ -323,7 +316,6 @@ RunResult run_job(const Settings& s, const Job& job) {
     value << *job.max_height;
     args.insert(args.end(), {"--max-height", value.str()});
   }
-  args.insert(args.end(), job.extra_args.begin(), job.extra_args.end());
   RunResult result;
   result.job = job;
   result.faces = face_count(job.input);
