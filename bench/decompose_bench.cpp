@@ -177,12 +177,8 @@ std::vector<Job> paper_jobs(const fs::path& models) {
     PaperFigures paper{std::stoi(cell("paper_blocks")), std::stod(cell("paper_s_growth")),
                        std::stod(cell("paper_s_cover")), std::stod(cell("paper_s_resolve")),
                        std::stod(cell("paper_s_csg"))};
-    jobs.push_back({cell("model"),
-                    models / file,
-                    number_field(cell("max_height_diag_fraction")),
-                    paper,
-                    {},
-                    {}});
+    jobs.push_back(
+        {cell("model"), models / file, number_field(cell("max_height_diag_fraction")), paper, {}});
   }
   return jobs;
 }
