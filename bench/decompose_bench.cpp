@@ -276,7 +276,8 @@ std::vector<Job> turned_jobs(const Settings& s) {
                                         hfb::parse_rotation(angles.str())),
                     file);
     Job job{name, file, std::nullopt, std::nullopt, {}};
-    for (const auto& [key, value] : shape.parameters) job.note += key + "=" + value + " ";
+    for (const auto& [key, value] : shape.parameters)
+      job.note.append(key).append("=").append(value).append(" ");
     job.note += "turned " + angles.str();
     jobs.push_back(std::move(job));
   }
@@ -463,9 +464,10 @@ void write_markdown(const Settings& s, const std::vector<RunResult>& runs, const
   bool notes = false;
   for (const RunResult& r : runs) {
     if (r.job.note.empty()) continue;
-    if (!notes)
+    if (!notes) {
       md << "\n## Inputs made for this run\n\n| run | parameters, rotation (degrees) "
             "|\n|---|---|\n";
+    }
     notes = true;
     md << "| " << r.job.name << " | " << r.job.note << " |\n";
   }
