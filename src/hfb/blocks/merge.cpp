@@ -216,28 +216,12 @@ Mesh welded(const Mesh& mesh, const Mesh& first, const Mesh& second, double tole
     for (const Vec3& p : m->vertices) original.insert({p.x(), p.y(), p.z()});
   }
   const int n = static_cast<int>(mesh.vertices.size());
-  std::vector<int> by_x(n);
-  std::iota(by_x.begin(), by_x.end(), 0);
-  std::sort(by_x.begin(), by_x.end(),
-            [&](int a, int b) { return mesh.vertices[a].x() < mesh.vertices[b].x(); });
-  std::vector<int> parent(n);
-  std::iota(parent.begin(), parent.end(), 0);
-  const auto find = [&](int v) {
-    while (parent[v] != v) v = parent[v] = parent[parent[v]];
-    return v;
-  };
-  for (int i = 0; i < n; ++i) {
-    const Vec3& p = mesh.vertices[by_x[i]];
-    for (int j = i + 1; j < n && mesh.vertices[by_x[j]].x() - p.x() <= tolerance; ++j) {
-      if ((mesh.vertices[by_x[j]] - p).cwiseAbs().maxCoeff() <= tolerance)
-        parent[find(by_x[j])] = find(by_x[i]);
-    }
-  }
+  const std::vector<int> chain = close_vertex_chains(mesh, tolerance);
   // The keeper of each chain: an original vertex, else its first member.
   std::vector<int> keeper(n, -1);
   for (int v = 0; v < n; ++v) {
     const Vec3& p = mesh.vertices[v];
-    int& k = keeper[find(v)];
+    int& k = keeper[chain[v]];
     if (k < 0 ||
         (!original.contains({mesh.vertices[k].x(), mesh.vertices[k].y(), mesh.vertices[k].z()}) &&
          original.contains({p.x(), p.y(), p.z()}))) {
@@ -246,7 +230,7 @@ Mesh welded(const Mesh& mesh, const Mesh& first, const Mesh& second, double tole
   }
   Mesh out = mesh;
   for (Triangle& t : out.faces) {
-    for (int& v : t) v = keeper[find(v)];
+    for (int& v : t) v = keeper[chain[v]];
   }
   remove_degenerate_faces(out);
   remove_unreferenced_vertices(out);

@@ -103,7 +103,7 @@ int merge_duplicate_vertices(Mesh& mesh) {
   return merged;
 }
 
-int weld_close_vertices(Mesh& mesh, double tolerance) {
+std::vector<int> close_vertex_chains(const Mesh& mesh, double tolerance) {
   assert(tolerance >= 0.0);
   std::vector<int> by_x = identity(mesh.vertices.size());
   std::sort(by_x.begin(), by_x.end(),
@@ -122,15 +122,19 @@ int weld_close_vertices(Mesh& mesh, double tolerance) {
       root[std::max(a, b)] = std::min(a, b);  // the lowest index stays the root
     }
   }
-  std::vector<int> remap(mesh.vertices.size());
+  for (int v = 0; v < static_cast<int>(root.size()); ++v) root[v] = find(v);
+  return root;
+}
+
+int weld_close_vertices(Mesh& mesh, double tolerance) {
+  const std::vector<int> chain = close_vertex_chains(mesh, tolerance);
   std::vector<bool> keep(mesh.vertices.size());
   int merged = 0;
-  for (int v = 0; v < static_cast<int>(mesh.vertices.size()); ++v) {
-    remap[v] = find(v);
-    keep[v] = remap[v] == v;
+  for (int v = 0; v < static_cast<int>(chain.size()); ++v) {
+    keep[v] = chain[v] == v;
     merged += keep[v] ? 0 : 1;
   }
-  if (merged > 0) compact_vertices(mesh, keep, remap);
+  if (merged > 0) compact_vertices(mesh, keep, chain);
   return merged;
 }
 

@@ -2,6 +2,8 @@
 // how much it did. Whatever they cannot fix is left for check_solid to report.
 #pragma once
 
+#include <vector>
+
 #include "hfb/mesh/mesh.hpp"
 
 namespace hfb {
@@ -34,6 +36,10 @@ int remove_unreferenced_vertices(Mesh& mesh);
 /// copies. Merging can only close a mesh or expose a touching (unusable) configuration.
 /// Returns the number of vertices removed. Coordinates must be finite.
 int merge_duplicate_vertices(Mesh& mesh);
+
+/// The chains of vertices closer than `tolerance` (model units, >= 0) on every axis, each
+/// vertex joined to all such neighbours: per vertex, the lowest index of its chain.
+std::vector<int> close_vertex_chains(const Mesh& mesh, double tolerance);
 
 /// Merges every chain of vertices closer than `tolerance` (model units, >= 0, on every axis)
 /// into its lowest-index member and removes the others; faces left with a repeated vertex are

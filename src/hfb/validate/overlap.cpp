@@ -189,12 +189,12 @@ bool corefinable(const Mesh& mesh) {
 // Block i as corefinement can measure it: snapped if that copy is corefinable, else as given,
 // else as given with its rounding noise welded (a block rotated into the milling frame can
 // fold where its vertices lie a few ulps apart; the weld moves them by at most 4096 ulps,
-// far below the overlap tolerance). As given when none is: corefinement then refuses it.
-Mesh measurable(const std::vector<Mesh>& snapped, const std::vector<Mesh>& given, int i) {
+// far below the overlap tolerance); nullopt when none is.
+std::optional<Mesh> measurable(const std::vector<Mesh>& snapped, const std::vector<Mesh>& given,
+                               int i) {
   if (corefinable(snapped[i])) return snapped[i];
   if (corefinable(given[i])) return given[i];
-  if (std::optional<Mesh> welded = weld_rounding_noise(given[i])) return std::move(*welded);
-  return given[i];
+  return weld_rounding_noise(given[i]);
 }
 
 // The pairs of blocks whose bounding boxes share interior points: the only ones that can
@@ -212,18 +212,11 @@ std::vector<OverlapPair> pairs_with_overlapping_boxes(const std::vector<Mesh>& b
   return pairs;
 }
 
-}  // namespace
-
-OverlapVolume intersection_volume(const Mesh& a, const Mesh& b) {
-  if (interiors_disjoint_by_planes(a, b)) return {0.0, true};
-  return corefined_intersection_volume(a, b);
-}
-
-OverlapVolume corefined_intersection_volume(const Mesh& a, const Mesh& b) {
+// corefined_intersection_volume of two corefinable meshes.
+OverlapVolume corefined_volume(const Mesh& a, const Mesh& b) {
   const Box box_a = bounding_box(a);
   const Box box_b = bounding_box(b);
   if (!box_a.overlaps_interior(box_b)) return {0.0, true};
-  if (!corefinable(a) || !corefinable(b)) return {0.0, false};
   const Box common = box_a.intersection(box_b);
   const ExactMesh exact_a = cgal::to_surface_mesh<ExactMesh>(a);
   const ExactMesh exact_b = cgal::to_surface_mesh<ExactMesh>(b);
@@ -238,6 +231,19 @@ OverlapVolume corefined_intersection_volume(const Mesh& a, const Mesh& b) {
   }
   if (const auto v = overlap_by_booleans(exact_a, exact_b)) return {*v, true};
   return {0.0, false};
+}
+
+}  // namespace
+
+OverlapVolume intersection_volume(const Mesh& a, const Mesh& b) {
+  if (interiors_disjoint_by_planes(a, b)) return {0.0, true};
+  return corefined_intersection_volume(a, b);
+}
+
+OverlapVolume corefined_intersection_volume(const Mesh& a, const Mesh& b) {
+  if (!bounding_box(a).overlaps_interior(bounding_box(b))) return {0.0, true};
+  if (!corefinable(a) || !corefinable(b)) return {0.0, false};
+  return corefined_volume(a, b);
 }
 
 OverlapReport check_overlaps(const std::vector<Mesh>& given_blocks, double snap_tolerance,
@@ -275,9 +281,9 @@ OverlapReport check_overlaps(const std::vector<Mesh>& given_blocks, double snap_
   if (total_bound * volume_bound_rounding > volume_tolerance / volume_bound_rounding) {
     tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
       if (!candidates[k].overlap.upper_bound) return;
-      candidates[k].overlap =
-          corefined_intersection_volume(measurable(blocks, given_blocks, candidates[k].first),
-                                        measurable(blocks, given_blocks, candidates[k].second));
+      const auto a = measurable(blocks, given_blocks, candidates[k].first);
+      const auto b = measurable(blocks, given_blocks, candidates[k].second);
+      candidates[k].overlap = a && b ? corefined_volume(*a, *b) : OverlapVolume{0.0, false};
     });
   }
 
