@@ -472,7 +472,6 @@ void adopt(const CandidateSet& set, const Mesh& solid, Decomposition& d) {
   d.validation.reset();
 }
 
-// The pipeline after the orientation stage, in the milling frame given by `rotation`.
 // Rotating rounds: walls that lay along the axes (a CAD part exported in another frame, turned
 // back by the orientation) lean by about 1e-14 degrees, and some then face against every axis
 // that sees their neighbours (docs/grow.md). Coordinates within coordinate_snap (a fraction
@@ -488,6 +487,7 @@ Mesh in_milling_frame(const Mesh& input, const Eigen::Matrix3d& rotation) {
   return check_solid(snapped).usable() ? snapped : turned;
 }
 
+// The pipeline after the orientation stage, in the milling frame given by `rotation`.
 Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientation,
                                  const DecomposeOptions& options, const Progress& progress,
                                  WorkCounter* counter, const Mesh* smoothed_input) {
