@@ -138,24 +138,37 @@ int weld_close_vertices(Mesh& mesh, double tolerance) {
   return merged;
 }
 
-int snap_close_coordinates(Mesh& mesh, double tolerance) {
+int snap_close_coordinates(std::vector<Mesh>& meshes, double tolerance) {
   assert(tolerance >= 0.0);
+  struct Coordinate {
+    double* value;
+    double original;
+  };
   int changed = 0;
-  std::vector<int> order = identity(mesh.vertices.size());
   for (int axis = 0; axis < 3; ++axis) {
-    std::sort(order.begin(), order.end(),
-              [&](int a, int b) { return mesh.vertices[a][axis] < mesh.vertices[b][axis]; });
+    std::vector<Coordinate> all;
+    for (Mesh& mesh : meshes) {
+      for (Vec3& p : mesh.vertices) all.push_back({&p[axis], p[axis]});
+    }
+    std::sort(all.begin(), all.end(),
+              [](const Coordinate& a, const Coordinate& b) { return a.original < b.original; });
     double run_start = 0.0;
-    for (std::size_t i = 0; i < order.size(); ++i) {
-      double& c = mesh.vertices[order[i]][axis];
-      if (i == 0 || c - run_start > tolerance) {
-        run_start = c;
-      } else if (c != run_start) {
-        c = run_start;
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      if (i == 0 || all[i].original - run_start > tolerance) {
+        run_start = all[i].original;
+      } else if (all[i].original != run_start) {
+        *all[i].value = run_start;
         ++changed;
       }
     }
   }
+  return changed;
+}
+
+int snap_close_coordinates(Mesh& mesh, double tolerance) {
+  std::vector<Mesh> one{std::move(mesh)};
+  const int changed = snap_close_coordinates(one, tolerance);
+  mesh = std::move(one.front());
   return changed;
 }
 

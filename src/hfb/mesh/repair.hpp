@@ -53,6 +53,9 @@ int weld_close_vertices(Mesh& mesh, double tolerance);
 /// become exactly flat again. Moves vertices by at most `tolerance` per axis and can change
 /// the solid: callers check the result. Returns the number of coordinates changed.
 int snap_close_coordinates(Mesh& mesh, double tolerance);
+/// The same across several meshes: coordinates of all of them form the runs, so that faces of
+/// different meshes a few ulps off a common plane end on it together.
+int snap_close_coordinates(std::vector<Mesh>& meshes, double tolerance);
 
 /// Removes faces with a repeated vertex (their edges cancel) and sets of zero-area faces whose
 /// edges cancel each other (exact test), so that no edge loses a face it was paired with:

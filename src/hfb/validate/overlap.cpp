@@ -11,12 +11,12 @@
 #include <algorithm>
 #include <array>
 #include <optional>
-#include <tuple>
 
 #include <tbb/parallel_for.h>
 
 #include "hfb/mesh/cgal_mesh.hpp"
 #include "hfb/mesh/check.hpp"
+#include "hfb/mesh/repair.hpp"
 #include "hfb/validate/checks.hpp"
 
 namespace hfb {
@@ -113,36 +113,7 @@ Mesh box_mesh(const Box& box) {
 std::vector<Mesh> snap_coordinates(const std::vector<Mesh>& blocks, double tolerance) {
   std::vector<Mesh> snapped = blocks;
   if (tolerance <= 0.0) return snapped;
-  struct Coordinate {
-    double value;
-    int block;
-    int vertex;
-  };
-  for (int axis = 0; axis < 3; ++axis) {
-    std::vector<Coordinate> all;
-    for (int b = 0; b < static_cast<int>(blocks.size()); ++b) {
-      for (int v = 0; v < static_cast<int>(blocks[b].vertices.size()); ++v) {
-        all.push_back({blocks[b].vertices[v][axis], b, v});
-      }
-    }
-    std::sort(all.begin(), all.end(), [](const Coordinate& a, const Coordinate& b) {
-      return std::tie(a.value, a.block, a.vertex) < std::tie(b.value, b.block, b.vertex);
-    });
-    // Runs of values with gaps of at most `tolerance` take their first value: rounding noise
-    // around a common plane forms such runs, away from all other coordinates. A run wider
-    // than `tolerance` is cut there, so that no vertex moves farther.
-    for (std::size_t first = 0; first < all.size();) {
-      std::size_t end = first + 1;
-      while (end < all.size() && all[end].value - all[end - 1].value <= tolerance &&
-             all[end].value - all[first].value <= tolerance) {
-        ++end;
-      }
-      for (std::size_t i = first; i < end; ++i) {
-        snapped[all[i].block].vertices[all[i].vertex][axis] = all[first].value;
-      }
-      first = end;
-    }
-  }
+  snap_close_coordinates(snapped, tolerance);
   tbb::parallel_for(std::size_t{0}, blocks.size(), [&](std::size_t b) {
     if (snapped[b].vertices != blocks[b].vertices && !check_topology(snapped[b]).ok()) {
       snapped[b] = blocks[b];
