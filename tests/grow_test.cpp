@@ -171,9 +171,12 @@ TEST(Obstacles, SetQueriesMatchBruteForce) {
 
 #include "hfb/grow/coverage.hpp"
 #include "hfb/grow/grow.hpp"
+#include "hfb/grow/patches.hpp"
 #include "hfb/grow/refine.hpp"
 #include "hfb/mesh/facing.hpp"
 #include "hfb/mesh/load.hpp"
+
+#include "support/box_union.hpp"
 
 namespace hfb {
 namespace {
@@ -224,6 +227,64 @@ TEST(Coverage, FacesInABoxPlaneCountOnlyWhenTheirMaterialIsInside) {
   const Box above{Vec3(0, 0, 1), Vec3(1, 1, 2)};
   for (int f = 0; f < 12; ++f) EXPECT_FALSE(covers(cube, f, above)) << f;
   EXPECT_EQ(CoverageIndex(cube).covered_faces(whole).size(), 12u);
+}
+
+// The patches of a box milled along +z over a mesh made of boxes.
+std::vector<Patch> patches_of(const Mesh& mesh, const Box& box) {
+  const CoverageIndex coverage(mesh);
+  return split_into_patches(mesh, face_neighbours(mesh), coverage, box, Direction::pos_z,
+                            coverage.covered_faces(box));
+}
+
+// A U: two towers on a slab.
+Mesh two_towers() {
+  return test::union_of_boxes(
+      {test::box(0, 0, 0, 3, 1, 1), test::box(0, 0, 1, 1, 1, 2), test::box(2, 0, 1, 3, 1, 2)});
+}
+
+TEST(Patches, TheTopsOfTwoTowersAreTwoNarrowedBoxes) {
+  // The valley floor that joins the towers lies below the box.
+  const Mesh u = two_towers();
+  const Box above_floor = test::box(-0.5, -0.5, 1.5, 3.5, 1.5, 2.5);
+  const std::vector<Patch> patches = patches_of(u, above_floor);
+  ASSERT_EQ(patches.size(), 2u);
+  EXPECT_EQ(patches[0].box.lo, Vec3(0, 0, 1.5));
+  EXPECT_EQ(patches[0].box.hi, Vec3(1, 1, 2.5));
+  EXPECT_EQ(patches[1].box.lo, Vec3(2, 0, 1.5));
+  EXPECT_EQ(patches[1].box.hi, Vec3(3, 1, 2.5));
+  EXPECT_EQ(patches[0].covered.size() + patches[1].covered.size(),
+            CoverageIndex(u).covered_faces(above_floor).size());
+}
+
+TEST(Patches, ABoxReachingTheValleyFloorStaysWhole) {
+  const Mesh u = two_towers();
+  const Box with_floor = test::box(-0.5, -0.5, 0.5, 3.5, 1.5, 2.5);
+  const std::vector<Patch> patches = patches_of(u, with_floor);
+  ASSERT_EQ(patches.size(), 1u);
+  EXPECT_EQ(patches[0].box.lo, with_floor.lo);
+  EXPECT_EQ(patches[0].box.hi, with_floor.hi);
+  EXPECT_EQ(patches[0].covered, CoverageIndex(u).covered_faces(with_floor));
+}
+
+TEST(Patches, CoveredFacesJoinedOnlyByFacesPartlyInsideAreOnePatch) {
+  // A wall across a slab parts its top in two; the wall's sides, reaching out of the box's
+  // top, are not covered but lie in the box and join the two parts.
+  const Mesh walled =
+      test::union_of_boxes({test::box(0, 0, 0, 3, 1, 1), test::box(1.4, 0, 1, 1.6, 1, 3)});
+  const Box low = test::box(-0.5, -0.5, 0.5, 3.5, 1.5, 2);
+  const std::vector<int> covered = CoverageIndex(walled).covered_faces(low);
+  const auto neighbours = face_neighbours(walled);
+  // The covered faces themselves are not edge-connected (the wall's sides are not covered).
+  const bool wall_side_covered = std::any_of(covered.begin(), covered.end(), [&](int f) {
+    return face_normal(walled, f).x() != 0.0 && face_box(walled, f).lo.z() >= 1.0 &&
+           face_box(walled, f).lo.x() >= 1.4 && face_box(walled, f).hi.x() <= 1.6;
+  });
+  ASSERT_FALSE(wall_side_covered);
+  const std::vector<Patch> patches = patches_of(walled, low);
+  ASSERT_EQ(patches.size(), 1u);
+  EXPECT_EQ(patches[0].box.lo, low.lo);
+  EXPECT_EQ(patches[0].box.hi, low.hi);
+  EXPECT_EQ(patches[0].covered, covered);
 }
 
 TEST(ExactGrowth, ACubeIsOneBlockFromItsTop) {

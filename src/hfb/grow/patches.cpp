@@ -3,18 +3,13 @@
 #include <algorithm>
 #include <cassert>
 #include <map>
-#include <numeric>
 #include <utility>
 
+#include "hfb/core/disjoint_sets.hpp"
 #include "hfb/grow/obstacles.hpp"
 
 namespace hfb {
 namespace {
-
-int find_root(std::vector<int>& parent, int x) {
-  while (parent[x] != x) x = parent[x] = parent[parent[x]];
-  return x;
-}
 
 // Whether face f lies (at least partly) inside the box: inside it closed, or meeting its
 // open interior.
@@ -25,6 +20,38 @@ bool in_box(const Mesh& mesh, int f, const Box& box) {
   const Triangle& t = mesh.faces[f];
   return triangle_meets_open_box({mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]},
                                  box);
+}
+
+// The position of face f in `faces` (increasing), -1 if absent.
+int slot_of(const std::vector<int>& faces, int f) {
+  const auto it = std::lower_bound(faces.begin(), faces.end(), f);
+  return it != faces.end() && *it == f ? static_cast<int>(it - faces.begin()) : -1;
+}
+
+// `faces` joined across the edges they share, by position in `faces`. A per-thread table of
+// positions (reset after use) finds a neighbour's in constant time: boxes hold up to every face.
+DisjointSets join_across_edges(const std::vector<int>& faces,
+                               const std::vector<std::array<int, 3>>& neighbours) {
+  thread_local std::vector<int> position;
+  if (position.size() < neighbours.size()) position.assign(neighbours.size(), -1);
+  for (int i = 0; i < static_cast<int>(faces.size()); ++i) position[faces[i]] = i;
+  DisjointSets sets(faces.size());
+  for (int i = 0; i < static_cast<int>(faces.size()); ++i) {
+    for (int g : neighbours[faces[i]]) {
+      if (g >= 0 && position[g] >= 0) sets.unite(i, position[g]);
+    }
+  }
+  for (int f : faces) position[f] = -1;
+  return sets;
+}
+
+bool one_component(const std::vector<int>& faces,
+                   const std::vector<std::array<int, 3>>& neighbours) {
+  DisjointSets sets = join_across_edges(faces, neighbours);
+  for (int i = 1; i < static_cast<int>(faces.size()); ++i) {
+    if (sets.find(i) != 0) return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -56,33 +83,23 @@ std::vector<Patch> split_into_patches(const Mesh& mesh,
                                       const std::vector<std::array<int, 3>>& neighbours,
                                       const CoverageIndex& coverage, const Box& box, Direction d,
                                       const std::vector<int>& covered) {
+  // Covered faces connected among themselves are one patch, whatever else the box holds.
+  if (one_component(covered, neighbours)) return {{box, covered}};
   // Faces inside the box, joined across shared edges.
   std::vector<int> inside = coverage.faces_meeting(box);
   inside.erase(
       std::remove_if(inside.begin(), inside.end(), [&](int f) { return !in_box(mesh, f, box); }),
       inside.end());
-  // `inside` is increasing (faces_meeting's order, kept by the erase): a face's slot is found
-  // by binary search, without building a map per box.
-  const auto slot = [&](int f) {
-    const auto it = std::lower_bound(inside.begin(), inside.end(), f);
-    return it != inside.end() && *it == f ? static_cast<int>(it - inside.begin()) : -1;
-  };
-  std::vector<int> parent(inside.size());
-  std::iota(parent.begin(), parent.end(), 0);
-  for (int i = 0; i < static_cast<int>(inside.size()); ++i) {
-    for (int g : neighbours[inside[i]]) {
-      const int j = slot(g);
-      if (j >= 0) parent[find_root(parent, i)] = find_root(parent, j);
-    }
-  }
+  DisjointSets parts = join_across_edges(inside, neighbours);
   struct Group {
     Box box;
     std::vector<int> covered;  // increasing, as `covered`
   };
   std::map<int, Group> groups;  // by root, ordered: deterministic
   for (int f : covered) {
-    assert(slot(f) >= 0);  // a covered face lies in the closed box
-    Group& group = groups[find_root(parent, slot(f))];
+    const int i = slot_of(inside, f);
+    assert(i >= 0);  // a covered face lies in the closed box
+    Group& group = groups[parts.find(i)];
     group.box.extend(face_box(mesh, f));
     group.covered.push_back(f);
   }
