@@ -3,6 +3,7 @@
 #include "hfb/export/preview.hpp"
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include "hfb/core/error.hpp"
 #include "hfb/export/direction_colours.hpp"
@@ -72,9 +73,27 @@ TEST(Preview, IsDeterministicAndExplodes) {
   EXPECT_NE(first.rgb, assembled.rgb);
 }
 
+TEST(Preview, IsTheSameDrawnInBandsOfAnyHeightWhateverTheThreads) {
+  PreviewOptions options;
+  options.width = 200;
+  options.height = 150;
+  options.band_height = options.height;  // one band: drawn at once
+  const Image whole = render_preview(two_blocks(), options);
+  for (int rows : {1, 7, 32}) {
+    options.band_height = rows;
+    for (int threads : {1, 2}) {
+      const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+      EXPECT_EQ(render_preview(two_blocks(), options).rgb, whole.rgb) << rows << " " << threads;
+    }
+  }
+}
+
 TEST(Preview, RefusesSizesOutOfRange) {
   PreviewOptions options;
   options.width = 10;
+  EXPECT_THROW(render_preview(two_blocks(), options), UsageError);
+  options.width = 200;
+  options.band_height = 0;
   EXPECT_THROW(render_preview(two_blocks(), options), UsageError);
 }
 

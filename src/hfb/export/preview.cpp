@@ -10,6 +10,7 @@
 #include <string>
 
 #include <png.h>
+#include <tbb/parallel_for.h>
 
 #include "hfb/core/error.hpp"
 #include "hfb/export/direction_colours.hpp"
@@ -29,6 +30,7 @@ void check_options(const PreviewOptions& o) {
   }
   if (!in(o.explode, 0.0, 5.0)) throw UsageError("preview explode factor must be in [0, 5]");
   if (!in(o.supersampling, 1, 4)) throw UsageError("preview supersampling must be in [1, 4]");
+  if (!in(o.band_height, 1, 8192)) throw UsageError("preview band height must be in [1, 8192]");
   if (!(std::abs(o.elevation_deg) < 90.0)) {
     throw UsageError("preview elevation must be in (-90, 90) degrees");
   }
@@ -64,19 +66,27 @@ std::vector<Vec3> explode_offsets(const std::vector<Block>& blocks, double facto
   return offsets;
 }
 
-// The supersampled frame: colour, depth and which block each sample shows (-1: none).
+// A band of sample rows of the supersampled frame, `first_row` to first_row + rows - 1 of
+// `frame_height`: colour, depth and which block each sample shows (-1: none).
 struct Frame {
-  int width = 0, height = 0;
+  int width = 0, first_row = 0, rows = 0, frame_height = 0;
   std::vector<Rgb> colour;
   std::vector<double> depth;
   std::vector<int> block;
 
-  Frame(int w, int h)
+  Frame(int w, int first, int count, int total)
       : width(w),
-        height(h),
-        colour(static_cast<std::size_t>(w) * h, background),
+        first_row(first),
+        rows(count),
+        frame_height(total),
+        colour(static_cast<std::size_t>(w) * count, background),
         depth(colour.size(), -std::numeric_limits<double>::infinity()),
         block(colour.size(), -1) {}
+
+  // Index of the sample at column x of frame row y (held by this band).
+  [[nodiscard]] std::size_t at(int x, int y) const {
+    return static_cast<std::size_t>(y - first_row) * width + x;
+  }
 };
 
 // Model coordinates to frame pixels: fits the exploded model into the frame above the legend.
@@ -118,17 +128,26 @@ double edge(const Vec3& a, const Vec3& b, double x, double y) {
   return (b.x() - a.x()) * (y - a.y()) - (b.y() - a.y()) * (x - a.x());
 }
 
-// Fills one triangle with the z-buffer test; samples at pixel centres.
-void fill_triangle(Frame& frame, const std::array<Vec3, 3>& p, Rgb colour, int block) {
+// A face to draw: its corners in frame coordinates, its shaded colour and its block.
+struct Shaded {
+  std::array<Vec3, 3> p;
+  Rgb colour;
+  int block = 0;
+};
+
+// Fills the rows of one triangle the band holds, with the z-buffer test; samples at pixel
+// centres.
+void fill_triangle(Frame& frame, const Shaded& t) {
+  const std::array<Vec3, 3>& p = t.p;
   const double area = edge(p[0], p[1], p[2].x(), p[2].y());
   if (area == 0.0) return;
   const int x_lo =
       std::max(0, static_cast<int>(std::floor(std::min({p[0].x(), p[1].x(), p[2].x()}))));
   const int x_hi = std::min(frame.width - 1,
                             static_cast<int>(std::ceil(std::max({p[0].x(), p[1].x(), p[2].x()}))));
-  const int y_lo =
-      std::max(0, static_cast<int>(std::floor(std::min({p[0].y(), p[1].y(), p[2].y()}))));
-  const int y_hi = std::min(frame.height - 1,
+  const int y_lo = std::max(frame.first_row,
+                            static_cast<int>(std::floor(std::min({p[0].y(), p[1].y(), p[2].y()}))));
+  const int y_hi = std::min(frame.first_row + frame.rows - 1,
                             static_cast<int>(std::ceil(std::max({p[0].y(), p[1].y(), p[2].y()}))));
   for (int y = y_lo; y <= y_hi; ++y) {
     for (int x = x_lo; x <= x_hi; ++x) {
@@ -138,11 +157,11 @@ void fill_triangle(Frame& frame, const std::array<Vec3, 3>& p, Rgb colour, int b
       const double w2 = 1.0 - w0 - w1;
       if (w0 < 0 || w1 < 0 || w2 < 0) continue;
       const double depth = w0 * p[0].z() + w1 * p[1].z() + w2 * p[2].z();
-      const std::size_t at = static_cast<std::size_t>(y) * frame.width + x;
+      const std::size_t at = frame.at(x, y);
       if (depth <= frame.depth[at]) continue;
       frame.depth[at] = depth;
-      frame.colour[at] = colour;
-      frame.block[at] = block;
+      frame.colour[at] = t.colour;
+      frame.block[at] = t.block;
     }
   }
 }
@@ -156,8 +175,8 @@ Rgb shade(Rgb base, double intensity) {
 
 // Flat shading: a light from the viewer's upper left plus an ambient part. Neighbouring blocks
 // of one direction differ a little in lightness, as on the report page.
-void draw_block(Frame& frame, const Block& b, int index, const Vec3& offset,
-                const Projection& proj) {
+void shade_block(std::vector<Shaded>& out, const Block& b, int index, const Vec3& offset,
+                 const Projection& proj) {
   const View& v = proj.view;
   const Vec3 light = (-0.4 * v.right + 1.0 * v.up + 1.5 * v.toward).normalized();
   const double variation = 1.0 + (((index * 5) % 7) - 3) * 0.03;
@@ -166,41 +185,38 @@ void draw_block(Frame& frame, const Block& b, int index, const Vec3& offset,
     if (normal.dot(v.toward) <= 0.0) continue;  // closed meshes: back faces are hidden
     const Vec3 n = normal.normalized();
     const double intensity = variation * (0.45 + 0.6 * std::max(0.0, n.dot(light)));
-    std::array<Vec3, 3> corners;
-    for (int k = 0; k < 3; ++k) corners[k] = proj(b.mesh.vertices[b.mesh.faces[f][k]] + offset);
-    fill_triangle(frame, corners, shade(colour_of(b.direction), intensity), index);
+    Shaded t{{}, shade(colour_of(b.direction), intensity), index};
+    for (int k = 0; k < 3; ++k) t.p[k] = proj(b.mesh.vertices[b.mesh.faces[f][k]] + offset);
+    out.push_back(t);
   }
 }
 
-// Dark lines where one block meets another or the background, `width` samples wide.
-void draw_outlines(Frame& frame, int width) {
-  const std::vector<int> block = frame.block;
-  for (int y = 0; y < frame.height; ++y) {
+// Dark lines where one block meets another or the background, `width` samples wide, on the
+// band's first `own_rows` rows (the rows below them are what they compare with).
+void draw_outlines(Frame& frame, int width, int own_rows) {
+  const auto block = [&](int x, int y) { return frame.block[frame.at(x, y)]; };
+  for (int y = frame.first_row; y < frame.first_row + own_rows; ++y) {
     for (int x = 0; x < frame.width; ++x) {
-      const int here = block[static_cast<std::size_t>(y) * frame.width + x];
-      bool boundary = false;
-      for (int d = 1; d <= width && !boundary; ++d) {
-        if (x + d < frame.width && block[static_cast<std::size_t>(y) * frame.width + x + d] != here)
-          boundary = true;
-        if (y + d < frame.height &&
-            block[static_cast<std::size_t>(y + d) * frame.width + x] != here)
-          boundary = true;
+      const int here = block(x, y);
+      for (int d = 1; d <= width; ++d) {
+        if ((x + d < frame.width && block(x + d, y) != here) ||
+            (y + d < frame.frame_height && block(x, y + d) != here)) {
+          frame.colour[frame.at(x, y)] = outline;
+          break;
+        }
       }
-      if (boundary) frame.colour[static_cast<std::size_t>(y) * frame.width + x] = outline;
     }
   }
 }
 
-Image downsample(const Frame& frame, int factor) {
-  Image image{frame.width / factor, frame.height / factor, {}};
-  image.rgb.resize(static_cast<std::size_t>(image.width) * image.height * 3);
-  for (int y = 0; y < image.height; ++y) {
+// Averages the samples of the band's first `own_rows` rows into the image rows they make.
+void downsample(const Frame& frame, int factor, int own_rows, Image& image) {
+  for (int y = frame.first_row / factor; y < (frame.first_row + own_rows) / factor; ++y) {
     for (int x = 0; x < image.width; ++x) {
       int sum[3] = {0, 0, 0};
       for (int dy = 0; dy < factor; ++dy) {
         for (int dx = 0; dx < factor; ++dx) {
-          const Rgb c = frame.colour[static_cast<std::size_t>(y * factor + dy) * frame.width +
-                                     x * factor + dx];
+          const Rgb c = frame.colour[frame.at(x * factor + dx, y * factor + dy)];
           sum[0] += c.r;
           sum[1] += c.g;
           sum[2] += c.b;
@@ -212,7 +228,24 @@ Image downsample(const Frame& frame, int factor) {
       }
     }
   }
-  return image;
+}
+
+// The faces each band of `band_rows` sample rows (and the `extra` rows below it) may draw on,
+// in drawing order.
+std::vector<std::vector<int>> faces_per_band(const std::vector<Shaded>& faces, int band_rows,
+                                             int extra, int frame_height) {
+  std::vector<std::vector<int>> bands((frame_height + band_rows - 1) / band_rows);
+  const int last = static_cast<int>(bands.size()) - 1;
+  for (int f = 0; f < static_cast<int>(faces.size()); ++f) {
+    const std::array<Vec3, 3>& p = faces[f].p;
+    const double lo = std::floor(std::min({p[0].y(), p[1].y(), p[2].y()}));
+    const double hi = std::ceil(std::max({p[0].y(), p[1].y(), p[2].y()}));
+    if (hi < 0 || lo >= frame_height) continue;
+    const int first = std::clamp(static_cast<int>((lo - extra) / band_rows), 0, last);
+    const int final = std::clamp(static_cast<int>(hi / band_rows), 0, last);
+    for (int b = first; b <= final; ++b) bands[b].push_back(f);
+  }
+  return bands;
 }
 
 // A 5x7 pixel font for the legend's labels ("+z 12"): one bit per pixel, high bit left.
@@ -291,15 +324,28 @@ Image render_preview(const std::vector<Block>& blocks, const PreviewOptions& opt
   const int ss = options.supersampling;
   const int scale = std::max(1, options.height / 300);  // legend pixels per font pixel
   const int legend_height = 13 * scale;
-  Frame frame(options.width * ss, options.height * ss);
+  const int width = options.width * ss, height = options.height * ss;
   const std::vector<Vec3> offsets = explode_offsets(blocks, options.explode);
   const Projection projection =
-      fit(blocks, offsets, make_view(options), frame.width, (options.height - legend_height) * ss);
+      fit(blocks, offsets, make_view(options), width, (options.height - legend_height) * ss);
+  std::vector<Shaded> faces;
   for (std::size_t i = 0; i < blocks.size(); ++i) {
-    draw_block(frame, blocks[i], static_cast<int>(i), offsets[i], projection);
+    shade_block(faces, blocks[i], static_cast<int>(i), offsets[i], projection);
   }
-  draw_outlines(frame, ss);
-  Image image = downsample(frame, ss);
+  // Bands of rows drawn in parallel, each with the rows its outlines look at below it: the
+  // picture is the same as drawn at once, in a fraction of the memory.
+  Image image{options.width, options.height, {}};
+  image.rgb.resize(static_cast<std::size_t>(image.width) * image.height * 3);
+  const int band_rows = options.band_height * ss;
+  const std::vector<std::vector<int>> bands = faces_per_band(faces, band_rows, ss, height);
+  tbb::parallel_for(0, static_cast<int>(bands.size()), [&](int b) {
+    const int first = b * band_rows;
+    const int own = std::min(band_rows, height - first);
+    Frame frame(width, first, std::min(own + ss, height - first), height);
+    for (int f : bands[b]) fill_triangle(frame, faces[f]);
+    draw_outlines(frame, ss, own);
+    downsample(frame, ss, own, image);
+  });
   draw_legend(image, blocks, options.height - legend_height, scale);
   return image;
 }

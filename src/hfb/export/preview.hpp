@@ -19,6 +19,9 @@ struct PreviewOptions {
   int supersampling = 3;      ///< samples per pixel along each axis (antialiasing), [1, 4]
   double azimuth_deg = -60;   ///< view direction about +z (the report page's start view), degrees
   double elevation_deg = 30;  ///< view height above the xy plane, degrees, (-90, 90)
+  /// Picture rows drawn together, in parallel with the other bands; the picture does not
+  /// depend on it, the memory does (about 40 bytes per sample of a band). Pixels, [1, 8192].
+  int band_height = 32;
 };
 
 /// An 8-bit RGB picture, rows top to bottom.
