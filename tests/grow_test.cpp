@@ -656,6 +656,33 @@ TEST(ExactGrowth, ChamberAndHeightLimitsHoldOnShapes) {
   }
 }
 
+TEST(Coverage, QueriesMatchBruteForceInIncreasingOrderWhateverTheBoxSize) {
+  const Mesh mesh = shapes::generate_shape("torus", {});
+  const CoverageIndex index(mesh);
+  const Box all = bounding_box(mesh);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> unit(-0.1, 1.1);
+  std::size_t largest = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    Box box = all;  // the first trial holds every face
+    for (int k = 0; k < 3 && trial > 0; ++k) {
+      double a = all.lo[k] + unit(rng) * (all.hi[k] - all.lo[k]);
+      double b = all.lo[k] + unit(rng) * (all.hi[k] - all.lo[k]);
+      box.lo[k] = std::min(a, b);
+      box.hi[k] = std::max(a, b);
+    }
+    std::vector<int> covered, meeting;
+    for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+      if (covers(mesh, f, box)) covered.push_back(f);
+      if (face_box(mesh, f).intersects(box)) meeting.push_back(f);
+    }
+    EXPECT_EQ(index.covered_faces(box), covered) << trial;
+    EXPECT_EQ(index.faces_meeting(box), meeting) << trial;
+    largest = std::max(largest, meeting.size());
+  }
+  EXPECT_EQ(largest, mesh.faces.size());
+}
+
 TEST(ExactGrowth, TheSecondPassAddsBoxesForSparselyCoveredFaces) {
   const Mesh mesh = shapes::generate_shape("torus", {});
   const FieldSet fields = build_fields(mesh, {});

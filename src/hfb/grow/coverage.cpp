@@ -1,6 +1,8 @@
 #include "hfb/grow/coverage.hpp"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 
 #include "hfb/mesh/facing.hpp"
 
@@ -15,6 +17,32 @@ bool lies_in_plane(const Mesh& mesh, int face, int axis, double value) {
 bool contained(const Box& inner, const Box& outer) {
   return (inner.lo.array() >= outer.lo.array()).all() &&
          (inner.hi.array() <= outer.hi.array()).all();
+}
+
+// Puts distinct face indices in increasing order. Boxes hold up to every face and growth asks
+// for thousands of boxes, so when the faces are dense in their range they are read back from
+// a per-thread bit set (one word per 64 faces of the range) instead of sorted.
+void sort_faces(std::vector<int>& faces) {
+  if (faces.size() < 64) {
+    std::sort(faces.begin(), faces.end());
+    return;
+  }
+  const auto [lo, hi] = std::minmax_element(faces.begin(), faces.end());
+  const int first_word = *lo / 64, last_word = *hi / 64;
+  if (static_cast<std::size_t>(last_word - first_word) > 4 * faces.size()) {
+    std::sort(faces.begin(), faces.end());
+    return;
+  }
+  thread_local std::vector<std::uint64_t> bits;  // all zero between calls
+  if (bits.size() <= static_cast<std::size_t>(last_word)) bits.resize(last_word + 1, 0);
+  for (int f : faces) bits[f / 64] |= std::uint64_t{1} << (f % 64);
+  faces.clear();
+  for (int w = first_word; w <= last_word; ++w) {
+    for (std::uint64_t word = bits[w]; word != 0; word &= word - 1) {
+      faces.push_back(w * 64 + std::countr_zero(word));
+    }
+    bits[w] = 0;
+  }
 }
 
 }  // namespace
@@ -48,7 +76,7 @@ std::vector<int> CoverageIndex::covered_faces(const Box& box) const {
                    if (covers(*mesh_, f, box)) faces.push_back(f);
                    return true;
                  });
-  std::sort(faces.begin(), faces.end());
+  sort_faces(faces);
   return faces;
 }
 
@@ -59,7 +87,7 @@ std::vector<int> CoverageIndex::faces_meeting(const Box& box) const {
                    if (face_boxes_[f].intersects(box)) faces.push_back(f);
                    return true;
                  });
-  std::sort(faces.begin(), faces.end());
+  sort_faces(faces);
   return faces;
 }
 
