@@ -80,8 +80,8 @@ struct RunResult {
   std::optional<json> decomposition;  ///< decomposition.json when written
 };
 
-const std::vector<std::string> stages = {"orient",  "fields", "grow",    "cover",
-                                         "resolve", "blocks", "validate"};
+const std::vector<std::string> stages = {"orient",  "fields", "grow",  "cover",
+                                         "resolve", "blocks", "merge", "validate"};
 
 std::vector<std::string> split(const std::string& line, char separator) {
   std::vector<std::string> parts;

@@ -4,6 +4,7 @@
 #include "hfb/decompose.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -108,31 +109,53 @@ DecomposeOptions with_candidate_sets(int n) {
 
 TEST(CandidateSets, TheKeptSetHasTheFewestBlocksAndIsValid) {
   const Mesh mesh = shapes::blob();
-  const Decomposition d = decompose(mesh, with_candidate_sets(3));
+  DecomposeOptions options = with_candidate_sets(3);
+  options.merged_sets = 2;
+  const Decomposition d = decompose(mesh, options);
   ASSERT_EQ(d.candidate_set_trials.size(), 3u);
   ASSERT_TRUE(d.validation);
   EXPECT_TRUE(d.validation->valid);
   const CandidateSetTrial& kept = d.candidate_set_trials[d.chosen_candidate_set];
   EXPECT_TRUE(kept.validated);
   EXPECT_TRUE(kept.valid);
+  EXPECT_TRUE(kept.merged);
   EXPECT_EQ(kept.blocks, static_cast<int>(d.blocks.blocks.size()));
   EXPECT_EQ(kept.chosen_boxes, static_cast<int>(d.chosen.size()));
+  int merged = 0, fewest_cut_unmerged = std::numeric_limits<int>::max(), most_cut_merged = 0;
   for (std::size_t k = 0; k < d.candidate_set_trials.size(); ++k) {
     const CandidateSetTrial& t = d.candidate_set_trials[k];
     EXPECT_EQ(t.seed, 1u + k);
     EXPECT_LE(kept.blocks, t.blocks);
+    EXPECT_LE(t.blocks, t.cut_blocks);
+    if (t.merged) {
+      ++merged;
+      most_cut_merged = std::max(most_cut_merged, t.cut_blocks);
+    } else {
+      EXPECT_EQ(t.blocks, t.cut_blocks);
+      fewest_cut_unmerged = std::min(fewest_cut_unmerged, t.cut_blocks);
+    }
   }
+  // The two sets cut into the fewest blocks were merged.
+  EXPECT_EQ(merged, 2);
+  EXPECT_LE(most_cut_merged, fewest_cut_unmerged);
   // The first set alone is what one candidate set gives.
   const Decomposition one = decompose(mesh, with_candidate_sets(1));
   ASSERT_EQ(one.candidate_set_trials.size(), 1u);
-  EXPECT_EQ(one.candidate_set_trials[0].blocks, d.candidate_set_trials[0].blocks);
+  EXPECT_TRUE(one.candidate_set_trials[0].merged);
+  EXPECT_EQ(one.candidate_set_trials[0].cut_blocks, d.candidate_set_trials[0].cut_blocks);
+  if (d.candidate_set_trials[0].merged) {
+    EXPECT_EQ(one.candidate_set_trials[0].blocks, d.candidate_set_trials[0].blocks);
+  }
   EXPECT_LE(d.blocks.blocks.size(), one.blocks.blocks.size());
 
-  const nlohmann::json json = decomposition_json(d, with_candidate_sets(3), "blob.obj");
+  const nlohmann::json json = decomposition_json(d, options, "blob.obj");
   ASSERT_EQ(json["candidate_sets"].size(), 3u);
   EXPECT_EQ(json["options"]["candidate_sets"], 3);
+  EXPECT_EQ(json["options"]["merged_sets"], 2);
   EXPECT_EQ(json["candidate_sets"][d.chosen_candidate_set]["chosen"], true);
   EXPECT_EQ(json["candidate_sets"][d.chosen_candidate_set]["valid"], true);
+  EXPECT_EQ(json["candidate_sets"][d.chosen_candidate_set]["merged"], true);
+  EXPECT_EQ(json["candidate_sets"][0]["cut_blocks"], d.candidate_set_trials[0].cut_blocks);
 }
 
 // A model not aligned with the axes: the blocks are cut in the milling frame and rotated back
@@ -255,6 +278,11 @@ TEST(CandidateSets, RejectsCountsOutOfRange) {
   const Mesh mesh = shapes::box();
   EXPECT_THROW(decompose(mesh, with_candidate_sets(0)), UsageError);
   EXPECT_THROW(decompose(mesh, with_candidate_sets(65)), UsageError);
+  for (int merged : {0, 65}) {
+    DecomposeOptions options = with_candidate_sets(2);
+    options.merged_sets = merged;
+    EXPECT_THROW(decompose(mesh, options), UsageError) << merged;
+  }
 }
 
 TEST(BlockMerging, RejectsASplitThresholdOutOfRange) {

@@ -312,7 +312,7 @@ function summarySection(manifest) {
 }
 
 // Stages in pipeline order (decomposition.json lists them alphabetically), then any others.
-const STAGES = ['orient', 'fields', 'grow', 'cover', 'resolve', 'blocks', 'validate'];
+const STAGES = ['orient', 'fields', 'grow', 'cover', 'resolve', 'blocks', 'merge', 'validate'];
 
 function timingsSection(manifest) {
   const rank = (stage) => (STAGES.includes(stage) ? STAGES.indexOf(stage) : STAGES.length);

@@ -215,11 +215,17 @@ void add_decompose_command(CLI::App& root, int& exit_status) {
       ->default_str("1");
   command
       ->add_option("--candidate-sets", args->options.candidate_sets,
-                   "N: grow, cover, resolve and cut N candidate sets (seed orders SEED..SEED+N-1) "
-                   "and keep the valid one with the fewest blocks, then the largest smallest "
-                   "block; 1..64")
+                   "N: grow, cover, resolve and cut N candidate sets (seed orders SEED..SEED+N-1), "
+                   "merge the --merged-sets of them with the fewest blocks, and keep the valid "
+                   "one with the fewest blocks, then the largest smallest block; 1..64")
       ->check(CLI::Range(1, 64))
-      ->default_str("4");
+      ->default_str("8");
+  command
+      ->add_option("--merged-sets", args->options.merged_sets,
+                   "M: how many candidate sets are merged, those cut into the fewest blocks; "
+                   "1..64")
+      ->check(CLI::Range(1, 64))
+      ->default_str("2");
   command
       ->add_option("--reseed-below", args->options.grow.reseed_below,
                    "Second growth pass: faces covered by fewer than this many candidate boxes "

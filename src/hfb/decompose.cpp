@@ -94,6 +94,9 @@ void check_orientations(const DecomposeOptions& options) {
 }
 
 void check_set_and_merge_options(const DecomposeOptions& options) {
+  if (options.merged_sets < 1 || options.merged_sets > 64) {
+    throw UsageError(concat("merged_sets = ", options.merged_sets, " is outside its range 1..64"));
+  }
   if (options.candidate_sets < 1 || options.candidate_sets > 64) {
     throw UsageError(
         concat("candidate_sets = ", options.candidate_sets, " is outside its range 1..64"));
@@ -122,18 +125,21 @@ GrowOptions growth_options(const DecomposeOptions& options, double spacing) {
 // pathological inputs without changing them.
 constexpr std::size_t split_work_per_face = 16;
 
-// The blocks of the regions in `order`, then merged where a union is again a valid block;
-// small blocks may be split between neighbours.
+// Merges blocks cut from `solid` where a union is again a valid block; small blocks may be
+// split between neighbours.
+void merge_cut_blocks(const Mesh& solid, BlocksResult& blocks, const DecomposeOptions& options) {
+  const MergeRules rules{{bounding_box(solid), chamber(options)},
+                         options.field.overhang_degrees,
+                         options.split_below * std::abs(signed_volume(solid)),
+                         split_work_per_face * solid.faces.size()};
+  blocks.stats.merged = merge_blocks(blocks.blocks, rules, &solid).removed();
+}
+
+// The blocks of the regions in `order`, merged unless merging is off.
 BlocksResult cut_blocks(const Mesh& solid, const std::vector<ResolvedBox>& order,
-                        const DecomposeOptions& options, WorkCounter* counter = nullptr) {
-  BlocksResult blocks = build_blocks(solid, order, counter);
-  if (options.merge_blocks) {
-    const MergeRules rules{{bounding_box(solid), chamber(options)},
-                           options.field.overhang_degrees,
-                           options.split_below * std::abs(signed_volume(solid)),
-                           split_work_per_face * solid.faces.size()};
-    blocks.stats.merged = merge_blocks(blocks.blocks, rules, &solid).removed();
-  }
+                        const DecomposeOptions& options) {
+  BlocksResult blocks = build_blocks(solid, order);
+  if (options.merge_blocks) merge_cut_blocks(solid, blocks, options);
   return blocks;
 }
 
@@ -364,6 +370,8 @@ struct CandidateSet {
   CoverResult cover;
   ResolveResult resolve;
   BlocksResult blocks;
+  int cut_blocks = 0;   // before merging
+  bool merged = false;  // merge_fewest merged its blocks
 };
 
 double smallest_volume(const BlocksResult& blocks) {
@@ -436,13 +444,38 @@ CandidateSet grow_to_blocks(const GrowthInputs& in, const DecomposeOptions& opti
   });
 
   stages.run("blocks", [&] {
-    set.blocks = cut_blocks(set.candidates.mesh, set.resolve.order, options, stages.counter());
+    set.blocks = build_blocks(set.candidates.mesh, set.resolve.order, stages.counter());
+    set.cut_blocks = static_cast<int>(set.blocks.blocks.size());
     const BlocksStats& b = set.blocks.stats;
-    return concat(set.blocks.blocks.size(), " blocks, ", b.inner_pieces, " inner pieces dropped, ",
-                  b.films, " films dropped, ", b.partitioned_regions, " regions partitioned, ",
-                  b.merged, " removed by merging");
+    return concat(set.blocks.blocks.size(), " blocks cut, ", b.inner_pieces,
+                  " inner pieces dropped, ", b.films, " films dropped, ", b.partitioned_regions,
+                  " regions partitioned");
   });
   return set;
+}
+
+// Merging (exact unions) costs as much as the rest of a candidate set on some models, and the
+// sets that cut into the fewest blocks are those that end with the fewest (docs/grow.md): only
+// the best `merged_sets` of them are merged.
+void merge_fewest(std::vector<CandidateSet>& runs, const DecomposeOptions& options,
+                  Decomposition& d, const Progress& progress, WorkCounter* counter) {
+  std::vector<int> rank(runs.size());
+  std::iota(rank.begin(), rank.end(), 0);
+  std::stable_sort(rank.begin(), rank.end(),
+                   [&](int a, int b) { return fewer_blocks(runs[a], runs[b]); });
+  rank.resize(std::min(rank.size(), static_cast<std::size_t>(options.merged_sets)));
+  std::sort(rank.begin(), rank.end());
+  for (int k : rank) {
+    CandidateSet& set = runs[k];
+    Stages stages(d, prefixed_progress(progress, "candidate set", k, runs.size()), counter);
+    stages.run("merge", [&] {
+      const std::size_t cut = set.blocks.blocks.size();
+      merge_cut_blocks(set.candidates.mesh, set.blocks, options);
+      set.merged = true;
+      return concat(cut, " -> ", set.blocks.blocks.size(), " blocks (", set.blocks.stats.merged,
+                    " removed by merging)");
+    });
+  }
 }
 
 CandidateSetTrial summarise(const CandidateSet& set, const Mesh& solid) {
@@ -450,6 +483,8 @@ CandidateSetTrial summarise(const CandidateSet& set, const Mesh& solid) {
   trial.seed = set.seed;
   trial.candidate_boxes = static_cast<int>(set.candidates.boxes.size());
   trial.chosen_boxes = static_cast<int>(set.cover.chosen.size());
+  trial.cut_blocks = set.cut_blocks;
+  trial.merged = set.merged;
   trial.blocks = static_cast<int>(set.blocks.blocks.size());
   trial.smallest_block_relative = smallest_volume(set.blocks) / std::abs(signed_volume(solid));
   return trial;
@@ -547,6 +582,7 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
       return d;
     }
   }
+  if (options.merge_blocks) merge_fewest(runs, options, d, progress, counter);
   const Mesh solid = smoothing ? to_input_frame(working, d.rotation) : input;
 
   // Validated (after restoration, with smoothing) best first; the first valid one is kept

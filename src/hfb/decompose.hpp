@@ -50,12 +50,16 @@ struct DecomposeOptions {
   /// with stop_after_boxes only the best orientation is grown.
   int orientations = 1;
   /// N, the candidate sets tried per orientation (beyond the paper): stages grow, cover,
-  /// resolve and blocks run for the seed orders grow.random_seed, +1, ..., +N-1 (each
-  /// covering with 1/N of cover.time_limit_seconds), and the set with the fewest blocks, then
-  /// the largest smallest block, is validated and kept; when its validation fails, the next
-  /// best is validated, and so on (with smoothing: restored and validated). Count, 1..64;
-  /// default 4. With stop_after_boxes only the first set is grown.
-  int candidate_sets = 4;
+  /// resolve and blocks (the cut) run for the seed orders grow.random_seed, +1, ..., +N-1
+  /// (each covering with 1/N of cover.time_limit_seconds); the merged_sets sets with the fewest
+  /// cut blocks are merged (merge_blocks), and the set with the fewest blocks, then the largest
+  /// smallest block, is validated and kept; when its validation fails, the next best is
+  /// validated, and so on (with smoothing: restored and validated). Count, 1..64; default 8.
+  /// With stop_after_boxes only the first set is grown.
+  int candidate_sets = 8;
+  /// With merge_blocks: how many of the candidate sets are merged, those with the fewest cut
+  /// blocks (then the largest smallest block). Count, 1..64; default 2.
+  int merged_sets = 2;
   /// Taubin smoothing of the oriented input before the decomposition (paper 4.5); with
   /// smooth.iterations = 0 (default) and no smoothed mesh given, the input is decomposed as is.
   SmoothOptions smooth;
@@ -112,7 +116,9 @@ struct CandidateSetTrial {
   std::uint64_t seed = 0;                ///< GrowOptions::random_seed it was grown with
   int candidate_boxes = 0;               ///< boxes grown
   int chosen_boxes = 0;                  ///< boxes the covering chose
-  int blocks = 0;                        ///< blocks cut
+  int cut_blocks = 0;                    ///< blocks cut, before merging
+  bool merged = false;                   ///< its blocks were merged (merged_sets)
+  int blocks = 0;                        ///< blocks in the end
   double smallest_block_relative = 0.0;  ///< smallest block volume / solid volume
   bool validated = false;                ///< the validator ran on it
   bool valid = false;                    ///< and accepted it
