@@ -683,6 +683,24 @@ TEST(Coverage, QueriesMatchBruteForceInIncreasingOrderWhateverTheBoxSize) {
   EXPECT_EQ(largest, mesh.faces.size());
 }
 
+TEST(ExactGrowth, OnePreparedSurfaceGrowsWhatEachSeedGrowsAlone) {
+  const Mesh mesh = shapes::generate_shape("mushroom", {});
+  GrowOptions options;
+  options.exact.min_step = 0.05;
+  const GrowthSurface surface = prepare_growth(mesh, options);
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    options.random_seed = seed;
+    const Candidates shared = grow_candidates(surface, options);
+    const Candidates alone = grow_candidates(mesh, options);
+    ASSERT_EQ(shared.boxes.size(), alone.boxes.size()) << seed;
+    for (std::size_t i = 0; i < alone.boxes.size(); ++i) {
+      EXPECT_EQ(shared.boxes[i].box, alone.boxes[i].box) << seed << " " << i;
+      EXPECT_EQ(shared.boxes[i].direction, alone.boxes[i].direction);
+    }
+    EXPECT_EQ(shared.covered_faces, alone.covered_faces) << seed;
+  }
+}
+
 TEST(ExactGrowth, TheSecondPassAddsBoxesForSparselyCoveredFaces) {
   const Mesh mesh = shapes::generate_shape("torus", {});
   const FieldSet fields = build_fields(mesh, {});

@@ -358,6 +358,9 @@ std::string restore_stage(const RestoreContext& c, const DecomposeOptions& optio
 struct GrowthInputs {
   const Mesh& working;  // the solid decomposed, milling frame
   const std::vector<Vec3>& deep_points;
+  // The refined mesh and its obstacles, the same for every seed order: made by the first
+  // candidate set's growth, used by all.
+  std::optional<GrowthSurface>& surface;
   const FieldSet* fields;  // the paper's growth only
   const MaterialGrid& material_grid;
   double spacing;  // grid spacing, model units
@@ -407,7 +410,8 @@ CandidateSet grow_to_blocks(const GrowthInputs& in, const DecomposeOptions& opti
   GrowOptions grow = growth_options(options, in.spacing);
   grow.random_seed = set.seed;
   stages.run("grow", [&] {
-    set.candidates = grow_candidates(in.working, grow, in.deep_points, in.fields, stages.counter());
+    if (!in.surface) in.surface = prepare_growth(in.working, grow, in.deep_points);
+    set.candidates = grow_candidates(*in.surface, grow, in.fields, stages.counter());
     const GrowStats& g = set.candidates.stats;
     return concat(set.candidates.boxes.size(), " candidate boxes from ", g.seeds, " seeds (",
                   g.reseeded_faces, " faces seeded twice), ", g.refined_faces, " faces refined, ",
@@ -570,8 +574,9 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
   });
 
   // Grow, cover, resolve and cut for each candidate set; the one with the fewest blocks wins.
-  const GrowthInputs inputs{working, deep_points, fields ? &*fields : nullptr, *material_grid,
-                            spacing};
+  std::optional<GrowthSurface> surface;
+  const GrowthInputs inputs{working,        deep_points, surface, fields ? &*fields : nullptr,
+                            *material_grid, spacing};
   const int sets = options.stop_after_boxes ? 1 : options.candidate_sets;
   std::vector<CandidateSet> runs;
   for (int k = 0; k < sets; ++k) {

@@ -305,6 +305,13 @@ void split_candidates_into_patches(Candidates& candidates, const CoverageIndex& 
   candidates.covered_faces = std::move(covered);
 }
 
+void check_reseed_below(const GrowOptions& options) {
+  if (options.reseed_below < 0 || options.reseed_below > 1000) {
+    throw UsageError("grow: reseed_below must be 0..1000, got " +
+                     std::to_string(options.reseed_below));
+  }
+}
+
 }  // namespace
 
 ObstacleSets build_obstacle_sets(const Mesh& mesh, double overhang_degrees,
@@ -322,22 +329,36 @@ ObstacleSets build_obstacle_sets(const Mesh& mesh, double overhang_degrees,
   return sets;
 }
 
-Candidates grow_candidates(const Mesh& input, const GrowOptions& options,
+GrowthSurface prepare_growth(const Mesh& mesh, const GrowOptions& options,
+                             const std::vector<Vec3>& deep_points) {
+  GrowthSurface surface;
+  surface.mesh = mesh;
+  surface.obstacles = build_obstacle_sets(mesh, options.overhang_degrees, deep_points);
+  // Refinement keeps the bounding box, so the limits hold for the refined mesh too.
+  const SizeLimits limits{bounding_box(mesh), options.chamber};
+  refine_until_seedable(surface.mesh, surface.obstacles, options, limits, deep_points,
+                        surface.stats);
+  return surface;
+}
+
+Candidates grow_candidates(const Mesh& mesh, const GrowOptions& options,
                            const std::vector<Vec3>& deep_points, const FieldSet* fields,
                            WorkCounter* counter) {
+  check_reseed_below(options);
+  return grow_candidates(prepare_growth(mesh, options, deep_points), options, fields, counter);
+}
+
+Candidates grow_candidates(const GrowthSurface& surface, const GrowOptions& options,
+                           const FieldSet* fields, WorkCounter* counter) {
   assert(options.method != GrowthMethod::paper ||
          (fields != nullptr && fields->options.overhang_degrees == options.overhang_degrees));
-  if (options.reseed_below < 0 || options.reseed_below > 1000) {
-    throw UsageError("grow: reseed_below must be 0..1000, got " +
-                     std::to_string(options.reseed_below));
-  }
+  check_reseed_below(options);
   Candidates result;
-  result.mesh = input;
-  ObstacleSets& obstacles = result.obstacles;
-  obstacles = build_obstacle_sets(result.mesh, options.overhang_degrees, deep_points);
-  // Refinement keeps the bounding box, so the limits hold for the refined mesh too.
-  const SizeLimits limits{bounding_box(input), options.chamber};
-  refine_until_seedable(result.mesh, obstacles, options, limits, deep_points, result.stats);
+  result.mesh = surface.mesh;
+  result.obstacles = surface.obstacles;
+  result.stats = surface.stats;
+  const ObstacleSets& obstacles = result.obstacles;
+  const SizeLimits limits{bounding_box(result.mesh), options.chamber};
 
   const Mesh& mesh = result.mesh;
   const CoverageIndex coverage(mesh);

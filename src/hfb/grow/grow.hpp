@@ -84,11 +84,29 @@ struct Candidates {
   GrowStats stats;
 };
 
-/// Grows the candidate boxes. `deep_points` are points too deep inside the solid under a
-/// height limit: no box may contain one in its interior. `fields` (built from `mesh` with the
-/// same overhang angle) are required by GrowthMethod::paper and unused otherwise. Throws
-/// InputError when some triangle cannot be covered by any valid box even after refinement,
-/// naming where. `counter`, when given, counts the faces covered so far.
+/// What growth needs of the solid whatever the seed order, built once for all candidate sets.
+struct GrowthSurface {
+  Mesh mesh;               ///< the input, after any refinement
+  ObstacleSets obstacles;  ///< for `mesh`
+  GrowStats stats;         ///< the refinement's figures
+};
+
+/// Subdivides faces of `mesh` whose bounding box is no valid seed (GrowOptions::
+/// max_refinement_rounds) and builds the obstacles for options.overhang_degrees and
+/// `deep_points` (points too deep inside the solid under a height limit: no box may contain
+/// one in its interior). Throws InputError when some triangle cannot be covered by any valid
+/// box even after refinement, naming where.
+GrowthSurface prepare_growth(const Mesh& mesh, const GrowOptions& options,
+                             const std::vector<Vec3>& deep_points = {});
+
+/// Grows the candidate boxes over `surface` (prepared with the same options but for the
+/// seed). `fields` (built from the mesh with the same overhang angle) are required by
+/// GrowthMethod::paper and unused otherwise. `counter`, when given, counts the faces covered
+/// so far.
+Candidates grow_candidates(const GrowthSurface& surface, const GrowOptions& options,
+                           const FieldSet* fields = nullptr, WorkCounter* counter = nullptr);
+
+/// prepare_growth, then grow_candidates.
 Candidates grow_candidates(const Mesh& mesh, const GrowOptions& options,
                            const std::vector<Vec3>& deep_points = {},
                            const FieldSet* fields = nullptr, WorkCounter* counter = nullptr);
