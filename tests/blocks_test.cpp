@@ -287,6 +287,23 @@ TEST(BuildBlocks, DisconnectedRegionsGiveOneBlockPerPiece) {
   EXPECT_LT(result.blocks[1].mesh.vertices[0].x() * result.blocks[2].mesh.vertices[0].x(), 0.0);
 }
 
+TEST(BuildBlocks, OneClipperServesSeveralOrdersOfTheSameSolid) {
+  const Mesh solid = shapes::torus();
+  const RegionClipper clipper(solid);
+  for (const std::vector<ResolvedBox>& order :
+       {resolved({box(-2, 0.5, -1, 2, 2, 1), box(-2, -0.1, -1, 2, 2, 1)}, Direction::pos_z),
+        resolved({box(-2, -2, 0, 2, 2, 1), box(-2, -2, -1, 2, 2, 0.2)}, Direction::neg_z)}) {
+    const BlocksResult own = build_blocks(solid, order);
+    const BlocksResult shared = build_blocks(solid, clipper, order);
+    ASSERT_EQ(shared.blocks.size(), own.blocks.size());
+    ASSERT_FALSE(own.blocks.empty());
+    for (std::size_t i = 0; i < own.blocks.size(); ++i) {
+      EXPECT_EQ(shared.blocks[i].mesh.vertices, own.blocks[i].mesh.vertices) << i;
+      EXPECT_EQ(shared.blocks[i].mesh.faces, own.blocks[i].mesh.faces) << i;
+    }
+  }
+}
+
 TEST(BuildBlocks, ABlockKnowsItsCells) {
   const Mesh torus = shapes::torus();
   const BlocksResult pieces = build_blocks(

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "hfb/blocks/merge.hpp"
+#include "hfb/blocks/region_clip.hpp"
 #include "hfb/core/error.hpp"
 #include "hfb/cover/cover.hpp"
 #include "hfb/field/depth.hpp"
@@ -361,6 +362,11 @@ struct GrowthInputs {
   // The refined mesh and its obstacles, the same for every seed order: made by the first
   // candidate set's growth, used by all.
   std::optional<GrowthSurface>& surface;
+  // Indexes of the surface's mesh that every set's resolve and cut query, made when first
+  // needed.
+  std::optional<MaterialProbe>& material;
+  std::optional<CoverageIndex>& coverage;
+  std::optional<RegionClipper>& clipper;
   const FieldSet* fields;  // the paper's growth only
   const MaterialGrid& material_grid;
   double spacing;  // grid spacing, model units
@@ -432,14 +438,14 @@ CandidateSet grow_to_blocks(const GrowthInputs& in, const DecomposeOptions& opti
     std::vector<PlacedBox> placed;
     for (int i : set.cover.chosen)
       placed.push_back({set.candidates.boxes[i].box, set.candidates.boxes[i].direction});
-    const Mesh& mesh = set.candidates.mesh;
-    const MaterialProbe material(mesh);
+    const Mesh& mesh = in.surface->mesh;  // = set.candidates.mesh
+    if (!in.material) in.material.emplace(mesh);
+    if (!in.coverage) in.coverage.emplace(mesh);
     const MaterialVolume volume = [&](const Box& b) { return in.material_grid.volume(b); };
     const SizeLimits limits{bounding_box(mesh), grow.chamber};
-    const CoverageIndex coverage(mesh);
-    const SnapContext snap{mesh, set.candidates.obstacles, limits, coverage};
+    const SnapContext snap{mesh, set.candidates.obstacles, limits, *in.coverage};
     const ResolveOptions resolve = options.resolve.with_grid_defaults(in.spacing);
-    set.resolve = resolve_overlaps(placed, material, volume, resolve, &snap);
+    set.resolve = resolve_overlaps(placed, *in.material, volume, resolve, &snap);
     const ResolveStats& r = set.resolve.stats;
     return concat(r.snap.snapped, " faces snapped, ", r.snap.shrunk, " overlaps shrunk away, ",
                   r.conflict_edges, " conflicts, ", r.cycles, " cycles, ", r.splits, " splits, ",
@@ -448,7 +454,8 @@ CandidateSet grow_to_blocks(const GrowthInputs& in, const DecomposeOptions& opti
   });
 
   stages.run("blocks", [&] {
-    set.blocks = build_blocks(set.candidates.mesh, set.resolve.order, stages.counter());
+    if (!in.clipper) in.clipper.emplace(in.surface->mesh);
+    set.blocks = build_blocks(in.surface->mesh, *in.clipper, set.resolve.order, stages.counter());
     set.cut_blocks = static_cast<int>(set.blocks.blocks.size());
     const BlocksStats& b = set.blocks.stats;
     return concat(set.blocks.blocks.size(), " blocks cut, ", b.inner_pieces,
@@ -575,8 +582,18 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
 
   // Grow, cover, resolve and cut for each candidate set; the one with the fewest blocks wins.
   std::optional<GrowthSurface> surface;
-  const GrowthInputs inputs{working,        deep_points, surface, fields ? &*fields : nullptr,
-                            *material_grid, spacing};
+  std::optional<MaterialProbe> material;
+  std::optional<CoverageIndex> coverage;
+  std::optional<RegionClipper> clipper;
+  const GrowthInputs inputs{working,
+                            deep_points,
+                            surface,
+                            material,
+                            coverage,
+                            clipper,
+                            fields ? &*fields : nullptr,
+                            *material_grid,
+                            spacing};
   const int sets = options.stop_after_boxes ? 1 : options.candidate_sets;
   std::vector<CandidateSet> runs;
   for (int k = 0; k < sets; ++k) {

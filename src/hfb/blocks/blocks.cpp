@@ -388,8 +388,12 @@ RegionResult region_blocks(const Cutting& cutting, int i) {
 
 BlocksResult build_blocks(const Mesh& solid, const std::vector<ResolvedBox>& order,
                           WorkCounter* counter) {
+  return build_blocks(solid, RegionClipper(solid), order, counter);
+}
+
+BlocksResult build_blocks(const Mesh& solid, const RegionClipper& clipper,
+                          const std::vector<ResolvedBox>& order, WorkCounter* counter) {
   count_start(counter, static_cast<std::int64_t>(order.size()), "regions");
-  const RegionClipper clipper(solid);
   const Cutting cutting{clipper, order, film_thickness * bounding_box(solid).diagonal()};
   std::vector<RegionResult> results(order.size());
   tbb::parallel_for(0, static_cast<int>(order.size()), [&](int i) {

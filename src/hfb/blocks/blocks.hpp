@@ -52,9 +52,16 @@ struct BlocksResult {
   BlocksStats stats;
 };
 
+class RegionClipper;  // blocks/region_clip.hpp
+
 /// Cuts the blocks; regions are processed in parallel, the result is deterministic.
 /// `counter`, when given, counts the regions done.
 BlocksResult build_blocks(const Mesh& solid, const std::vector<ResolvedBox>& order,
                           WorkCounter* counter = nullptr);
+
+/// The same with `clipper`, a RegionClipper of `solid` with the default snap tolerance, made
+/// once for several orders of the same solid.
+BlocksResult build_blocks(const Mesh& solid, const RegionClipper& clipper,
+                          const std::vector<ResolvedBox>& order, WorkCounter* counter = nullptr);
 
 }  // namespace hfb
