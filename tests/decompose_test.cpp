@@ -158,6 +158,41 @@ TEST(CandidateSets, TheKeptSetHasTheFewestBlocksAndIsValid) {
   EXPECT_EQ(json["candidate_sets"][0]["cut_blocks"], d.candidate_set_trials[0].cut_blocks);
 }
 
+TEST(CandidateSets, OnlyTheSetsPromisingTheFewestBlocksAreCut) {
+  const Mesh mesh = shapes::blob();
+  DecomposeOptions options = with_candidate_sets(5);
+  options.cut_sets = 2;
+  options.merged_sets = 1;
+  const Decomposition d = decompose(mesh, options);
+  ASSERT_EQ(d.candidate_set_trials.size(), 5u);
+  ASSERT_TRUE(d.validation && d.validation->valid);
+  int cut = 0, merged = 0, most_promised_cut = 0;
+  int fewest_promised_uncut = std::numeric_limits<int>::max();
+  for (const CandidateSetTrial& t : d.candidate_set_trials) {
+    EXPECT_GT(t.promised_blocks, 0);
+    cut += t.cut ? 1 : 0;
+    merged += t.merged ? 1 : 0;
+    EXPECT_TRUE(t.cut || (!t.merged && t.blocks == 0 && t.cut_blocks == 0));
+    if (t.cut) {
+      EXPECT_GT(t.cut_blocks, 0);
+      most_promised_cut = std::max(most_promised_cut, t.promised_blocks);
+    } else {
+      fewest_promised_uncut = std::min(fewest_promised_uncut, t.promised_blocks);
+    }
+  }
+  EXPECT_EQ(cut, 2);  // the first cut set was valid: none was cut on demand
+  EXPECT_EQ(merged, 1);
+  EXPECT_LE(most_promised_cut, fewest_promised_uncut);
+  const CandidateSetTrial& kept = d.candidate_set_trials[d.chosen_candidate_set];
+  EXPECT_TRUE(kept.cut && kept.valid);
+  EXPECT_EQ(kept.blocks, static_cast<int>(d.blocks.blocks.size()));
+  const nlohmann::json json = decomposition_json(d, options, "blob.obj");
+  EXPECT_EQ(json["options"]["cut_sets"], 2);
+  EXPECT_EQ(json["candidate_sets"][d.chosen_candidate_set]["cut"], true);
+  EXPECT_EQ(json["candidate_sets"][0]["promised_blocks"],
+            d.candidate_set_trials[0].promised_blocks);
+}
+
 // A model not aligned with the axes: the blocks are cut in the milling frame and rotated back
 // for the files, which rounds again. Two vertices a few ulps apart once met there, leaving
 // faces of zero area in a written block (INVALID); they are merged now.
@@ -278,10 +313,13 @@ TEST(CandidateSets, RejectsCountsOutOfRange) {
   const Mesh mesh = shapes::box();
   EXPECT_THROW(decompose(mesh, with_candidate_sets(0)), UsageError);
   EXPECT_THROW(decompose(mesh, with_candidate_sets(65)), UsageError);
-  for (int merged : {0, 65}) {
+  for (int count : {0, 65}) {
     DecomposeOptions options = with_candidate_sets(2);
-    options.merged_sets = merged;
-    EXPECT_THROW(decompose(mesh, options), UsageError) << merged;
+    options.merged_sets = count;
+    EXPECT_THROW(decompose(mesh, options), UsageError) << count;
+    options.merged_sets = 2;
+    options.cut_sets = count;
+    EXPECT_THROW(decompose(mesh, options), UsageError) << count;
   }
 }
 

@@ -215,11 +215,18 @@ void add_decompose_command(CLI::App& root, int& exit_status) {
       ->default_str("1");
   command
       ->add_option("--candidate-sets", args->options.candidate_sets,
-                   "N: grow, cover, resolve and cut N candidate sets (seed orders SEED..SEED+N-1), "
-                   "merge the --merged-sets of them with the fewest blocks, and keep the valid "
-                   "one with the fewest blocks, then the largest smallest block; 1..64")
+                   "N: grow, cover and resolve N candidate sets (seed orders SEED..SEED+N-1), cut "
+                   "the --cut-sets of them that promise the fewest blocks, merge the "
+                   "--merged-sets of those cut into the fewest, and keep the valid one with the "
+                   "fewest blocks, then the largest smallest block; 1..64")
       ->check(CLI::Range(1, 64))
-      ->default_str("8");
+      ->default_str("16");
+  command
+      ->add_option("--cut-sets", args->options.cut_sets,
+                   "C: how many candidate sets are cut, those whose resolution promises the "
+                   "fewest blocks (boxes plus blocks estimated tiny or narrow); 1..64")
+      ->check(CLI::Range(1, 64))
+      ->default_str("6");
   command
       ->add_option("--merged-sets", args->options.merged_sets,
                    "M: how many candidate sets are merged, those cut into the fewest blocks; "

@@ -95,6 +95,9 @@ void check_orientations(const DecomposeOptions& options) {
 }
 
 void check_set_and_merge_options(const DecomposeOptions& options) {
+  if (options.cut_sets < 1 || options.cut_sets > 64) {
+    throw UsageError(concat("cut_sets = ", options.cut_sets, " is outside its range 1..64"));
+  }
   if (options.merged_sets < 1 || options.merged_sets > 64) {
     throw UsageError(concat("merged_sets = ", options.merged_sets, " is outside its range 1..64"));
   }
@@ -379,6 +382,7 @@ struct CandidateSet {
   CoverResult cover;
   ResolveResult resolve;
   BlocksResult blocks;
+  bool cut = false;     // its blocks were cut (cut_most_promising, or on demand)
   int cut_blocks = 0;   // before merging
   bool merged = false;  // merge_fewest merged its blocks
 };
@@ -407,10 +411,10 @@ Progress prefixed_progress(const Progress& progress, const std::string& what, st
   };
 }
 
-// Candidate set `k` of `sets`: seed order options.grow.random_seed + k; each covering gets an
-// equal share of the covering's time limit.
-CandidateSet grow_to_blocks(const GrowthInputs& in, const DecomposeOptions& options, int k,
-                            int sets, Stages& stages) {
+// Stages grow, cover and resolve of candidate set `k` of `sets`: seed order
+// options.grow.random_seed + k; each covering gets an equal share of the covering's time limit.
+CandidateSet grow_to_resolve(const GrowthInputs& in, const DecomposeOptions& options, int k,
+                             int sets, Stages& stages) {
   CandidateSet set;
   set.seed = options.grow.random_seed + static_cast<std::uint64_t>(k);
   GrowOptions grow = growth_options(options, in.spacing);
@@ -452,8 +456,17 @@ CandidateSet grow_to_blocks(const GrowthInputs& in, const DecomposeOptions& opti
                   r.reordered, " moved ahead, ", r.merged, " merged, ", r.poor_blocks,
                   " poor blocks left");
   });
+  // Later stages need only the boxes of a set; its per-box face lists and its copy of the
+  // shared obstacles would make the memory grow with the number of sets.
+  set.candidates.covered_faces = {};
+  set.candidates.obstacles = {};
+  return set;
+}
 
+// The blocks stage (the cut, not merged) of a resolved candidate set.
+void cut_set(CandidateSet& set, const GrowthInputs& in, Stages& stages) {
   stages.run("blocks", [&] {
+    set.cut = true;
     if (!in.clipper) in.clipper.emplace(in.surface->mesh);
     set.blocks = build_blocks(in.surface->mesh, *in.clipper, set.resolve.order, stages.counter());
     set.cut_blocks = static_cast<int>(set.blocks.blocks.size());
@@ -462,7 +475,33 @@ CandidateSet grow_to_blocks(const GrowthInputs& in, const DecomposeOptions& opti
                   " inner pieces dropped, ", b.films, " films dropped, ", b.partitioned_regions,
                   " regions partitioned");
   });
-  return set;
+}
+
+// How few blocks a resolved set promises: its boxes after the resolution, plus the blocks it
+// estimates tiny or narrow (those tend to end as extra pieces). Smaller is better.
+int promised_blocks(const CandidateSet& set) {
+  return static_cast<int>(set.resolve.order.size()) + set.resolve.stats.poor_blocks;
+}
+
+// Indices of `runs` by promised blocks, then by index.
+std::vector<int> by_promise(const std::vector<CandidateSet>& runs) {
+  std::vector<int> rank(runs.size());
+  std::iota(rank.begin(), rank.end(), 0);
+  std::stable_sort(rank.begin(), rank.end(), [&](int a, int b) {
+    return promised_blocks(runs[a]) < promised_blocks(runs[b]);
+  });
+  return rank;
+}
+
+// Indices of the cut sets of `runs` by fewer_blocks, then by index.
+std::vector<int> cut_by_blocks(const std::vector<CandidateSet>& runs) {
+  std::vector<int> rank;
+  for (int k = 0; k < static_cast<int>(runs.size()); ++k) {
+    if (runs[k].cut) rank.push_back(k);
+  }
+  std::stable_sort(rank.begin(), rank.end(),
+                   [&](int a, int b) { return fewer_blocks(runs[a], runs[b]); });
+  return rank;
 }
 
 // Merging (exact unions) costs as much as the rest of a candidate set on some models, and the
@@ -470,10 +509,7 @@ CandidateSet grow_to_blocks(const GrowthInputs& in, const DecomposeOptions& opti
 // the best `merged_sets` of them are merged.
 void merge_fewest(std::vector<CandidateSet>& runs, const DecomposeOptions& options,
                   Decomposition& d, const Progress& progress, WorkCounter* counter) {
-  std::vector<int> rank(runs.size());
-  std::iota(rank.begin(), rank.end(), 0);
-  std::stable_sort(rank.begin(), rank.end(),
-                   [&](int a, int b) { return fewer_blocks(runs[a], runs[b]); });
+  std::vector<int> rank = cut_by_blocks(runs);
   rank.resize(std::min(rank.size(), static_cast<std::size_t>(options.merged_sets)));
   std::sort(rank.begin(), rank.end());
   for (int k : rank) {
@@ -494,6 +530,8 @@ CandidateSetTrial summarise(const CandidateSet& set, const Mesh& solid) {
   trial.seed = set.seed;
   trial.candidate_boxes = static_cast<int>(set.candidates.boxes.size());
   trial.chosen_boxes = static_cast<int>(set.cover.chosen.size());
+  trial.promised_blocks = promised_blocks(set);
+  trial.cut = set.cut;
   trial.cut_blocks = set.cut_blocks;
   trial.merged = set.merged;
   trial.blocks = static_cast<int>(set.blocks.blocks.size());
@@ -595,28 +633,42 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
                             *material_grid,
                             spacing};
   const int sets = options.stop_after_boxes ? 1 : options.candidate_sets;
+  const auto set_stages = [&](int k) {
+    return Stages(d, prefixed_progress(progress, "candidate set", k, sets), counter);
+  };
   std::vector<CandidateSet> runs;
   for (int k = 0; k < sets; ++k) {
-    Stages set_stages(d, prefixed_progress(progress, "candidate set", k, sets), counter);
-    runs.push_back(grow_to_blocks(inputs, options, k, sets, set_stages));
+    Stages stages_of_set = set_stages(k);
+    runs.push_back(grow_to_resolve(inputs, options, k, sets, stages_of_set));
     if (options.stop_after_boxes) {
       d.candidates = std::move(runs.back().candidates);
       return d;
     }
   }
+  // The cut costs more than growth, cover and resolution together on most models: only the
+  // cut_sets sets that promise the fewest blocks are cut, then the merged_sets of them cut into
+  // the fewest blocks are merged (docs/grow.md).
+  const std::vector<int> promise = by_promise(runs);
+  for (int i = 0; i < std::min(sets, options.cut_sets); ++i) {
+    Stages stages_of_set = set_stages(promise[i]);
+    cut_set(runs[promise[i]], inputs, stages_of_set);
+  }
   if (options.merge_blocks) merge_fewest(runs, options, d, progress, counter);
   const Mesh solid = smoothing ? to_input_frame(working, d.rotation) : input;
 
   // Validated (after restoration, with smoothing) best first; the first valid one is kept
-  // (validity before block count).
-  std::vector<int> rank(runs.size());
-  std::iota(rank.begin(), rank.end(), 0);
-  std::stable_sort(rank.begin(), rank.end(),
-                   [&](int a, int b) { return fewer_blocks(runs[a], runs[b]); });
-  for (int k = 0; k < sets; ++k) {
-    d.candidate_set_trials.push_back(summarise(runs[k], solid));
+  // (validity before block count). When no cut set is valid, the others are cut in the order
+  // of their promise and validated in turn.
+  std::vector<int> rank = cut_by_blocks(runs);
+  for (int k : promise) {
+    if (!runs[k].cut) rank.push_back(k);
   }
+  std::vector<char> validated(sets, 0), valid(sets, 0);
   for (int k : rank) {
+    if (!runs[k].cut) {
+      Stages stages_of_set = set_stages(k);
+      cut_set(runs[k], inputs, stages_of_set);
+    }
     adopt(runs[k], solid, d);
     d.chosen_candidate_set = k;
     if (smoothing) {
@@ -631,9 +683,14 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
                     " blocks, ", d.validation->failures.size(), " failures",
                     sets > 1 ? concat(" (candidate set ", k + 1, ")") : "");
     });
-    d.candidate_set_trials[k].validated = true;
-    d.candidate_set_trials[k].valid = d.validation->valid;
+    validated[k] = 1;
+    valid[k] = d.validation->valid ? 1 : 0;
     if (d.validation->valid) break;
+  }
+  for (int k = 0; k < sets; ++k) {
+    d.candidate_set_trials.push_back(summarise(runs[k], solid));
+    d.candidate_set_trials[k].validated = validated[k] != 0;
+    d.candidate_set_trials[k].valid = valid[k] != 0;
   }
   return d;
 }

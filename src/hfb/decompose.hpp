@@ -49,16 +49,21 @@ struct DecomposeOptions {
   /// (13 with the default OrientOptions); default 1. K > 1 needs OrientationMode::automatic;
   /// with stop_after_boxes only the best orientation is grown.
   int orientations = 1;
-  /// N, the candidate sets tried per orientation (beyond the paper): stages grow, cover,
-  /// resolve and blocks (the cut) run for the seed orders grow.random_seed, +1, ..., +N-1
-  /// (each covering with 1/N of cover.time_limit_seconds); the merged_sets sets with the fewest
-  /// cut blocks are merged (merge_blocks), and the set with the fewest blocks, then the largest
-  /// smallest block, is validated and kept; when its validation fails, the next best is
-  /// validated, and so on (with smoothing: restored and validated). Count, 1..64; default 8.
-  /// With stop_after_boxes only the first set is grown.
-  int candidate_sets = 8;
-  /// With merge_blocks: how many of the candidate sets are merged, those with the fewest cut
-  /// blocks (then the largest smallest block). Count, 1..64; default 2.
+  /// N, the candidate sets tried per orientation (beyond the paper): stages grow, cover and
+  /// resolve run for the seed orders grow.random_seed, +1, ..., +N-1 (each covering with 1/N
+  /// of cover.time_limit_seconds); the cut_sets sets whose resolution promises the fewest
+  /// blocks (boxes after resolution plus blocks estimated tiny or narrow) are cut, the
+  /// merged_sets of those cut into the fewest blocks are merged (merge_blocks), and the cut set
+  /// with the fewest blocks, then the largest smallest block, is validated and kept; when its
+  /// validation fails, the next best is validated, and so on, then the sets not cut yet, in
+  /// the order of their promise (with smoothing: restored and validated). Count, 1..64;
+  /// default 16. With stop_after_boxes only the first set is grown.
+  int candidate_sets = 16;
+  /// How many candidate sets are cut: those promising the fewest blocks. Count, 1..64;
+  /// default 6.
+  int cut_sets = 6;
+  /// With merge_blocks: how many of the cut candidate sets are merged, those with the fewest
+  /// cut blocks (then the largest smallest block). Count, 1..64; default 2.
   int merged_sets = 2;
   /// Taubin smoothing of the oriented input before the decomposition (paper 4.5); with
   /// smooth.iterations = 0 (default) and no smoothed mesh given, the input is decomposed as is.
@@ -116,9 +121,11 @@ struct CandidateSetTrial {
   std::uint64_t seed = 0;                ///< GrowOptions::random_seed it was grown with
   int candidate_boxes = 0;               ///< boxes grown
   int chosen_boxes = 0;                  ///< boxes the covering chose
-  int cut_blocks = 0;                    ///< blocks cut, before merging
+  int promised_blocks = 0;               ///< boxes after resolution + poor blocks (cut_sets)
+  bool cut = false;                      ///< its blocks were cut
+  int cut_blocks = 0;                    ///< blocks cut, before merging (0: not cut)
   bool merged = false;                   ///< its blocks were merged (merged_sets)
-  int blocks = 0;                        ///< blocks in the end
+  int blocks = 0;                        ///< blocks in the end (0: not cut)
   double smallest_block_relative = 0.0;  ///< smallest block volume / solid volume
   bool validated = false;                ///< the validator ran on it
   bool valid = false;                    ///< and accepted it
@@ -139,8 +146,10 @@ struct Decomposition {
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< input -> milling frame
   double objective_before = 0.0;  ///< orientation objective in the input frame (paper 4.1)
   double objective_after = 0.0;   ///< and in the milling frame
-  Candidates candidates;          ///< in the milling frame; its mesh is the solid worked on
-  std::vector<int> chosen;        ///< candidate boxes kept by the minimal covering
+  /// In the milling frame; its mesh is the solid worked on. Its covered_faces and obstacles
+  /// are released after the resolution (kept with stop_after_boxes).
+  Candidates candidates;
+  std::vector<int> chosen;  ///< candidate boxes kept by the minimal covering
   CoverResult cover;
   ResolveResult resolve;
   BlocksResult blocks;  ///< meshes in the milling frame
