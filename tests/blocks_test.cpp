@@ -611,7 +611,7 @@ TEST(MergeBlocks, ASliverNoNeighbourTakesWholeIsSplitBetweenTwo) {
   ASSERT_EQ(blocks.size(), 2u);
   for (const Block& b : blocks) {
     EXPECT_EQ(b.direction, up);
-    EXPECT_EQ(b.merged_orders, std::vector<int>{1 + (&b - blocks.data())});
+    EXPECT_EQ(b.merged_orders, std::vector<int>{static_cast<int>(1 + (&b - blocks.data()))});
     EXPECT_EQ(b.order, 0);  // the slab's position: it came first
     EXPECT_NEAR(b.volume, 2.0, 1e-12);
     EXPECT_TRUE(tray.admits(bounding_box(b.mesh), b.direction));

@@ -62,6 +62,7 @@ std::vector<Vec3> explode_offsets(const std::vector<Block>& blocks, double facto
   }
   const Vec3 centre = 0.5 * (all.lo + all.hi);
   std::vector<Vec3> offsets;
+  offsets.reserve(boxes.size());
   for (const Box& box : boxes) offsets.push_back(factor * (0.5 * (box.lo + box.hi) - centre));
   return offsets;
 }
