@@ -9,11 +9,6 @@
 namespace hfb {
 namespace {
 
-bool lies_in_plane(const Mesh& mesh, int face, int axis, double value) {
-  const Triangle& t = mesh.faces[face];
-  return std::all_of(t.begin(), t.end(), [&](int v) { return mesh.vertices[v][axis] == value; });
-}
-
 bool contained(const Box& inner, const Box& outer) {
   return (inner.lo.array() >= outer.lo.array()).all() &&
          (inner.hi.array() <= outer.hi.array()).all();
@@ -45,21 +40,28 @@ void sort_faces(std::vector<int>& faces) {
   }
 }
 
-}  // namespace
-
-bool covers(const Mesh& mesh, int face, const Box& box) {
-  if (!contained(face_box(mesh, face), box)) return false;
+// covers(), with the face's bounding box given: a face lies in the plane p[axis] = c exactly
+// when its bounding box is flat at c.
+bool covers_face(const Mesh& mesh, int face, const Box& face_bounds, const Box& box) {
+  if (!contained(face_bounds, box)) return false;
+  const auto flat_at = [&](int axis, double c) {
+    return face_bounds.lo[axis] == c && face_bounds.hi[axis] == c;
+  };
   for (int axis = 0; axis < 3; ++axis) {
-    if (lies_in_plane(mesh, face, axis, box.lo[axis]) &&
-        facing_sign(mesh, face, make_direction(axis, -1)) <= 0) {
+    if (flat_at(axis, box.lo[axis]) && facing_sign(mesh, face, make_direction(axis, -1)) <= 0) {
       return false;
     }
-    if (lies_in_plane(mesh, face, axis, box.hi[axis]) &&
-        facing_sign(mesh, face, make_direction(axis, +1)) <= 0) {
+    if (flat_at(axis, box.hi[axis]) && facing_sign(mesh, face, make_direction(axis, +1)) <= 0) {
       return false;
     }
   }
   return true;
+}
+
+}  // namespace
+
+bool covers(const Mesh& mesh, int face, const Box& box) {
+  return covers_face(mesh, face, face_box(mesh, face), box);
 }
 
 CoverageIndex::CoverageIndex(const Mesh& mesh) : mesh_(&mesh) {
@@ -73,7 +75,7 @@ std::vector<int> CoverageIndex::covered_faces(const Box& box) const {
   std::vector<int> faces;
   tree_.traverse([&](const Box& b) { return b.intersects(box); },
                  [&](std::int32_t f) {
-                   if (covers(*mesh_, f, box)) faces.push_back(f);
+                   if (covers_face(*mesh_, f, face_boxes_[f], box)) faces.push_back(f);
                    return true;
                  });
   sort_faces(faces);

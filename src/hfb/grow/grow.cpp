@@ -281,9 +281,9 @@ void remove_duplicates(Candidates& candidates) {
 }
 
 // One candidate per separate surface piece a box covers (see patches.hpp).
-void split_candidates_into_patches(Candidates& candidates, const CoverageIndex& coverage) {
+void split_candidates_into_patches(Candidates& candidates, const CoverageIndex& coverage,
+                                   const std::vector<std::array<int, 3>>& neighbours) {
   const Mesh& mesh = candidates.mesh;
-  const auto neighbours = face_neighbours(mesh);
   std::vector<std::vector<Patch>> patches(candidates.boxes.size());
   tbb::parallel_for(0, static_cast<int>(candidates.boxes.size()), [&](int i) {
     const CandidateBox& c = candidates.boxes[i];
@@ -338,6 +338,7 @@ GrowthSurface prepare_growth(const Mesh& mesh, const GrowOptions& options,
   const SizeLimits limits{bounding_box(mesh), options.chamber};
   refine_until_seedable(surface.mesh, surface.obstacles, options, limits, deep_points,
                         surface.stats);
+  surface.neighbours = face_neighbours(surface.mesh);
   return surface;
 }
 
@@ -389,7 +390,7 @@ Candidates grow_candidates(const GrowthSurface& surface, const GrowOptions& opti
   result.stats.seeds += static_cast<int>(result.boxes.size() - first_pass);
   remove_duplicates(result);
   if (options.split_patches) {
-    split_candidates_into_patches(result, coverage);
+    split_candidates_into_patches(result, coverage, surface.neighbours);
     remove_duplicates(result);
   }
   return result;

@@ -2,6 +2,7 @@
 // with a milling direction, that jointly cover every triangle of the solid.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -86,9 +87,10 @@ struct Candidates {
 
 /// What growth needs of the solid whatever the seed order, built once for all candidate sets.
 struct GrowthSurface {
-  Mesh mesh;               ///< the input, after any refinement
-  ObstacleSets obstacles;  ///< for `mesh`
-  GrowStats stats;         ///< the refinement's figures
+  Mesh mesh;                                   ///< the input, after any refinement
+  ObstacleSets obstacles;                      ///< for `mesh`
+  std::vector<std::array<int, 3>> neighbours;  ///< face_neighbours(mesh)
+  GrowStats stats;                             ///< the refinement's figures
 };
 
 /// Subdivides faces of `mesh` whose bounding box is no valid seed (GrowOptions::
