@@ -688,9 +688,10 @@ TEST(ExactGrowth, OnePreparedSurfaceGrowsWhatEachSeedGrowsAlone) {
   GrowOptions options;
   options.exact.min_step = 0.05;
   const GrowthSurface surface = prepare_growth(mesh, options);
+  const CoverageIndex coverage(surface.mesh);
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     options.random_seed = seed;
-    const Candidates shared = grow_candidates(surface, options);
+    const Candidates shared = grow_candidates(surface, options, nullptr, nullptr, &coverage);
     const Candidates alone = grow_candidates(mesh, options);
     ASSERT_EQ(shared.boxes.size(), alone.boxes.size()) << seed;
     for (std::size_t i = 0; i < alone.boxes.size(); ++i) {

@@ -365,8 +365,8 @@ struct GrowthInputs {
   // The refined mesh and its obstacles, the same for every seed order: made by the first
   // candidate set's growth, used by all.
   std::optional<GrowthSurface>& surface;
-  // Indexes of the surface's mesh that every set's resolve and cut query, made when first
-  // needed.
+  // Indexes of the surface's mesh that every set's growth, resolve and cut query, made when
+  // first needed.
   std::optional<MaterialProbe>& material;
   std::optional<CoverageIndex>& coverage;
   std::optional<RegionClipper>& clipper;
@@ -420,8 +420,11 @@ CandidateSet grow_to_resolve(const GrowthInputs& in, const DecomposeOptions& opt
   GrowOptions grow = growth_options(options, in.spacing);
   grow.random_seed = set.seed;
   stages.run("grow", [&] {
-    if (!in.surface) in.surface = prepare_growth(in.working, grow, in.deep_points);
-    set.candidates = grow_candidates(*in.surface, grow, in.fields, stages.counter());
+    if (!in.surface) {
+      in.surface = prepare_growth(in.working, grow, in.deep_points);
+      in.coverage.emplace(in.surface->mesh);
+    }
+    set.candidates = grow_candidates(*in.surface, grow, in.fields, stages.counter(), &*in.coverage);
     const GrowStats& g = set.candidates.stats;
     return concat(set.candidates.boxes.size(), " candidate boxes from ", g.seeds, " seeds (",
                   g.reseeded_faces, " faces seeded twice), ", g.refined_faces, " faces refined, ",
@@ -444,7 +447,6 @@ CandidateSet grow_to_resolve(const GrowthInputs& in, const DecomposeOptions& opt
       placed.push_back({set.candidates.boxes[i].box, set.candidates.boxes[i].direction});
     const Mesh& mesh = in.surface->mesh;  // = set.candidates.mesh
     if (!in.material) in.material.emplace(mesh);
-    if (!in.coverage) in.coverage.emplace(mesh);
     const MaterialVolume volume = [&](const Box& b) { return in.material_grid.volume(b); };
     const SizeLimits limits{bounding_box(mesh), grow.chamber};
     const SnapContext snap{mesh, set.candidates.obstacles, limits, *in.coverage};

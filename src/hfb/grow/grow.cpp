@@ -1,6 +1,7 @@
 #include "hfb/grow/grow.hpp"
 
 #include <algorithm>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <tuple>
@@ -350,7 +351,8 @@ Candidates grow_candidates(const Mesh& mesh, const GrowOptions& options,
 }
 
 Candidates grow_candidates(const GrowthSurface& surface, const GrowOptions& options,
-                           const FieldSet* fields, WorkCounter* counter) {
+                           const FieldSet* fields, WorkCounter* counter,
+                           const CoverageIndex* shared_coverage) {
   assert(options.method != GrowthMethod::paper ||
          (fields != nullptr && fields->options.overhang_degrees == options.overhang_degrees));
   check_reseed_below(options);
@@ -362,7 +364,9 @@ Candidates grow_candidates(const GrowthSurface& surface, const GrowOptions& opti
   const SizeLimits limits{bounding_box(result.mesh), options.chamber};
 
   const Mesh& mesh = result.mesh;
-  const CoverageIndex coverage(mesh);
+  std::optional<CoverageIndex> own_coverage;
+  if (shared_coverage == nullptr) own_coverage.emplace(mesh);
+  const CoverageIndex& coverage = shared_coverage ? *shared_coverage : *own_coverage;
   const std::vector<int> order =
       seed_order(static_cast<int>(mesh.faces.size()), options.random_seed);
   const Growth growth{mesh, obstacles, limits, coverage, options, fields};

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "hfb/core/progress.hpp"
+#include "hfb/grow/coverage.hpp"
 #include "hfb/grow/exact_growth.hpp"
 #include "hfb/grow/paper_growth.hpp"
 #include "hfb/mesh/mesh.hpp"
@@ -104,9 +105,11 @@ GrowthSurface prepare_growth(const Mesh& mesh, const GrowOptions& options,
 /// Grows the candidate boxes over `surface` (prepared with the same options but for the
 /// seed). `fields` (built from the mesh with the same overhang angle) are required by
 /// GrowthMethod::paper and unused otherwise. `counter`, when given, counts the faces covered
-/// so far.
+/// so far. `coverage`, when given, is a CoverageIndex of surface.mesh to use (several sets
+/// can share one); else one is built.
 Candidates grow_candidates(const GrowthSurface& surface, const GrowOptions& options,
-                           const FieldSet* fields = nullptr, WorkCounter* counter = nullptr);
+                           const FieldSet* fields = nullptr, WorkCounter* counter = nullptr,
+                           const CoverageIndex* coverage = nullptr);
 
 /// prepare_growth, then grow_candidates.
 Candidates grow_candidates(const Mesh& mesh, const GrowOptions& options,
