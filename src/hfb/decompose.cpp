@@ -382,7 +382,7 @@ struct CandidateSet {
   CoverResult cover;
   ResolveResult resolve;
   BlocksResult blocks;
-  bool cut = false;     // its blocks were cut (cut_most_promising, or on demand)
+  bool cut = false;     // its blocks were cut (as one of the most promising, or on demand)
   int cut_blocks = 0;   // before merging
   bool merged = false;  // merge_fewest merged its blocks
 };
@@ -620,7 +620,8 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
     return concat(grid.cells(), "^3 cells of ", spacing, ", ", deep_points.size(), " deep points");
   });
 
-  // Grow, cover, resolve and cut for each candidate set; the one with the fewest blocks wins.
+  // Grow, cover and resolve every candidate set; cut and merge the most promising; the valid
+  // one with the fewest blocks wins.
   std::optional<GrowthSurface> surface;
   std::optional<MaterialProbe> material;
   std::optional<CoverageIndex> coverage;
