@@ -133,6 +133,14 @@ void add_smooth_options(CLI::App& command, DecomposeArguments& args) {
       ->excludes(smooth);
 }
 
+// A count of candidate sets, 1..64 (DecomposeOptions), its default shown from `count`.
+void add_set_count(CLI::App* command, const std::string& name, int& count,
+                   const std::string& description) {
+  command->add_option(name, count, description + "; 1..64")
+      ->check(CLI::Range(1, 64))
+      ->default_str(std::to_string(count));
+}
+
 void add_decompose_command(CLI::App& root, int& exit_status) {
   CLI::App* command = root.add_subcommand(
       "decompose",
@@ -213,26 +221,16 @@ void add_decompose_command(CLI::App& root, int& exit_status) {
       ->default_str("1");
   command->add_option("--seed", args->options.grow.random_seed, "Random seed of the seed order")
       ->default_str("1");
-  command
-      ->add_option("--candidate-sets", args->options.candidate_sets,
-                   "N: grow, cover and resolve N candidate sets (seed orders SEED..SEED+N-1), cut "
-                   "the --cut-sets of them that promise the fewest blocks, merge the "
-                   "--merged-sets of those cut into the fewest, and keep the valid one with the "
-                   "fewest blocks, then the largest smallest block; 1..64")
-      ->check(CLI::Range(1, 64))
-      ->default_str("16");
-  command
-      ->add_option("--cut-sets", args->options.cut_sets,
-                   "C: how many candidate sets are cut, those whose resolution promises the "
-                   "fewest blocks (boxes plus blocks estimated tiny or narrow); 1..64")
-      ->check(CLI::Range(1, 64))
-      ->default_str("6");
-  command
-      ->add_option("--merged-sets", args->options.merged_sets,
-                   "M: how many candidate sets are merged, those cut into the fewest blocks; "
-                   "1..64")
-      ->check(CLI::Range(1, 64))
-      ->default_str("2");
+  add_set_count(command, "--candidate-sets", args->options.candidate_sets,
+                "N: grow, cover and resolve N candidate sets (seed orders SEED..SEED+N-1), cut "
+                "the --cut-sets of them that promise the fewest blocks, merge the "
+                "--merged-sets of those cut into the fewest, and keep the valid one with the "
+                "fewest blocks, then the largest smallest block");
+  add_set_count(command, "--cut-sets", args->options.cut_sets,
+                "C: how many candidate sets are cut, those whose resolution promises the fewest "
+                "blocks (boxes plus blocks estimated tiny or narrow)");
+  add_set_count(command, "--merged-sets", args->options.merged_sets,
+                "M: how many candidate sets are merged, those cut into the fewest blocks");
   command
       ->add_option("--reseed-below", args->options.grow.reseed_below,
                    "Second growth pass: faces covered by fewer than this many candidate boxes "

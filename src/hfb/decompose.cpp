@@ -94,17 +94,17 @@ void check_orientations(const DecomposeOptions& options) {
   }
 }
 
+// Candidate-set counts (candidate_sets, cut_sets, merged_sets) are 1..64.
+void check_set_count(const char* name, int count) {
+  if (count < 1 || count > 64) {
+    throw UsageError(concat(name, " = ", count, " is outside its range 1..64"));
+  }
+}
+
 void check_set_and_merge_options(const DecomposeOptions& options) {
-  if (options.cut_sets < 1 || options.cut_sets > 64) {
-    throw UsageError(concat("cut_sets = ", options.cut_sets, " is outside its range 1..64"));
-  }
-  if (options.merged_sets < 1 || options.merged_sets > 64) {
-    throw UsageError(concat("merged_sets = ", options.merged_sets, " is outside its range 1..64"));
-  }
-  if (options.candidate_sets < 1 || options.candidate_sets > 64) {
-    throw UsageError(
-        concat("candidate_sets = ", options.candidate_sets, " is outside its range 1..64"));
-  }
+  check_set_count("candidate_sets", options.candidate_sets);
+  check_set_count("cut_sets", options.cut_sets);
+  check_set_count("merged_sets", options.merged_sets);
   if (!(options.split_below >= 0.0 && options.split_below <= 1.0)) {
     throw UsageError(concat("split_below = ", options.split_below, " is outside [0, 1]"));
   }
@@ -445,11 +445,11 @@ CandidateSet grow_to_resolve(const GrowthInputs& in, const DecomposeOptions& opt
     std::vector<PlacedBox> placed;
     for (int i : set.cover.chosen)
       placed.push_back({set.candidates.boxes[i].box, set.candidates.boxes[i].direction});
-    const Mesh& mesh = in.surface->mesh;  // = set.candidates.mesh
+    const Mesh& mesh = in.surface->mesh;  // = set.candidates.mesh, as its obstacles
     if (!in.material) in.material.emplace(mesh);
     const MaterialVolume volume = [&](const Box& b) { return in.material_grid.volume(b); };
     const SizeLimits limits{bounding_box(mesh), grow.chamber};
-    const SnapContext snap{mesh, set.candidates.obstacles, limits, *in.coverage};
+    const SnapContext snap{mesh, in.surface->obstacles, limits, *in.coverage};
     const ResolveOptions resolve = options.resolve.with_grid_defaults(in.spacing);
     set.resolve = resolve_overlaps(placed, *in.material, volume, resolve, &snap);
     const ResolveStats& r = set.resolve.stats;

@@ -360,7 +360,7 @@ Candidates grow_candidates(const GrowthSurface& surface, const GrowOptions& opti
   result.mesh = surface.mesh;
   result.obstacles = surface.obstacles;
   result.stats = surface.stats;
-  const ObstacleSets& obstacles = result.obstacles;
+  const ObstacleSets& obstacles = surface.obstacles;
   const SizeLimits limits{bounding_box(result.mesh), options.chamber};
 
   const Mesh& mesh = result.mesh;
