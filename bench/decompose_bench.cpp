@@ -46,6 +46,8 @@ struct Settings {
   std::string orientation = "auto";      ///< --orientation of decompose: auto or none
   int orientations = 1;                  ///< --orientations of decompose, 1..13
   int turned = 0;                        ///< generated shapes with random parameters, turned
+  double overhang_degrees = 0.0;         ///< --overhang of decompose, degrees [0, 89]
+  bool height_limits = true;             ///< false: every run without a height limit
   fs::path hfblocks = HFB_CLI_PATH;      ///< the CLI binary
   fs::path source_dir = HFB_SOURCE_DIR;  ///< the repository root
   fs::path work_dir = HFB_BENCH_WORK_DIR;
@@ -97,6 +99,7 @@ std::vector<std::string> split(const std::string& line, char separator) {
 ChildResult run_child(const std::vector<std::string>& args, const fs::path& log,
                       double time_limit_seconds) {
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   const auto start = std::chrono::steady_clock::now();
@@ -157,6 +160,27 @@ std::string exit_class(const ChildResult& c) {
 std::optional<double> number_field(const std::string& text) {
   if (text.empty()) return std::nullopt;
   return std::stod(text);
+}
+
+// The jobs without their height limits, each input once: where the paper also ran an input
+// without a limit (cube-spike-unlimited), that run, with its figures; else the run's own,
+// noted.
+std::vector<Job> without_height_limits(const std::vector<Job>& jobs) {
+  std::vector<Job> kept;
+  for (const Job& job : jobs) {
+    const auto unlimited_run = [&job](const Job& other) {
+      return other.input == job.input && !other.max_height;
+    };
+    if (job.max_height && std::any_of(jobs.begin(), jobs.end(), unlimited_run)) continue;
+    kept.push_back(job);
+    if (job.max_height) {
+      std::ostringstream note;
+      note << "without the paper's height limit " << *job.max_height;
+      kept.back().note = note.str();
+      kept.back().max_height.reset();
+    }
+  }
+  return kept;
 }
 
 // paper.csv: one job per row; the smoothed file when the paper decomposed that one.
@@ -313,6 +337,11 @@ RunResult run_job(const Settings& s, const Job& job) {
     value << *job.max_height;
     args.insert(args.end(), {"--max-height", value.str()});
   }
+  if (s.overhang_degrees > 0.0) {
+    std::ostringstream value;
+    value << s.overhang_degrees;
+    args.insert(args.end(), {"--overhang", value.str()});
+  }
   RunResult result;
   result.job = job;
   result.faces = face_count(job.input);
@@ -412,7 +441,9 @@ void write_markdown(const Settings& s, const std::vector<RunResult>& runs, const
   std::ofstream md(path);
   md << "# decompose benchmark: " << s.label << ", " << today() << "\n\n"
      << "Commit " << source_commit(s) << "; `hfblocks decompose --orientation " << s.orientation
-     << " --orientations " << s.orientations << "` per run, time limit "
+     << " --orientations " << s.orientations
+     << (s.overhang_degrees > 0.0 ? " --overhang " + general(s.overhang_degrees) : "")
+     << "` per run" << (s.height_limits ? "" : ", no height limits") << ", time limit "
      << general(s.time_limit_seconds) << " s. " << models_note
      << " Machine: README.md. Columns: docs/bench.md. Paper figures (in parentheses) are "
         "from its Table 1, on a 4-core i7-4790K.\n\n";
@@ -475,7 +506,8 @@ void write_markdown(const Settings& s, const std::vector<RunResult>& runs, const
 
 void write_csv(const Settings& s, const std::vector<RunResult>& runs, const fs::path& path) {
   std::ofstream csv(path);
-  csv << "run,input,faces,max_height_diag_fraction,orientation,orientations,exit_code,exit_class,"
+  csv << "run,input,faces,max_height_diag_fraction,orientation,orientations,overhang_degrees,"
+         "exit_code,exit_class,"
          "verdict,blocks,paper_blocks,smallest_block_relative,total_block_relative,"
          "orientations_tried";
   for (const std::string& stage : stages) csv << ",s_" << stage;
@@ -491,7 +523,7 @@ void write_csv(const Settings& s, const std::vector<RunResult>& runs, const fs::
   for (const RunResult& r : runs) {
     csv << r.job.name << ',' << r.job.input.filename().string() << ','
         << (r.faces ? std::to_string(*r.faces) : "") << ',' << cell(r.job.max_height) << ','
-        << s.orientation << ',' << s.orientations << ','
+        << s.orientation << ',' << s.orientations << ',' << s.overhang_degrees << ','
         << (r.child.exit_code >= 0 ? std::to_string(r.child.exit_code) : "") << ','
         << exit_class(r.child) << ',' << verdict(r) << ',' << cell(figure(r, "blocks")) << ','
         << (r.job.paper ? std::to_string(r.job.paper->blocks) : "") << ','
@@ -505,9 +537,38 @@ void write_csv(const Settings& s, const std::vector<RunResult>& runs, const fs::
   }
 }
 
-}  // namespace
+// Runs every selected job and writes the result files.
+void run_benchmark(const Settings& s) {
+  const fs::path models = s.source_dir.parent_path() / "shared" / "models";
+  std::vector<Job> jobs;
+  std::string models_note;
+  if (fs::exists(models / "paper.csv")) {
+    jobs = paper_jobs(models);
+    models_note =
+        "Models: " + fs::weakly_canonical(models).string() + " with paper.csv's settings.";
+  } else {
+    std::cerr << "decompose_bench: " << models.string()
+              << "/paper.csv not found: the shared models are skipped\n";
+    models_note = "The shared models were not found and are skipped.";
+  }
+  if (!s.height_limits) jobs = without_height_limits(jobs);
+  for (Job& job : shape_jobs(s)) jobs.push_back(std::move(job));
+  for (Job& job : turned_jobs(s)) jobs.push_back(std::move(job));
 
-int main(int argc, char** argv) {
+  std::vector<RunResult> runs;
+  for (const Job& job : jobs) {
+    if (selected(s, job.name)) runs.push_back(run_job(s, job));
+  }
+  const fs::path results = s.source_dir / "bench" / "results";
+  fs::create_directories(results);
+  const std::string stem = today() + "-" + s.label;
+  write_markdown(s, runs, results / (stem + ".md"), models_note);
+  write_csv(s, runs, results / (stem + ".csv"));
+  std::cout << "wrote " << (results / (stem + ".md")).string() << " and .csv\n";
+}
+
+// Parses the command line and runs the benchmark; returns the exit code.
+int run_command_line(int argc, char** argv) {
   Settings s;
   CLI::App app{
       "Runs hfblocks decompose on the shared models and the generated shapes and "
@@ -530,34 +591,29 @@ int main(int argc, char** argv) {
                  "Also N generated shapes with random parameters, turned at random, 0..1000")
       ->check(CLI::Range(0, 1000))
       ->default_str("0");
+  app.add_option("--overhang", s.overhang_degrees,
+                 "decompose --overhang DEG: the overhang allowed (validated with it), [0, 89]; "
+                 "shows what the paper's tolerance buys")
+      ->check(CLI::Range(0.0, 89.0))
+      ->default_str("0");
+  app.add_flag(
+      "--no-height-limits", [&s](std::int64_t) { s.height_limits = false; },
+      "Run every model without paper.csv's height limit (the runs that then repeat "
+      "one before are left out)");
   app.add_option("--hfblocks", s.hfblocks, "The hfblocks binary")->default_str(HFB_CLI_PATH);
   CLI11_PARSE(app, argc, argv);
   s.work_dir /= s.label;  // runs with different labels may go on at the same time
-
-  const fs::path models = s.source_dir.parent_path() / "shared" / "models";
-  std::vector<Job> jobs;
-  std::string models_note;
-  if (fs::exists(models / "paper.csv")) {
-    jobs = paper_jobs(models);
-    models_note =
-        "Models: " + fs::weakly_canonical(models).string() + " with paper.csv's settings.";
-  } else {
-    std::cerr << "decompose_bench: " << models.string()
-              << "/paper.csv not found: the shared models are skipped\n";
-    models_note = "The shared models were not found and are skipped.";
-  }
-  for (Job& job : shape_jobs(s)) jobs.push_back(std::move(job));
-  for (Job& job : turned_jobs(s)) jobs.push_back(std::move(job));
-
-  std::vector<RunResult> runs;
-  for (const Job& job : jobs) {
-    if (selected(s, job.name)) runs.push_back(run_job(s, job));
-  }
-  const fs::path results = s.source_dir / "bench" / "results";
-  fs::create_directories(results);
-  const std::string stem = today() + "-" + s.label;
-  write_markdown(s, runs, results / (stem + ".md"), models_note);
-  write_csv(s, runs, results / (stem + ".csv"));
-  std::cout << "wrote " << (results / (stem + ".md")).string() << " and .csv\n";
+  run_benchmark(s);
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run_command_line(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "decompose_bench: error: " << e.what() << '\n';
+    return 1;
+  }
 }
