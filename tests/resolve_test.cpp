@@ -182,6 +182,7 @@ TEST(Split, PiecesTileB2MinusB1AndAvoidB1) {
 }  // namespace
 }  // namespace hfb
 
+#include "hfb/field/depth.hpp"
 #include "hfb/resolve/conflict.hpp"
 #include "hfb/resolve/resolve.hpp"
 #include "hfb/shapes/shapes.hpp"
@@ -189,8 +190,13 @@ TEST(Split, PiecesTileB2MinusB1AndAvoidB1) {
 namespace hfb {
 namespace {
 
+// The material of a solid that fills `solid` exactly, as a cumulative measure.
+MaterialVolume box_material(const Box& solid) {
+  return {[solid](const Vec3& p) { return Box{solid.lo, p.cwiseMin(solid.hi)}.volume(); }, 1.0};
+}
+
 // A box from fractions of the solid's bounding box.
-Box part(const Box& whole, Vec3 from, Vec3 to) {
+Box part(const Box& whole, const Vec3& from, const Vec3& to) {
   const Vec3 e = whole.extent();
   return {whole.lo + from.cwiseProduct(e), whole.lo + to.cwiseProduct(e)};
 }
@@ -242,7 +248,7 @@ TEST(Conflicts, CrossingBoxesConflictBothWaysAndResolutionSplitsOne) {  // Fig. 
   const PlacedBox side{part(bb, {0, 0.25, 0}, {1, 1, 0.5}), Direction::pos_x};
   EXPECT_TRUE(conflicts(up, side, material));
   EXPECT_TRUE(conflicts(side, up, material));
-  const MaterialVolume volume = [&](const Box& b) { return b.intersection(bb).volume(); };
+  const MaterialVolume volume = box_material(bb);
   const ResolveResult result = resolve_overlaps({up, side}, material, volume);
   EXPECT_EQ(result.stats.cycles, 1u);
   EXPECT_EQ(result.stats.splits, 1);
@@ -261,7 +267,7 @@ TEST(Resolve, OrderTakesTheSmallestAvailableBlockFirst) {  // Fig. 9
   const Mesh solid = shapes::box({.size_x = 4, .size_y = 1, .size_z = 1});
   const Box bb = bounding_box(solid);
   const MaterialProbe material(solid);
-  const MaterialVolume volume = [&](const Box& b) { return b.intersection(bb).volume(); };
+  const MaterialVolume volume = box_material(bb);
   // Three level boxes along x, no conflicts: the smallest remaining block goes first.
   const std::vector<PlacedBox> boxes = {{part(bb, {0, 0, 0}, {0.6, 1, 1}), Direction::pos_z},
                                         {part(bb, {0.5, 0, 0}, {0.7, 1, 1}), Direction::pos_z},
@@ -361,7 +367,7 @@ void expect_valid_order(const std::vector<ResolvedBox>& order, const MaterialPro
 
 TEST(Measure, PiecesVolumeAndNarrowFeaturesOfARegion) {
   const Box whole{Vec3(0, 0, 0), Vec3(10, 1, 1)};
-  const MaterialVolume volume = [&](const Box& b) { return b.intersection(whole).volume(); };
+  const MaterialVolume volume = box_material(whole);
   // A middle box cut out: two pieces; a box cut out near the end leaves a narrow strip.
   const RegionMeasure halves = measure_region(whole, {{Vec3(4, 0, 0), Vec3(6, 1, 1)}}, volume);
   EXPECT_EQ(halves.pieces, 2);
@@ -378,13 +384,132 @@ TEST(Measure, PiecesVolumeAndNarrowFeaturesOfARegion) {
   EXPECT_EQ(measure_region(whole, {}, volume).narrowest, std::numeric_limits<double>::infinity());
 }
 
+// A random box with integer corners in [0, n]^3 and a positive extent along every axis.
+Box random_lattice_box(std::mt19937_64& rng, int n) {
+  std::uniform_int_distribution<int> coordinate(0, n);
+  Box b;
+  for (int a = 0; a < 3; ++a) {
+    int lo = coordinate(rng), hi = coordinate(rng);
+    if (lo > hi) std::swap(lo, hi);
+    if (lo == hi) hi == n ? --lo : ++hi;
+    b.lo[a] = lo;
+    b.hi[a] = hi;
+  }
+  return b;
+}
+
+// measure_region worked out on the unit cells of the lattice instead of the arrangement's cells.
+RegionMeasure measure_on_unit_cells(const Box& box, const std::vector<Box>& removed,
+                                    const MaterialVolume& volume) {
+  const Eigen::Vector3i lo = box.lo.cast<int>(), count = box.extent().cast<int>();
+  const auto index = [&](const Eigen::Vector3i& at) {
+    return at.x() + count.x() * (at.y() + count.y() * at.z());
+  };
+  const int total = count.prod();
+  std::vector<char> kept(total);
+  std::vector<double> material(total);
+  for (int c = 0; c < total; ++c) {
+    const Eigen::Vector3i at(c % count.x(), (c / count.x()) % count.y(),
+                             c / (count.x() * count.y()));
+    const Vec3 cell_lo = (lo + at).cast<double>();
+    const Box cell{cell_lo, cell_lo + Vec3::Ones()};
+    kept[c] = std::none_of(removed.begin(), removed.end(),
+                           [&](const Box& r) { return r.contains(cell.center()); });
+    material[c] = kept[c] ? volume(cell) : 0.0;
+  }
+  RegionMeasure m;
+  std::vector<char> seen(total, 0);
+  for (int c = 0; c < total; ++c) {
+    m.volume += material[c];
+    if (material[c] <= 0.0 || seen[c]) continue;
+    double piece = 0.0;  // flood fill over face neighbours holding material
+    std::vector<int> stack = {c};
+    seen[c] = 1;
+    while (!stack.empty()) {
+      const int d = stack.back();
+      stack.pop_back();
+      piece += material[d];
+      const Eigen::Vector3i at(d % count.x(), (d / count.x()) % count.y(),
+                               d / (count.x() * count.y()));
+      for (int a = 0; a < 3; ++a) {
+        for (int step : {-1, 1}) {
+          Eigen::Vector3i next = at;
+          next[a] += step;
+          if (next[a] < 0 || next[a] >= count[a]) continue;
+          const int n = index(next);
+          if (material[n] > 0.0 && !seen[n]) stack.push_back(n), seen[n] = 1;
+        }
+      }
+    }
+    m.smallest_piece = m.pieces == 0 ? piece : std::min(m.smallest_piece, piece);
+    ++m.pieces;
+  }
+  for (int c = 0; c < total; ++c) {  // runs of kept cells along each axis, from their start
+    const Eigen::Vector3i at(c % count.x(), (c / count.x()) % count.y(),
+                             c / (count.x() * count.y()));
+    for (int a = 0; a < 3; ++a) {
+      Eigen::Vector3i before = at;
+      --before[a];
+      if (!kept[c] || (at[a] > 0 && kept[index(before)])) continue;
+      Eigen::Vector3i end = at;
+      bool holds = false;
+      for (; end[a] < count[a] && kept[index(end)]; ++end[a])
+        holds = holds || material[index(end)] > 0.0;
+      if (holds && (at[a] > 0 || end[a] < count[a])) {
+        m.narrowest = std::min(m.narrowest, static_cast<double>(end[a] - at[a]));
+      }
+    }
+  }
+  return m;
+}
+
+TEST(Measure, MatchesTheUnitCellsOfALatticeOnRandomRegions) {
+  // Boxes on an integer lattice, a solid between half-integers: every arrangement cell is a
+  // union of unit cells, so the unit cells give the same pieces, volumes and widths.
+  std::mt19937_64 rng(7);
+  const MaterialVolume volume = box_material({Vec3(0.5, 1.5, 0.5), Vec3(5.5, 5.5, 4.5)});
+  for (int trial = 0; trial < 300; ++trial) {
+    const Box box = random_lattice_box(rng, 6);
+    std::vector<Box> removed;
+    for (int r = static_cast<int>(rng() % 6); r > 0; --r)
+      removed.push_back(random_lattice_box(rng, 6));
+    const RegionMeasure expected = measure_on_unit_cells(box, removed, volume);
+    const RegionMeasure m = measure_region(box, removed, volume);
+    ASSERT_EQ(m.pieces, expected.pieces) << "trial " << trial;
+    EXPECT_NEAR(m.volume, expected.volume, 1e-12) << "trial " << trial;
+    EXPECT_NEAR(m.smallest_piece, expected.smallest_piece, 1e-12) << "trial " << trial;
+    EXPECT_EQ(m.narrowest, expected.narrowest) << "trial " << trial;
+  }
+}
+
+TEST(Measure, TheGridsCumulativeMaterialGivesExactlyItsBoxVolumes) {
+  // decompose measures regions with MaterialGrid::cells_below over shared corners; a box must
+  // get exactly what MaterialGrid::volume gives it alone.
+  const Mesh solid = shapes::sphere();
+  const MaterialGrid grid(solid, make_grid(solid, {}));
+  const MaterialVolume volume{[&](const Vec3& p) { return grid.cells_below(p); },
+                              grid.cell_volume()};
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> coordinate(-1.3, 1.3);
+  for (int trial = 0; trial < 200; ++trial) {
+    Box b;
+    for (int a = 0; a < 3; ++a) {
+      const double x = coordinate(rng), y = coordinate(rng);
+      b.lo[a] = std::min(x, y);
+      b.hi[a] = std::max(x, y);
+    }
+    EXPECT_EQ(volume(b), grid.volume(b)) << "trial " << trial;
+  }
+  EXPECT_GT(volume(bounding_box(solid)), 4.0);  // the unit sphere: 4.19
+}
+
 TEST(Resolve, ACycleThroughThreeBoxesCostsASplit) {  // Fig. 8
   // A pinwheel: each box's face reaches into the next one's milling range, around the cycle
   // x -> y -> z; no pair conflicts both ways, yet no order avoids a split.
   const Mesh solid = shapes::box({.size_x = 4, .size_y = 4, .size_z = 4});
   const MaterialProbe material(solid);
   const Box bb = bounding_box(solid);
-  const MaterialVolume volume = [&](const Box& b) { return b.intersection(bb).volume(); };
+  const MaterialVolume volume = box_material(bb);
   const PlacedBox a{{Vec3(0, 0, 1), Vec3(4, 2, 4)}, Direction::pos_x};
   const PlacedBox b{{Vec3(1, 0, 0), Vec3(4, 4, 2)}, Direction::pos_y};
   const PlacedBox c{{Vec3(0, 1, 0), Vec3(2, 4, 4)}, Direction::pos_z};
@@ -411,7 +536,7 @@ struct Figure10 {
               {{Vec3(5.1, 0, 0), Vec3(b2_to, 1, 1)}, Direction::pos_z}} {}
   ResolveResult resolve(bool reorder) const {
     const Box bb = bounding_box(solid);
-    const MaterialVolume volume = [bb](const Box& b) { return b.intersection(bb).volume(); };
+    const MaterialVolume volume = box_material(bb);
     ResolveOptions options;
     options.tiny_volume = 0.0;
     options.narrow_width = 0.5;
@@ -463,7 +588,7 @@ TEST(Merge, TwoAdjacentBoxesWithTheSameDirectionBecomeOne) {  // 4.4, post-proce
   const SnapSetup s(shapes::box({.size_x = 4, .size_y = 1, .size_z = 1}));
   const MaterialProbe material(s.mesh);
   const Box bb = s.limits.domain;
-  const MaterialVolume volume = [&](const Box& b) { return b.intersection(bb).volume(); };
+  const MaterialVolume volume = box_material(bb);
   const std::vector<PlacedBox> boxes = {{part(bb, {0, 0, 0}, {0.5, 1, 1}), Direction::pos_z},
                                         {part(bb, {0.5, 0, 0}, {1, 1, 1}), Direction::pos_z},
                                         {part(bb, {0.75, 0, 0}, {1, 1, 1}), Direction::pos_x}};
@@ -488,9 +613,7 @@ TEST(Merge, AMergeThatWouldSwallowAnOverhangIsRefused) {
   // their bounding box would hold the cap's underside, which faces down.
   const SnapSetup s(shapes::mushroom({.dome_height = 0.0}));
   const MaterialProbe material(s.mesh);
-  const MaterialVolume volume = [&](const Box& b) {
-    return b.intersection(s.limits.domain).volume();
-  };
+  const MaterialVolume volume = box_material(s.limits.domain);
   const PlacedBox column{{Vec3(-0.3, -0.3, 0), Vec3(0.3, 0.3, 1.5)}, Direction::pos_z};
   const PlacedBox cap{{Vec3(0.3, -0.8, 1), Vec3(0.8, 0.8, 1.5)}, Direction::pos_z};
   ResolveOptions options;
@@ -513,9 +636,7 @@ TEST(Merge, ALowerBaseIsRaisedWhenWhatItGivesUpCarriesNoUncoveredSurface) {
   // boxes would hold the cap's underside, so the column's base must be raised to the cap's.
   const SnapSetup s(shapes::mushroom({.dome_height = 0.0}));
   const MaterialProbe material(s.mesh);
-  const MaterialVolume volume = [&](const Box& b) {
-    return b.intersection(s.limits.domain).volume();
-  };
+  const MaterialVolume volume = box_material(s.limits.domain);
   const auto box = [](Vec3 lo, Vec3 hi, Direction d) { return PlacedBox{{lo, hi}, d}; };
   std::vector<PlacedBox> boxes = {box({-0.3, -0.3, 0}, {0.3, 0.3, 1.5}, Direction::pos_z),
                                   box({0.3, -0.8, 1}, {0.8, 0.8, 1.5}, Direction::pos_z),

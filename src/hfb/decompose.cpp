@@ -447,7 +447,8 @@ CandidateSet grow_to_resolve(const GrowthInputs& in, const DecomposeOptions& opt
       placed.push_back({set.candidates.boxes[i].box, set.candidates.boxes[i].direction});
     const Mesh& mesh = in.surface->mesh;  // = set.candidates.mesh, as its obstacles
     if (!in.material) in.material.emplace(mesh);
-    const MaterialVolume volume = [&](const Box& b) { return in.material_grid.volume(b); };
+    const MaterialVolume volume{[&](const Vec3& p) { return in.material_grid.cells_below(p); },
+                                in.material_grid.cell_volume()};
     const SizeLimits limits{bounding_box(mesh), grow.chamber};
     const SnapContext snap{mesh, in.surface->obstacles, limits, *in.coverage};
     const ResolveOptions resolve = options.resolve.with_grid_defaults(in.spacing);

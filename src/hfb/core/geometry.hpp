@@ -81,7 +81,26 @@ struct Box {
   [[nodiscard]] Box intersection(const Box& other) const {
     return {lo.cwiseMax(other.lo), hi.cwiseMin(other.hi)};
   }
+  /// Corner `corner` (0..7): bit a set = the upper coordinate along axis a.
+  [[nodiscard]] Vec3 corner(int corner) const {
+    return {(corner & 1) != 0 ? hi.x() : lo.x(), (corner & 2) != 0 ? hi.y() : lo.y(),
+            (corner & 4) != 0 ? hi.z() : lo.z()};
+  }
   friend bool operator==(const Box& a, const Box& b) { return a.lo == b.lo && a.hi == b.hi; }
 };
+
+/// Inclusion-exclusion over a box's corners: given `below(corner)` (0..7, as Box::corner), a
+/// cumulative measure (of everything below that corner along every axis), the measure of the
+/// box. The corners are summed in a fixed order, so boxes that share corner values (the cells
+/// of a grid) get exactly what each would get alone.
+template <class CornerValue>
+double corner_sum(const CornerValue& below) {
+  double sum = 0.0;
+  for (int corner = 0; corner < 8; ++corner) {
+    const int uppers = (corner & 1) + ((corner >> 1) & 1) + ((corner >> 2) & 1);
+    sum += (uppers % 2 == 1 ? 1.0 : -1.0) * below(corner);
+  }
+  return sum;
+}
 
 }  // namespace hfb

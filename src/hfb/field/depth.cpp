@@ -338,20 +338,13 @@ double MaterialGrid::volume_below(const Vec3& g) const {
 
 double MaterialGrid::volume(const Box& box) const {
   if (box.empty()) return 0.0;
-  const Vec3 lo = grid_.to_grid(box.lo), hi = grid_.to_grid(box.hi);
-  double cells = 0.0;
-  for (int corner = 0; corner < 8; ++corner) {
-    Vec3 p;
-    int uppers = 0;
-    for (int axis = 0; axis < 3; ++axis) {
-      const bool upper = (corner >> axis) & 1;
-      p[axis] = upper ? hi[axis] : lo[axis];
-      uppers += upper;
-    }
-    cells += (uppers % 2 == 1 ? 1.0 : -1.0) * volume_below(p);
-  }
+  const Box in_grid{grid_.to_grid(box.lo), grid_.to_grid(box.hi)};
+  return corner_sum([&](int c) { return volume_below(in_grid.corner(c)); }) * cell_volume();
+}
+
+double MaterialGrid::cell_volume() const {
   const double h = grid_.spacing();
-  return cells * h * h * h;
+  return h * h * h;
 }
 
 }  // namespace hfb

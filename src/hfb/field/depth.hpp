@@ -63,6 +63,11 @@ class MaterialGrid {
   [[nodiscard]] bool cell_inside(int i, int j, int k) const;
   /// Estimated volume of the solid inside `box` (model units cubed); 0 for an empty box.
   [[nodiscard]] double volume(const Box& box) const;
+  /// The cumulative estimate `volume` sums over a box's corners (corner_sum): the inside cell
+  /// volume, in cells, below model point p along every axis.
+  [[nodiscard]] double cells_below(const Vec3& p) const { return volume_below(grid_.to_grid(p)); }
+  /// Model units cubed per cell.
+  [[nodiscard]] double cell_volume() const;
 
  private:
   /// Number of inside cells with indices < (i, j, k), each index in [0, cells].

@@ -10,8 +10,20 @@
 
 namespace hfb {
 
-/// Estimated volume of the solid inside a box, model units cubed.
-using MaterialVolume = std::function<double(const Box&)>;
+/// Estimated volume of the solid, as a cumulative measure: `below(p)` is the material below
+/// point p along every axis, in units of `unit_volume` model units cubed. A box's material is
+/// the inclusion-exclusion of `below` over its corners, so the cells of an arrangement can
+/// share their corners' values (measure.hpp).
+struct MaterialVolume {
+  std::function<double(const Vec3&)> below;
+  double unit_volume = 1.0;  ///< model units cubed per unit of `below`
+
+  /// Estimated material inside `box`, model units cubed; 0 for an empty box.
+  double operator()(const Box& box) const {
+    if (box.empty()) return 0.0;
+    return corner_sum([&](int c) { return below(box.corner(c)); }) * unit_volume;
+  }
+};
 
 class MaterialProbe {
  public:

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <limits>
 #include <numeric>
 
 namespace hfb {
@@ -19,6 +21,55 @@ struct Cells {
   [[nodiscard]] bool full(int c) const { return kept[c] && material[c] > 0.0; }
 };
 
+// Marks the cells inside a removed box as not kept: each removed box overlapping `box` spans
+// a range of cells along each axis, between its own planes (or the box's).
+void remove_covered_cells(Cells& cells, const Box& box, const std::vector<Box>& removed) {
+  for (const Box& r : removed) {
+    if (!r.overlaps_interior(box)) continue;
+    std::array<int, 3> from{}, to{};
+    for (int a = 0; a < 3; ++a) {
+      const std::vector<double>& p = cells.planes[a];
+      const auto index = [&p](double x) {
+        return static_cast<int>(std::lower_bound(p.begin(), p.end(), x) - p.begin());
+      };
+      from[a] = index(std::max(r.lo[a], box.lo[a]));
+      to[a] = index(std::min(r.hi[a], box.hi[a]));
+    }
+    for (int k = from[2]; k < to[2]; ++k) {
+      for (int j = from[1]; j < to[1]; ++j) {
+        for (int i = from[0]; i < to[0]; ++i) cells.kept[cells.index(i, j, k)] = 0;
+      }
+    }
+  }
+}
+
+// The material of each kept cell; the cumulative measure is evaluated once per corner that a
+// kept cell uses, shared by the cells around it.
+void measure_kept_cells(Cells& cells, const MaterialVolume& volume) {
+  const std::array<int, 3> corners = {cells.count[0] + 1, cells.count[1] + 1, cells.count[2] + 1};
+  std::vector<double> below(static_cast<std::size_t>(corners[0]) * corners[1] * corners[2],
+                            std::numeric_limits<double>::quiet_NaN());
+  const auto below_at = [&](int i, int j, int k) {
+    double& value = below[i + corners[0] * (j + corners[1] * k)];
+    if (std::isnan(value)) {
+      value = volume.below(Vec3(cells.planes[0][i], cells.planes[1][j], cells.planes[2][k]));
+    }
+    return value;
+  };
+  for (int k = 0; k < cells.count[2]; ++k) {
+    for (int j = 0; j < cells.count[1]; ++j) {
+      for (int i = 0; i < cells.count[0]; ++i) {
+        const int c = cells.index(i, j, k);
+        if (!cells.kept[c]) continue;
+        cells.material[c] = corner_sum([&](int n) {
+                              return below_at(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1));
+                            }) *
+                            volume.unit_volume;
+      }
+    }
+  }
+}
+
 Cells arrangement(const Box& box, const std::vector<Box>& removed, const MaterialVolume& volume) {
   Cells cells;
   for (int a = 0; a < 3; ++a) {
@@ -35,22 +86,10 @@ Cells arrangement(const Box& box, const std::vector<Box>& removed, const Materia
     cells.count[a] = static_cast<int>(p.size()) - 1;
   }
   const int total = cells.count[0] * cells.count[1] * cells.count[2];
-  cells.kept.assign(total, 0);
+  cells.kept.assign(total, 1);
   cells.material.assign(total, 0.0);
-  for (int k = 0; k < cells.count[2]; ++k) {
-    for (int j = 0; j < cells.count[1]; ++j) {
-      for (int i = 0; i < cells.count[0]; ++i) {
-        const Box cell{
-            Vec3(cells.planes[0][i], cells.planes[1][j], cells.planes[2][k]),
-            Vec3(cells.planes[0][i + 1], cells.planes[1][j + 1], cells.planes[2][k + 1])};
-        const Vec3 centre = cell.center();
-        const int c = cells.index(i, j, k);
-        cells.kept[c] = std::none_of(removed.begin(), removed.end(),
-                                     [&](const Box& r) { return r.contains(centre); });
-        if (cells.kept[c]) cells.material[c] = volume(cell);
-      }
-    }
-  }
+  remove_covered_cells(cells, box, removed);
+  measure_kept_cells(cells, volume);
   return cells;
 }
 
