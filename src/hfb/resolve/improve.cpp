@@ -37,12 +37,36 @@ struct Tally {
   }
 };
 
+// measure_at for the positions of one order, each computed when first asked for: the merge
+// search tallies the same order around every pair of boxes it tries.
+class OrderMeasures {
+ public:
+  OrderMeasures(const std::vector<ResolvedBox>& order, const MaterialVolume& volume)
+      : order_(order), volume_(volume), measures_(order.size()) {}
+
+  const RegionMeasure& at(int p) {
+    if (!measures_[p]) measures_[p] = measure_at(order_, p, volume_);
+    return *measures_[p];
+  }
+  /// After the order changed.
+  void forget() { measures_.assign(order_.size(), std::nullopt); }
+
+ private:
+  const std::vector<ResolvedBox>& order_;
+  const MaterialVolume& volume_;
+  std::vector<std::optional<RegionMeasure>> measures_;
+};
+
 // Over the positions from `first` on whose boxes overlap `near` (the others keep their block).
+// `measures`, when given, holds the measures of `order`.
 Tally tally_near(const std::vector<ResolvedBox>& order, int first, const Box& near,
-                 const ImproveContext& context) {
+                 const ImproveContext& context, OrderMeasures* measures = nullptr) {
   Tally t;
   for (int k = first; k < static_cast<int>(order.size()); ++k) {
-    if (order[k].box.overlaps_interior(near)) {
+    if (!order[k].box.overlaps_interior(near)) continue;
+    if (measures != nullptr) {
+      t.add(measures->at(k), context.thresholds);
+    } else {
       t.add(measure_at(order, k, context.volume), context.thresholds);
     }
   }
@@ -117,9 +141,10 @@ struct Candidate {
   }
 };
 
-// The best kept move of the poor block at p ahead of an earlier box it overlaps.
+// The best kept move of the poor block at p ahead of an earlier box it overlaps. `measures`
+// holds those of `order`.
 std::optional<Candidate> best_raise(const std::vector<ResolvedBox>& order, int p,
-                                    const ImproveContext& context) {
+                                    const ImproveContext& context, OrderMeasures& measures) {
   const PlacedBox v = placed(order[p]);
   std::optional<Candidate> best;
   for (int q = p - 1; q >= 0; --q) {
@@ -131,7 +156,7 @@ std::optional<Candidate> best_raise(const std::vector<ResolvedBox>& order, int p
     std::rotate(moved.begin() + q, moved.begin() + p, moved.begin() + p + 1);
     // v now has fewer boxes before it; the others only more.
     if (context.checks != nullptr && !box_valid_at(moved, q, *context.checks)) continue;
-    const Tally before = tally_near(order, q, v.box, context);
+    const Tally before = tally_near(order, q, v.box, context, &measures);
     const Tally after = tally_near(moved, q, v.box, context);
     Candidate c{before, after, std::move(moved)};
     if (after.improves_on(before) && (!best || c.better_than(*best))) best = std::move(c);
@@ -187,12 +212,13 @@ bool keeps_coverage(const std::vector<ResolvedBox>& order, int i, int j, const B
 }
 
 // Boxes i < j replaced, at i's place or at j's, by their bounding box (the higher base lowered)
-// or by that box with the lower base raised (paper 4.4, post-processing).
+// or by that box with the lower base raised (paper 4.4, post-processing). `measures` holds
+// those of `order`.
 std::optional<Candidate> best_merge_of(const std::vector<ResolvedBox>& order, int i, int j,
-                                       const ImproveContext& context) {
+                                       const ImproveContext& context, OrderMeasures& measures) {
   const Box lowered = hull(order[i].box, order[j].box);
   const Box raised = raised_hull(order[i].box, order[j].box, order[i].direction);
-  const Tally before = tally_near(order, i, lowered, context);
+  std::optional<Tally> before;  // tallied once a changed order is valid
   std::optional<Candidate> best;
   std::vector<Box> shapes = {lowered};
   if (raised != lowered && (raised.extent().array() > 0.0).all() &&
@@ -206,9 +232,10 @@ std::optional<Candidate> best_merge_of(const std::vector<ResolvedBox>& order, in
       candidate[i].box = merged;
       std::rotate(candidate.begin() + i, candidate.begin() + i + 1, candidate.begin() + at + 1);
       if (!valid_after_change(candidate, at, i, context)) continue;
+      if (!before) before = tally_near(order, i, lowered, context, &measures);
       const Tally after = tally_near(candidate, i, lowered, context);
-      Candidate c{before, after, std::move(candidate)};
-      if (after.improves_on(before) && (!best || c.better_than(*best))) best = std::move(c);
+      Candidate c{*before, after, std::move(candidate)};
+      if (after.improves_on(*before) && (!best || c.better_than(*best))) best = std::move(c);
     }
   }
   return best;
@@ -217,12 +244,13 @@ std::optional<Candidate> best_merge_of(const std::vector<ResolvedBox>& order, in
 std::optional<std::vector<ResolvedBox>> best_merge(const std::vector<ResolvedBox>& order,
                                                    const ImproveContext& context) {
   std::optional<Candidate> best;
+  OrderMeasures measures(order, context.volume);
   for (int i = 0; i < static_cast<int>(order.size()); ++i) {
     for (int j = i + 1; j < static_cast<int>(order.size()); ++j) {
       if (order[i].direction != order[j].direction || !touch(order[i].box, order[j].box)) {
         continue;
       }
-      std::optional<Candidate> c = best_merge_of(order, i, j, context);
+      std::optional<Candidate> c = best_merge_of(order, i, j, context, measures);
       if (c && (!best || c->better_than(*best))) best = std::move(c);
     }
   }
@@ -242,12 +270,14 @@ int count_poor_blocks(const std::vector<ResolvedBox>& order, const ImproveContex
 
 int raise_poor_blocks(std::vector<ResolvedBox>& order, const ImproveContext& context) {
   int moves = 0;
+  OrderMeasures measures(order, context.volume);
   for (bool moved = true; moved;) {
     moved = false;
     for (int p = 0; p < static_cast<int>(order.size()); ++p) {
-      if (!is_poor(measure_at(order, p, context.volume), context.thresholds)) continue;
-      if (std::optional<Candidate> c = best_raise(order, p, context)) {
+      if (!is_poor(measures.at(p), context.thresholds)) continue;
+      if (std::optional<Candidate> c = best_raise(order, p, context, measures)) {
         order = std::move(c->order);
+        measures.forget();
         ++moves;
         moved = true;
       }
