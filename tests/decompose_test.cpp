@@ -321,6 +321,53 @@ TEST(CandidateSets, RejectsCountsOutOfRange) {
     options.cut_sets = count;
     EXPECT_THROW(decompose(mesh, options), UsageError) << count;
   }
+  const std::vector<std::vector<double>> bad_snaps = {
+      {}, {1, 2, 3, 4, 5, 6, 7, 8, 9}, {1, -0.5}, {101}, {std::nan("")}};
+  for (const std::vector<double>& snaps : bad_snaps) {
+    DecomposeOptions options = with_candidate_sets(2);
+    options.snap_distances = snaps;
+    EXPECT_THROW(decompose(mesh, options), UsageError) << snaps.size();
+  }
+}
+
+TEST(CandidateSets, EachSetKeepsTheSnapDistancePromisingTheFewestBlocks) {
+  // Resolving each set once per snap distance keeps, set by set, the resolution that one of
+  // those distances alone would give with the fewest promised blocks (the first on ties).
+  const Mesh mesh = shapes::blob();
+  const auto decompose_with = [&](const std::vector<double>& distances) {
+    DecomposeOptions options = with_candidate_sets(3);
+    options.cut_sets = 1;
+    options.merged_sets = 1;
+    options.snap_distances = distances;
+    return decompose(mesh, options);
+  };
+  const std::vector<double> distances = {1, 3, 6};
+  const Decomposition all = decompose_with(distances);
+  std::vector<Decomposition> alone;
+  for (double d : distances) alone.push_back(decompose_with({d}));
+  ASSERT_TRUE(all.validation && all.validation->valid);
+  const double spacing = alone[0].candidate_set_trials[0].snap_distance;
+  ASSERT_GT(spacing, 0.0);
+  int kept_other_than_first = 0;
+  for (std::size_t k = 0; k < all.candidate_set_trials.size(); ++k) {
+    std::size_t best = 0;
+    for (std::size_t i = 0; i < alone.size(); ++i) {
+      const CandidateSetTrial& t = alone[i].candidate_set_trials[k];
+      EXPECT_DOUBLE_EQ(t.snap_distance, distances[i] * spacing);
+      if (t.promised_blocks < alone[best].candidate_set_trials[k].promised_blocks) best = i;
+    }
+    const CandidateSetTrial& kept = all.candidate_set_trials[k];
+    EXPECT_EQ(kept.promised_blocks, alone[best].candidate_set_trials[k].promised_blocks) << k;
+    EXPECT_DOUBLE_EQ(kept.snap_distance, distances[best] * spacing) << k;
+    kept_other_than_first += best > 0 ? 1 : 0;
+  }
+  EXPECT_GT(kept_other_than_first, 0);  // the blob's sets do not all keep the first distance
+  DecomposeOptions options;
+  options.snap_distances = distances;
+  const nlohmann::json json = decomposition_json(all, options, "blob.obj");
+  EXPECT_EQ(json["options"]["snap_distances_grid_units"], nlohmann::json(distances));
+  EXPECT_DOUBLE_EQ(json["candidate_sets"][0]["snap_distance"].get<double>(),
+                   all.candidate_set_trials[0].snap_distance);
 }
 
 TEST(BlockMerging, RejectsASplitThresholdOutOfRange) {

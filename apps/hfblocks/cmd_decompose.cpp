@@ -232,6 +232,14 @@ void add_decompose_command(CLI::App& root, int& exit_status) {
   add_set_count(command, "--merged-sets", args->options.merged_sets,
                 "M: how many candidate sets are merged, those cut into the fewest blocks");
   command
+      ->add_option("--snap-distances", args->options.snap_distances,
+                   "Each candidate set is resolved once per snap distance listed (faces of "
+                   "boxes closer than it are lined up; grid spacings, each [0, 100], 1 to 8 of "
+                   "them, comma-separated) and keeps the resolution promising the fewest blocks")
+      ->delimiter(',')
+      ->check(CLI::Range(0.0, 100.0))
+      ->default_str("1,3,6");
+  command
       ->add_option("--reseed-below", args->options.grow.reseed_below,
                    "Second growth pass: faces covered by fewer than this many candidate boxes "
                    "seed again in every direction they face; 0..1000, 0 or 1 = no second pass")

@@ -6,6 +6,8 @@
 #include <numeric>
 #include <sstream>
 
+#include <tbb/parallel_for.h>
+
 #include "hfb/blocks/merge.hpp"
 #include "hfb/blocks/region_clip.hpp"
 #include "hfb/core/error.hpp"
@@ -105,6 +107,15 @@ void check_set_and_merge_options(const DecomposeOptions& options) {
   check_set_count("candidate_sets", options.candidate_sets);
   check_set_count("cut_sets", options.cut_sets);
   check_set_count("merged_sets", options.merged_sets);
+  if (options.snap_distances.empty() || options.snap_distances.size() > 8) {
+    throw UsageError(
+        concat("snap_distances lists ", options.snap_distances.size(), " distances; give 1 to 8"));
+  }
+  for (double d : options.snap_distances) {
+    if (!(d >= 0.0 && d <= 100.0)) {
+      throw UsageError(concat("snap distance ", d, " grid spacings is outside [0, 100]"));
+    }
+  }
   if (!(options.split_below >= 0.0 && options.split_below <= 1.0)) {
     throw UsageError(concat("split_below = ", options.split_below, " is outside [0, 1]"));
   }
@@ -381,6 +392,7 @@ struct CandidateSet {
   Candidates candidates;
   CoverResult cover;
   ResolveResult resolve;
+  double snap_distance = 0.0;  // of the resolution kept, model units
   BlocksResult blocks;
   bool cut = false;     // its blocks were cut (as one of the most promising, or on demand)
   int cut_blocks = 0;   // before merging
@@ -413,6 +425,21 @@ Progress prefixed_progress(const Progress& progress, const std::string& what, st
 
 // Stages grow, cover and resolve of candidate set `k` of `sets`: seed order
 // options.grow.random_seed + k; each covering gets an equal share of the covering's time limit.
+// How few blocks a resolution promises: its boxes, plus the blocks it estimates tiny or narrow
+// (those tend to end as extra pieces). Smaller is better.
+int promised_blocks(const ResolveResult& resolution) {
+  return static_cast<int>(resolution.order.size()) + resolution.stats.poor_blocks;
+}
+
+// The snap distances a set is resolved with, model units: resolve.snap.distance when set, else
+// snap_distances in grid spacings.
+std::vector<double> snap_distances_of(const DecomposeOptions& options, double spacing) {
+  if (options.resolve.snap.distance >= 0.0) return {options.resolve.snap.distance};
+  std::vector<double> distances;
+  for (double d : options.snap_distances) distances.push_back(d * spacing);
+  return distances;
+}
+
 CandidateSet grow_to_resolve(const GrowthInputs& in, const DecomposeOptions& options, int k,
                              int sets, Stages& stages) {
   CandidateSet set;
@@ -451,13 +478,26 @@ CandidateSet grow_to_resolve(const GrowthInputs& in, const DecomposeOptions& opt
                                 in.material_grid.cell_volume()};
     const SizeLimits limits{bounding_box(mesh), grow.chamber};
     const SnapContext snap{mesh, in.surface->obstacles, limits, *in.coverage};
-    const ResolveOptions resolve = options.resolve.with_grid_defaults(in.spacing);
-    set.resolve = resolve_overlaps(placed, *in.material, volume, resolve, &snap);
+    // One resolution per snap distance, in parallel (each is independent); the one promising
+    // the fewest blocks is kept, the first listed on ties.
+    const std::vector<double> distances = snap_distances_of(options, in.spacing);
+    std::vector<ResolveResult> resolutions(distances.size());
+    tbb::parallel_for(0, static_cast<int>(distances.size()), [&](int i) {
+      ResolveOptions resolve = options.resolve.with_grid_defaults(in.spacing);
+      resolve.snap.distance = distances[i];
+      resolutions[i] = resolve_overlaps(placed, *in.material, volume, resolve, &snap);
+    });
+    std::size_t kept = 0;
+    for (std::size_t i = 1; i < resolutions.size(); ++i) {
+      if (promised_blocks(resolutions[i]) < promised_blocks(resolutions[kept])) kept = i;
+    }
+    set.resolve = std::move(resolutions[kept]);
+    set.snap_distance = distances[kept];
     const ResolveStats& r = set.resolve.stats;
-    return concat(r.snap.snapped, " faces snapped, ", r.snap.shrunk, " overlaps shrunk away, ",
-                  r.conflict_edges, " conflicts, ", r.cycles, " cycles, ", r.splits, " splits, ",
-                  r.reordered, " moved ahead, ", r.merged, " merged, ", r.poor_blocks,
-                  " poor blocks left");
+    return concat(r.snap.snapped, " faces snapped (at ", set.snap_distance, "), ", r.snap.shrunk,
+                  " overlaps shrunk away, ", r.conflict_edges, " conflicts, ", r.cycles,
+                  " cycles, ", r.splits, " splits, ", r.reordered, " moved ahead, ", r.merged,
+                  " merged, ", r.poor_blocks, " poor blocks left");
   });
   // Later stages need only the boxes of a set; its per-box face lists and its copy of the
   // shared obstacles would make the memory grow with the number of sets.
@@ -480,18 +520,12 @@ void cut_set(CandidateSet& set, const GrowthInputs& in, Stages& stages) {
   });
 }
 
-// How few blocks a resolved set promises: its boxes after the resolution, plus the blocks it
-// estimates tiny or narrow (those tend to end as extra pieces). Smaller is better.
-int promised_blocks(const CandidateSet& set) {
-  return static_cast<int>(set.resolve.order.size()) + set.resolve.stats.poor_blocks;
-}
-
 // Indices of `runs` by promised blocks, then by index.
 std::vector<int> by_promise(const std::vector<CandidateSet>& runs) {
   std::vector<int> rank(runs.size());
   std::iota(rank.begin(), rank.end(), 0);
   std::stable_sort(rank.begin(), rank.end(), [&](int a, int b) {
-    return promised_blocks(runs[a]) < promised_blocks(runs[b]);
+    return promised_blocks(runs[a].resolve) < promised_blocks(runs[b].resolve);
   });
   return rank;
 }
@@ -533,7 +567,8 @@ CandidateSetTrial summarise(const CandidateSet& set, const Mesh& solid) {
   trial.seed = set.seed;
   trial.candidate_boxes = static_cast<int>(set.candidates.boxes.size());
   trial.chosen_boxes = static_cast<int>(set.cover.chosen.size());
-  trial.promised_blocks = promised_blocks(set);
+  trial.promised_blocks = promised_blocks(set.resolve);
+  trial.snap_distance = set.snap_distance;
   trial.cut = set.cut;
   trial.cut_blocks = set.cut_blocks;
   trial.merged = set.merged;

@@ -65,6 +65,12 @@ struct DecomposeOptions {
   /// With merge_blocks: how many of the cut candidate sets are merged, those with the fewest
   /// cut blocks (then the largest smallest block). Count, 1..64; default 2.
   int merged_sets = 2;
+  /// Each candidate set is resolved once per snap distance listed (beyond the paper; grid
+  /// spacings, each in [0, 100]; 1 to 8 of them) and keeps the resolution that promises the
+  /// fewest blocks, the first listed on ties. Snapping with larger distances lines up more
+  /// faces, which sometimes removes a block and sometimes costs one; 1 is the paper's.
+  /// Used when resolve.snap.distance is unset; default {1, 3, 6}.
+  std::vector<double> snap_distances = {1.0, 3.0, 6.0};
   /// Taubin smoothing of the oriented input before the decomposition (paper 4.5); with
   /// smooth.iterations = 0 (default) and no smoothed mesh given, the input is decomposed as is.
   SmoothOptions smooth;
@@ -122,6 +128,7 @@ struct CandidateSetTrial {
   int candidate_boxes = 0;               ///< boxes grown
   int chosen_boxes = 0;                  ///< boxes the covering chose
   int promised_blocks = 0;               ///< boxes after resolution + poor blocks (cut_sets)
+  double snap_distance = 0.0;            ///< of the resolution kept, model units
   bool cut = false;                      ///< its blocks were cut
   int cut_blocks = 0;                    ///< blocks cut, before merging (0: not cut)
   bool merged = false;                   ///< its blocks were merged (merged_sets)
