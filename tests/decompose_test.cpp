@@ -344,6 +344,7 @@ TEST(CandidateSets, EachSetKeepsTheSnapDistancePromisingTheFewestBlocks) {
   const std::vector<double> distances = {1, 3, 6};
   const Decomposition all = decompose_with(distances);
   std::vector<Decomposition> alone;
+  alone.reserve(distances.size());
   for (double d : distances) alone.push_back(decompose_with({d}));
   ASSERT_TRUE(all.validation && all.validation->valid);
   const double spacing = alone[0].candidate_set_trials[0].snap_distance;
