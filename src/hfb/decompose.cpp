@@ -423,8 +423,6 @@ Progress prefixed_progress(const Progress& progress, const std::string& what, st
   };
 }
 
-// Stages grow, cover and resolve of candidate set `k` of `sets`: seed order
-// options.grow.random_seed + k; each covering gets an equal share of the covering's time limit.
 // How few blocks a resolution promises: its boxes, plus the blocks it estimates tiny or narrow
 // (those tend to end as extra pieces). Smaller is better.
 int promised_blocks(const ResolveResult& resolution) {
@@ -440,6 +438,8 @@ std::vector<double> snap_distances_of(const DecomposeOptions& options, double sp
   return distances;
 }
 
+// Stages grow, cover and resolve of candidate set `k` of `sets`: seed order
+// options.grow.random_seed + k; each covering gets an equal share of the covering's time limit.
 CandidateSet grow_to_resolve(const GrowthInputs& in, const DecomposeOptions& options, int k,
                              int sets, Stages& stages) {
   CandidateSet set;

@@ -44,6 +44,7 @@ class OrderMeasures {
   OrderMeasures(const std::vector<ResolvedBox>& order, const MaterialVolume& volume)
       : order_(order), volume_(volume), measures_(order.size()) {}
 
+  [[nodiscard]] const std::vector<ResolvedBox>& order() const { return order_; }
   const RegionMeasure& at(int p) {
     if (!measures_[p]) measures_[p] = measure_at(order_, p, volume_);
     return *measures_[p];
@@ -58,19 +59,21 @@ class OrderMeasures {
 };
 
 // Over the positions from `first` on whose boxes overlap `near` (the others keep their block).
-// `measures`, when given, holds the measures of `order`.
-Tally tally_near(const std::vector<ResolvedBox>& order, int first, const Box& near,
-                 const ImproveContext& context, OrderMeasures* measures = nullptr) {
+Tally tally_near(OrderMeasures& measures, int first, const Box& near,
+                 const QualityThresholds& thresholds) {
   Tally t;
+  const std::vector<ResolvedBox>& order = measures.order();
   for (int k = first; k < static_cast<int>(order.size()); ++k) {
-    if (!order[k].box.overlaps_interior(near)) continue;
-    if (measures != nullptr) {
-      t.add(measures->at(k), context.thresholds);
-    } else {
-      t.add(measure_at(order, k, context.volume), context.thresholds);
-    }
+    if (order[k].box.overlaps_interior(near)) t.add(measures.at(k), thresholds);
   }
   return t;
+}
+
+// The same for an order measured once.
+Tally tally_near(const std::vector<ResolvedBox>& order, int first, const Box& near,
+                 const ImproveContext& context) {
+  OrderMeasures measures(order, context.volume);
+  return tally_near(measures, first, near, context.thresholds);
 }
 
 bool contains(const Box& outer, const Box& inner) {
@@ -156,7 +159,7 @@ std::optional<Candidate> best_raise(const std::vector<ResolvedBox>& order, int p
     std::rotate(moved.begin() + q, moved.begin() + p, moved.begin() + p + 1);
     // v now has fewer boxes before it; the others only more.
     if (context.checks != nullptr && !box_valid_at(moved, q, *context.checks)) continue;
-    const Tally before = tally_near(order, q, v.box, context, &measures);
+    const Tally before = tally_near(measures, q, v.box, context.thresholds);
     const Tally after = tally_near(moved, q, v.box, context);
     Candidate c{before, after, std::move(moved)};
     if (after.improves_on(before) && (!best || c.better_than(*best))) best = std::move(c);
@@ -232,7 +235,7 @@ std::optional<Candidate> best_merge_of(const std::vector<ResolvedBox>& order, in
       candidate[i].box = merged;
       std::rotate(candidate.begin() + i, candidate.begin() + i + 1, candidate.begin() + at + 1);
       if (!valid_after_change(candidate, at, i, context)) continue;
-      if (!before) before = tally_near(order, i, lowered, context, &measures);
+      if (!before) before = tally_near(measures, i, lowered, context.thresholds);
       const Tally after = tally_near(candidate, i, lowered, context);
       Candidate c{*before, after, std::move(candidate)};
       if (after.improves_on(*before) && (!best || c.better_than(*best))) best = std::move(c);
