@@ -162,6 +162,14 @@ std::optional<double> number_field(const std::string& text) {
   return std::stod(text);
 }
 
+// A number as a command-line argument (the stream's shortest form, no precision lost to
+// formatting for the tables).
+std::string argument(double value) {
+  std::ostringstream text;
+  text << value;
+  return text.str();
+}
+
 // The jobs without their height limits, each input once: where the paper also ran an input
 // without a limit (cube-spike-unlimited), that run, with its figures; else the run's own,
 // noted.
@@ -174,9 +182,7 @@ std::vector<Job> without_height_limits(const std::vector<Job>& jobs) {
     if (job.max_height && std::any_of(jobs.begin(), jobs.end(), unlimited_run)) continue;
     kept.push_back(job);
     if (job.max_height) {
-      std::ostringstream note;
-      note << "without the paper's height limit " << *job.max_height;
-      kept.back().note = note.str();
+      kept.back().note = "without the paper's height limit " + argument(*job.max_height);
       kept.back().max_height.reset();
     }
   }
@@ -332,15 +338,9 @@ RunResult run_job(const Settings& s, const Job& job) {
                                    s.orientation,
                                    "--orientations",
                                    std::to_string(s.orientations)};
-  if (job.max_height) {
-    std::ostringstream value;
-    value << *job.max_height;
-    args.insert(args.end(), {"--max-height", value.str()});
-  }
+  if (job.max_height) args.insert(args.end(), {"--max-height", argument(*job.max_height)});
   if (s.overhang_degrees > 0.0) {
-    std::ostringstream value;
-    value << s.overhang_degrees;
-    args.insert(args.end(), {"--overhang", value.str()});
+    args.insert(args.end(), {"--overhang", argument(s.overhang_degrees)});
   }
   RunResult result;
   result.job = job;

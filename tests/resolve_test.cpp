@@ -405,12 +405,14 @@ RegionMeasure measure_on_unit_cells(const Box& box, const std::vector<Box>& remo
   const auto index = [&](const Eigen::Vector3i& at) {
     return at.x() + count.x() * (at.y() + count.y() * at.z());
   };
+  const auto position = [&](int c) {
+    return Eigen::Vector3i(c % count.x(), (c / count.x()) % count.y(), c / (count.x() * count.y()));
+  };
   const int total = count.prod();
   std::vector<char> kept(total);
   std::vector<double> material(total);
   for (int c = 0; c < total; ++c) {
-    const Eigen::Vector3i at(c % count.x(), (c / count.x()) % count.y(),
-                             c / (count.x() * count.y()));
+    const Eigen::Vector3i at = position(c);
     const Vec3 cell_lo = (lo + at).cast<double>();
     const Box cell{cell_lo, cell_lo + Vec3::Ones()};
     kept[c] = std::none_of(removed.begin(), removed.end(),
@@ -429,8 +431,7 @@ RegionMeasure measure_on_unit_cells(const Box& box, const std::vector<Box>& remo
       const int d = stack.back();
       stack.pop_back();
       piece += material[d];
-      const Eigen::Vector3i at(d % count.x(), (d / count.x()) % count.y(),
-                               d / (count.x() * count.y()));
+      const Eigen::Vector3i at = position(d);
       for (int a = 0; a < 3; ++a) {
         for (int step : {-1, 1}) {
           Eigen::Vector3i next = at;
@@ -445,8 +446,7 @@ RegionMeasure measure_on_unit_cells(const Box& box, const std::vector<Box>& remo
     ++m.pieces;
   }
   for (int c = 0; c < total; ++c) {  // runs of kept cells along each axis, from their start
-    const Eigen::Vector3i at(c % count.x(), (c / count.x()) % count.y(),
-                             c / (count.x() * count.y()));
+    const Eigen::Vector3i at = position(c);
     for (int a = 0; a < 3; ++a) {
       Eigen::Vector3i before = at;
       --before[a];
