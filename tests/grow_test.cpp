@@ -164,6 +164,7 @@ TEST(Obstacles, SetQueriesMatchBruteForce) {
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <numeric>
 #include <optional>
 #include <sstream>
 
@@ -227,6 +228,37 @@ TEST(Coverage, FacesInABoxPlaneCountOnlyWhenTheirMaterialIsInside) {
   const Box above{Vec3(0, 0, 1), Vec3(1, 1, 2)};
   for (int f = 0; f < 12; ++f) EXPECT_FALSE(covers(cube, f, above)) << f;
   EXPECT_EQ(CoverageIndex(cube).covered_faces(whole).size(), 12u);
+}
+
+// Whole subtrees of the index are taken without testing their faces: the result must still be
+// exactly the faces `covers` accepts, also for boxes whose planes hold faces.
+TEST(Coverage, TheIndexFindsExactlyTheCoveredFaces) {
+  Mesh mesh = test::union_of_boxes(
+      {test::box(0, 0, 0, 3, 1, 1), test::box(0, 0, 1, 1, 1, 2), test::box(2, 0, 1, 3, 1, 2)});
+  for (int round = 0; round < 3; ++round) {
+    std::vector<int> all(mesh.faces.size());
+    std::iota(all.begin(), all.end(), 0);
+    mesh = refine_faces(mesh, all).mesh;
+  }
+  const CoverageIndex coverage(mesh);
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> half_steps(-1, 7);  // -0.5 .. 3.5 in steps of 0.5
+  int nonempty = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    Box box;
+    for (int axis = 0; axis < 3; ++axis) {
+      const int a = half_steps(rng), b = half_steps(rng);
+      box.lo[axis] = 0.5 * std::min(a, b);
+      box.hi[axis] = 0.5 * std::max(a, b);
+    }
+    std::vector<int> expected;
+    for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+      if (covers(mesh, f, box)) expected.push_back(f);
+    }
+    nonempty += expected.empty() ? 0 : 1;
+    ASSERT_EQ(coverage.covered_faces(box), expected) << trial;
+  }
+  EXPECT_GT(nonempty, 50);
 }
 
 // The patches of a box milled along +z over a mesh made of boxes.

@@ -22,11 +22,9 @@ void BoxTree::build(const std::vector<Box>& boxes, std::int32_t node, std::int32
   Box bounds;
   for (std::int32_t i = begin; i < end; ++i) bounds.extend(boxes[items_[i]]);
   nodes_[node].bounds = bounds;
-  if (end - begin <= leaf_size) {
-    nodes_[node].first = begin;
-    nodes_[node].count = end - begin;
-    return;
-  }
+  nodes_[node].begin = begin;
+  nodes_[node].end = end;
+  if (end - begin <= leaf_size) return;
   // Split at the median centre along the longest axis; ties broken by item index so the
   // tree does not depend on the sort implementation.
   int axis = 0;
@@ -39,8 +37,7 @@ void BoxTree::build(const std::vector<Box>& boxes, std::int32_t node, std::int32
                      return ca < cb || (ca == cb && a < b);
                    });
   const auto children = static_cast<std::int32_t>(nodes_.size());
-  nodes_[node].first = children;
-  nodes_[node].count = 0;
+  nodes_[node].first_child = children;
   nodes_.emplace_back();
   nodes_.emplace_back();
   build(boxes, children, begin, mid);

@@ -21,19 +21,37 @@ class BoxTree {
   /// `visit(item)` is called for every item of an opened leaf and returns false to stop.
   template <class Open, class Visit>
   void traverse(Open&& open, Visit&& visit) const {
+    traverse([&](const Box& bounds) { return open(bounds) ? NodeTest::open : NodeTest::skip; },
+             visit, [](std::int32_t) {});
+  }
+
+  /// What a traversal does with a node.
+  enum class NodeTest {
+    skip,  ///< none of its items
+    open,  ///< descend; the items of a leaf go to `visit`
+    take,  ///< every item below it goes to `take`, without further tests
+  };
+
+  /// Depth-first traversal that can take whole subtrees: `test(node_box)` returns a NodeTest;
+  /// `visit(item)` returns false to stop the traversal; `take(item)` cannot stop it.
+  template <class Test, class Visit, class Take>
+  void traverse(Test&& test, Visit&& visit, Take&& take) const {
     if (nodes_.empty()) return;
     std::vector<std::int32_t> stack = {0};
     while (!stack.empty()) {
       const Node& node = nodes_[stack.back()];
       stack.pop_back();
-      if (!open(node.bounds)) continue;
-      if (node.count > 0) {
-        for (std::int32_t i = node.first; i < node.first + node.count; ++i) {
+      const NodeTest action = test(node.bounds);
+      if (action == NodeTest::skip) continue;
+      if (action == NodeTest::take) {
+        for (std::int32_t i = node.begin; i < node.end; ++i) take(items_[i]);
+      } else if (node.first_child < 0) {
+        for (std::int32_t i = node.begin; i < node.end; ++i) {
           if (!visit(items_[i])) return;
         }
       } else {
-        stack.push_back(node.first + 1);
-        stack.push_back(node.first);
+        stack.push_back(node.first_child + 1);
+        stack.push_back(node.first_child);
       }
     }
   }
@@ -41,8 +59,9 @@ class BoxTree {
  private:
   struct Node {
     Box bounds;
-    std::int32_t first = 0;  ///< first child (inner node) or first item index (leaf)
-    std::int32_t count = 0;  ///< number of items for a leaf, 0 for an inner node
+    std::int32_t begin = 0;  ///< the items below the node: items_[begin, end)
+    std::int32_t end = 0;
+    std::int32_t first_child = -1;  ///< the first of two children; -1 for a leaf
   };
   void build(const std::vector<Box>& boxes, std::int32_t node, std::int32_t begin,
              std::int32_t end);

@@ -14,6 +14,10 @@ bool contained(const Box& inner, const Box& outer) {
          (inner.hi.array() <= outer.hi.array()).all();
 }
 
+bool inside_open(const Box& inner, const Box& outer) {
+  return (inner.lo.array() > outer.lo.array()).all() && (inner.hi.array() < outer.hi.array()).all();
+}
+
 // Puts distinct face indices in increasing order. Boxes hold up to every face and growth asks
 // for thousands of boxes, so when the faces are dense in their range they are read back from
 // a per-thread bit set (one word per 64 faces of the range) instead of sorted.
@@ -72,12 +76,19 @@ CoverageIndex::CoverageIndex(const Mesh& mesh) : mesh_(&mesh) {
 }
 
 std::vector<int> CoverageIndex::covered_faces(const Box& box) const {
+  // A node inside the open box holds only faces the box covers: none can lie in a box plane.
+  const auto test = [&](const Box& node) {
+    if (!node.intersects(box)) return BoxTree::NodeTest::skip;
+    return inside_open(node, box) ? BoxTree::NodeTest::take : BoxTree::NodeTest::open;
+  };
   std::vector<int> faces;
-  tree_.traverse([&](const Box& b) { return b.intersects(box); },
-                 [&](std::int32_t f) {
-                   if (covers_face(*mesh_, f, face_boxes_[f], box)) faces.push_back(f);
-                   return true;
-                 });
+  tree_.traverse(
+      test,
+      [&](std::int32_t f) {
+        if (covers_face(*mesh_, f, face_boxes_[f], box)) faces.push_back(f);
+        return true;
+      },
+      [&](std::int32_t f) { faces.push_back(f); });
   sort_faces(faces);
   return faces;
 }
