@@ -193,6 +193,39 @@ TEST(CandidateSets, OnlyTheSetsPromisingTheFewestBlocksAreCut) {
             d.candidate_set_trials[0].promised_blocks);
 }
 
+// Seed orders converge on simple shapes; a set resolved as an earlier one was would cut into
+// the same blocks, so it is not cut and the next distinct set takes its place.
+TEST(CandidateSets, ASetResolvedAsAnEarlierOneIsNotCutAgain) {
+  const Mesh mesh = shapes::spiky_cube();
+  DecomposeOptions options = with_candidate_sets(6);
+  options.cut_sets = 6;
+  const Decomposition d = decompose(mesh, options);
+  ASSERT_TRUE(d.validation && d.validation->valid);
+  int repeated = 0;
+  for (std::size_t k = 0; k < d.candidate_set_trials.size(); ++k) {
+    const CandidateSetTrial& t = d.candidate_set_trials[k];
+    if (t.same_as < 0) {
+      EXPECT_TRUE(t.cut) << k;  // every distinct set fits in cut_sets
+      continue;
+    }
+    ++repeated;
+    ASSERT_LT(t.same_as, static_cast<int>(k));
+    const CandidateSetTrial& first = d.candidate_set_trials[t.same_as];
+    EXPECT_LT(first.same_as, 0);
+    EXPECT_TRUE(first.cut);
+    EXPECT_FALSE(t.cut);
+    EXPECT_EQ(t.promised_blocks, first.promised_blocks);
+    EXPECT_EQ(t.chosen_boxes, first.chosen_boxes);
+  }
+  EXPECT_GT(repeated, 0);
+  const nlohmann::json json = decomposition_json(d, options, "spiky-cube.obj");
+  EXPECT_FALSE(json["candidate_sets"][0].contains("same_as"));
+  for (std::size_t k = 0; k < d.candidate_set_trials.size(); ++k) {
+    if (d.candidate_set_trials[k].same_as >= 0)
+      EXPECT_EQ(json["candidate_sets"][k]["same_as"], d.candidate_set_trials[k].same_as);
+  }
+}
+
 // A model not aligned with the axes: the blocks are cut in the milling frame and rotated back
 // for the files, which rounds again. Two vertices a few ulps apart once met there, leaving
 // faces of zero area in a written block (INVALID); they are merged now.

@@ -228,7 +228,7 @@ void add_decompose_command(CLI::App& root, int& exit_status) {
                 "fewest blocks, then the largest smallest block");
   add_set_count(command, "--cut-sets", args->options.cut_sets,
                 "C: how many candidate sets are cut, those whose resolution promises the fewest "
-                "blocks (boxes plus blocks estimated tiny or narrow)");
+                "blocks (boxes plus blocks estimated tiny or narrow), each resolution once");
   add_set_count(command, "--merged-sets", args->options.merged_sets,
                 "M: how many candidate sets are merged, those cut into the fewest blocks");
   command

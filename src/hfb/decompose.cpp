@@ -520,6 +520,15 @@ void cut_set(CandidateSet& set, const GrowthInputs& in, Stages& stages) {
   });
 }
 
+// Two resolutions with the same boxes in the same order cut into the same blocks.
+bool same_order(const ResolveResult& a, const ResolveResult& b) {
+  return std::equal(a.order.begin(), a.order.end(), b.order.begin(), b.order.end(),
+                    [](const ResolvedBox& x, const ResolvedBox& y) {
+                      return x.direction == y.direction && x.box.lo == y.box.lo &&
+                             x.box.hi == y.box.hi;
+                    });
+}
+
 // Indices of `runs` by promised blocks, then by index.
 std::vector<int> by_promise(const std::vector<CandidateSet>& runs) {
   std::vector<int> rank(runs.size());
@@ -528,6 +537,30 @@ std::vector<int> by_promise(const std::vector<CandidateSet>& runs) {
     return promised_blocks(runs[a].resolve) < promised_blocks(runs[b].resolve);
   });
   return rank;
+}
+
+// For each set, the first set before it resolved into the same order, or -1: seed orders
+// often converge on simple shapes, and such a set would cut into the same blocks.
+std::vector<int> repeated_resolutions(const std::vector<CandidateSet>& runs) {
+  std::vector<int> same_as(runs.size(), -1);
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    for (std::size_t j = 0; j < k && same_as[k] < 0; ++j) {
+      if (same_as[j] < 0 && same_order(runs[k].resolve, runs[j].resolve))
+        same_as[k] = static_cast<int>(j);
+    }
+  }
+  return same_as;
+}
+
+// by_promise without the sets that repeat an earlier one's resolution (which promise as many
+// blocks): the next distinct set takes a repeated one's place among those cut.
+std::vector<int> distinct_by_promise(const std::vector<CandidateSet>& runs,
+                                     const std::vector<int>& same_as) {
+  std::vector<int> distinct;
+  for (int k : by_promise(runs)) {
+    if (same_as[k] < 0) distinct.push_back(k);
+  }
+  return distinct;
 }
 
 // Indices of the cut sets of `runs` by fewer_blocks, then by index.
@@ -687,8 +720,9 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
   // The cut costs more than growth, cover and resolution together on most models: only the
   // cut_sets sets that promise the fewest blocks are cut, then the merged_sets of them cut into
   // the fewest blocks are merged (docs/grow.md).
-  const std::vector<int> promise = by_promise(runs);
-  for (int i = 0; i < std::min(sets, options.cut_sets); ++i) {
+  const std::vector<int> same_as = repeated_resolutions(runs);
+  const std::vector<int> promise = distinct_by_promise(runs, same_as);
+  for (int i = 0; i < std::min(static_cast<int>(promise.size()), options.cut_sets); ++i) {
     Stages stages_of_set = set_stages(promise[i]);
     cut_set(runs[promise[i]], inputs, stages_of_set);
   }
@@ -730,6 +764,7 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
     d.candidate_set_trials.push_back(summarise(runs[k], solid));
     d.candidate_set_trials[k].validated = validated[k] != 0;
     d.candidate_set_trials[k].valid = valid[k] != 0;
+    d.candidate_set_trials[k].same_as = same_as[k];
   }
   return d;
 }

@@ -59,8 +59,9 @@ struct DecomposeOptions {
   /// the order of their promise (with smoothing: restored and validated). Count, 1..64;
   /// default 16. With stop_after_boxes only the first set is grown.
   int candidate_sets = 16;
-  /// How many candidate sets are cut: those promising the fewest blocks. Count, 1..64;
-  /// default 6.
+  /// How many candidate sets are cut: those promising the fewest blocks, each resolution once
+  /// (a set resolved into the same boxes in the same order as an earlier one is not cut; its
+  /// CandidateSetTrial::same_as names that one). Count, 1..64; default 6.
   int cut_sets = 6;
   /// With merge_blocks: how many of the cut candidate sets are merged, those with the fewest
   /// cut blocks (then the largest smallest block). Count, 1..64; default 2.
@@ -136,6 +137,9 @@ struct CandidateSetTrial {
   double smallest_block_relative = 0.0;  ///< smallest block volume / solid volume
   bool validated = false;                ///< the validator ran on it
   bool valid = false;                    ///< and accepted it
+  /// The first set resolved into the same boxes in the same order (not cut: its blocks would
+  /// be that set's), or -1.
+  int same_as = -1;
 };
 
 /// What smoothing and restoration did (paper 4.5).

@@ -155,6 +155,7 @@ json candidate_sets_json(const Decomposition& d) {
                 {"validated", t.validated},
                 {"chosen", static_cast<int>(i) == d.chosen_candidate_set}};
     if (t.validated) set["valid"] = t.valid;  // absent: not validated
+    if (t.same_as >= 0) set["same_as"] = t.same_as;
     sets.push_back(set);
   }
   return sets;
