@@ -85,7 +85,9 @@ std::uint64_t edge_key(int a, int b) {
 }
 
 // The vertices of one clip, identified by exact equality, with their rounded coordinates and
-// their grid codes per axis.
+// their grid codes per axis. Most are solid vertices and grid corners, whose coordinates are
+// doubles: their exact coordinates are kept only for the points constructed on grid planes, so
+// those need no multi-precision numbers (allocating them was a tenth of the cut's time).
 class VertexPool {
  public:
   VertexPool(std::size_t solid_vertices, const Planes& planes)
@@ -93,17 +95,13 @@ class VertexPool {
 
   /// Solid vertex `v`, at `position` (its coordinates snapped to the grid planes).
   int solid_vertex(int v, const Vec3& position) {
-    if (of_solid_[v] < 0) {
-      const Vec3& p = position;
-      of_solid_[v] = find_or_add({ET(p.x()), ET(p.y()), ET(p.z())}, p, codes_of(p));
-    }
+    if (of_solid_[v] < 0) of_solid_[v] = find_or_add_double(position, codes_of(position));
     return of_solid_[v];
   }
   int corner(const Codes& plane_index) {
     const Vec3 p(planes_[0][plane_index[0]], planes_[1][plane_index[1]],
                  planes_[2][plane_index[2]]);
-    return find_or_add({ET(p.x()), ET(p.y()), ET(p.z())}, p,
-                       {2 * plane_index[0], 2 * plane_index[1], 2 * plane_index[2]});
+    return find_or_add_double(p, {2 * plane_index[0], 2 * plane_index[1], 2 * plane_index[2]});
   }
   /// A constructed point; `known` has the codes the construction guarantees, unknown_code
   /// elsewhere.
@@ -112,7 +110,15 @@ class VertexPool {
     for (int a = 0; a < 3; ++a) {
       if (known[a] == unknown_code) known[a] = grid_code(x[a], planes_[a]);
     }
-    return find_or_add(x, r, known);
+    const int first = first_rounded_to(r);
+    for (int v = first; v >= 0; v = next_[v]) {
+      if (equal(v, x)) return v;
+    }
+    const int v = add(r, known, first);
+    constructed_[v] = static_cast<int>(coordinates_.size());
+    coordinates_.push_back(x);
+    exact_.emplace_back(FT(x[0]), FT(x[1]), FT(x[2]));
+    return v;
   }
 
   [[nodiscard]] const ExactPoint& exact(int v) const { return exact_[v]; }
@@ -120,7 +126,7 @@ class VertexPool {
   [[nodiscard]] int code(int v, int axis) const { return codes_[v][axis]; }
   /// The first vertex that rounds to the same double point as `v` (usually `v` itself).
   [[nodiscard]] int welded(int v) const { return welded_[v]; }
-  [[nodiscard]] int size() const { return static_cast<int>(exact_.size()); }
+  [[nodiscard]] int size() const { return static_cast<int>(rounded_.size()); }
 
  private:
   struct Key {
@@ -138,29 +144,63 @@ class VertexPool {
     return {grid_code(p.x(), planes_[0]), grid_code(p.y(), planes_[1]),
             grid_code(p.z(), planes_[2])};
   }
-  int find_or_add(const ExactCoordinates& x, const Vec3& r, const Codes& codes) {
+  // The first vertex rounding to `r`, or -1.
+  int first_rounded_to(const Vec3& r) const {
     // + 0.0 turns -0.0 into +0.0, which compares equal and must hash equal.
-    std::vector<int>& bucket = by_rounded_[Key{r.x() + 0.0, r.y() + 0.0, r.z() + 0.0}];
-    for (int v : bucket) {
-      if (coordinates_[v] == x) return v;
+    const auto it = first_.find(Key{r.x() + 0.0, r.y() + 0.0, r.z() + 0.0});
+    return it == first_.end() ? -1 : it->second;
+  }
+  // Is vertex v exactly at x?
+  bool equal(int v, const ExactCoordinates& x) const {
+    if (constructed_[v] >= 0) return coordinates_[constructed_[v]] == x;
+    const Vec3& p = rounded_[v];
+    return ET(p.x()) == x[0] && ET(p.y()) == x[1] && ET(p.z()) == x[2];
+  }
+  // A point with double coordinates: equal to a vertex rounding to it that is no constructed
+  // point, else to a constructed one with the same exact coordinates.
+  int find_or_add_double(const Vec3& p, const Codes& codes) {
+    const int first = first_rounded_to(p);
+    for (int v = first; v >= 0; v = next_[v]) {
+      if (constructed_[v] < 0) return v;
     }
-    bucket.push_back(size());
-    welded_.push_back(bucket.front());
-    coordinates_.push_back(x);
-    exact_.emplace_back(FT(x[0]), FT(x[1]), FT(x[2]));
+    if (first >= 0) {
+      const ExactCoordinates x{ET(p.x()), ET(p.y()), ET(p.z())};
+      for (int v = first; v >= 0; v = next_[v]) {
+        if (equal(v, x)) return v;
+      }
+    }
+    const int v = add(p, codes, first);
+    exact_.emplace_back(p.x(), p.y(), p.z());
+    return v;
+  }
+  // A new vertex rounding to r after the others there (`first`, or -1 for none).
+  int add(const Vec3& r, const Codes& codes, int first) {
+    const int v = size();
+    if (first < 0) {
+      first_.emplace(Key{r.x() + 0.0, r.y() + 0.0, r.z() + 0.0}, v);
+    } else {
+      int last = first;
+      while (next_[last] >= 0) last = next_[last];
+      next_[last] = v;
+    }
+    next_.push_back(-1);
+    welded_.push_back(first < 0 ? v : first);
+    constructed_.push_back(-1);
     rounded_.push_back(r);
     codes_.push_back(codes);
-    return size() - 1;
+    return v;
   }
 
   const Planes& planes_;
   std::vector<int> of_solid_;
-  std::vector<ExactCoordinates> coordinates_;
   std::vector<ExactPoint> exact_;
   std::vector<Vec3> rounded_;
   std::vector<Codes> codes_;
   std::vector<int> welded_;
-  std::unordered_map<Key, std::vector<int>, KeyHash> by_rounded_;
+  std::vector<int> next_;         // the next vertex rounding to the same point, or -1
+  std::vector<int> constructed_;  // index into coordinates_, -1 for double coordinates
+  std::vector<ExactCoordinates> coordinates_;
+  std::unordered_map<Key, int, KeyHash> first_;
 };
 
 // What a polygon edge lies on: edge `edge` of the solid's triangle (from its corner `edge` to
