@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -340,6 +341,32 @@ TEST(CandidateSets, AModelWhoseWallsRoundingTiltedGetsAHint) {
   const Decomposition d = decompose(tilted, tolerant);
   ASSERT_TRUE(d.validation);
   EXPECT_TRUE(d.validation->valid) << to_text(*d.validation);
+}
+
+// A coarse blob turned at random (bench case "turned 14"): a sharp fold that no axis sees from
+// both sides, which no strict decomposition into boxes can hold. The error names the least
+// overhang angle (of a few) at which every such face has a valid box, and that angle works.
+TEST(CandidateSets, ASharpFoldGetsAnOverhangAngleThatHoldsIt) {
+  const Mesh turned = apply_rotation(shapes::blob({0.16, 12, 7130}), parse_rotation("237,324,119"));
+  DecomposeOptions options;
+  options.candidate_sets = 2;
+  std::string message;
+  try {
+    decompose(turned, options);
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& error) {
+    message = error.what();
+  }
+  const std::string::size_type at = message.find("with --overhang ");
+  ASSERT_NE(at, std::string::npos) << message;
+  EXPECT_NE(message.find("--smooth"), std::string::npos) << message;
+  const double angle = std::stod(message.substr(at + 16));
+  EXPECT_GT(angle, 0.0);
+  options.field.overhang_degrees = angle;
+  const Decomposition d = decompose(turned, options);
+  ASSERT_TRUE(d.validation);
+  EXPECT_TRUE(d.validation->valid) << to_text(*d.validation);
+  EXPECT_EQ(d.validation->options.angle_tolerance_deg, angle);
 }
 
 TEST(CandidateSets, RejectsCountsOutOfRange) {

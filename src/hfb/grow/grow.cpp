@@ -92,7 +92,23 @@ std::vector<int> faces_without_seed(const Mesh& mesh, const SeedRules& rules) {
 // A unit normal with a component this small lies along a plane of two axes up to rounding.
 constexpr double nearly_parallel_normal = 1e-9;
 
-std::string describe_unseedable(const Mesh& mesh, const std::vector<int>& faces) {
+// The least of a few overhang angles (degrees) beyond options.overhang_degrees at which every
+// face of `faces` has a valid seed, if any: what the message can offer besides smoothing.
+std::optional<double> overhang_that_seeds(const Mesh& mesh, const std::vector<int>& faces,
+                                          const GrowOptions& options, const SizeLimits& limits,
+                                          const std::vector<Vec3>& deep_points) {
+  for (const double angle : {0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 45.0}) {
+    if (angle <= options.overhang_degrees) continue;
+    const ObstacleSets obstacles = build_obstacle_sets(mesh, angle, deep_points);
+    const SeedRules rules{obstacles, limits, options.exact.min_step};
+    const auto seedable = [&](int f) { return !face_seeds(mesh, f, rules).empty(); };
+    if (std::all_of(faces.begin(), faces.end(), seedable)) return angle;
+  }
+  return std::nullopt;
+}
+
+std::string describe_unseedable(const Mesh& mesh, const std::vector<int>& faces,
+                                std::optional<double> seeding_overhang) {
   std::ostringstream out;
   out << faces.size()
       << " triangle(s) cannot be covered by any valid box, and splitting them does not help"
@@ -102,7 +118,13 @@ std::string describe_unseedable(const Mesh& mesh, const std::vector<int>& faces)
     const Vec3 c = face_box(mesh, faces[i]).center();
     out << " (" << c.x() << ", " << c.y() << ", " << c.z() << ")";
   }
-  out << "; smooth the model, blunt the edge, or allow an overhang angle";
+  out << "; smooth the model (--smooth ITER decomposes a smoothed copy and puts the details "
+         "back where the blocks allow), blunt the edge, or allow an overhang angle";
+  if (seeding_overhang) {
+    out << " (with --overhang " << *seeding_overhang
+        << " every one of them has a valid box: faces may then overhang by up to "
+        << *seeding_overhang << " degrees)";
+  }
   const auto nearly_parallel = [&](int f) {
     return face_normal(mesh, f).cwiseAbs().minCoeff() < nearly_parallel_normal;
   };
@@ -124,18 +146,19 @@ void refine_until_seedable(Mesh& mesh, ObstacleSets& obstacles, const GrowOption
                            const SizeLimits& limits, const std::vector<Vec3>& deep_points,
                            GrowStats& stats) {
   const double step = options.exact.min_step;
+  const auto unseedable = [&](const std::vector<int>& faces) {
+    return InputError(describe_unseedable(
+        mesh, faces, overhang_that_seeds(mesh, faces, options, limits, deep_points)));
+  };
   std::vector<int> missing = faces_without_seed(mesh, {obstacles, limits, step});
   while (!missing.empty()) {
-    if (stats.refinement_rounds == options.max_refinement_rounds) {
-      throw InputError(describe_unseedable(mesh, missing));
-    }
+    if (stats.refinement_rounds == options.max_refinement_rounds) throw unseedable(missing);
     RefineResult refined = refine_faces(mesh, missing);
     ObstacleSets refined_obstacles =
         build_obstacle_sets(refined.mesh, options.overhang_degrees, deep_points);
     std::vector<int> still_missing =
         faces_without_seed(refined.mesh, {refined_obstacles, limits, step});
-    if (still_missing.size() >= missing.size())
-      throw InputError(describe_unseedable(mesh, missing));
+    if (still_missing.size() >= missing.size()) throw unseedable(missing);
     stats.refined_faces += refined.split_faces;
     ++stats.refinement_rounds;
     mesh = std::move(refined.mesh);
