@@ -537,6 +537,20 @@ void write_csv(const Settings& s, const std::vector<RunResult>& runs, const fs::
   }
 }
 
+// Seconds a fixed single-thread workload takes (sorting 2^22 pseudo-random doubles, 4 times):
+// the machine's cores are shared with other jobs and its speed varies by a factor of 2 to 3
+// over hours, so each result records how fast the machine was, before and after its runs.
+double reference_seconds() {
+  hfb::SplitMix64 rng(1);
+  std::vector<double> values(std::size_t{1} << 22);
+  const auto start = std::chrono::steady_clock::now();
+  for (int round = 0; round < 4; ++round) {
+    for (double& v : values) v = rng.uniform();
+    std::sort(values.begin(), values.end());
+  }
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 // Runs every selected job and writes the result files.
 void run_benchmark(const Settings& s) {
   const fs::path models = s.source_dir.parent_path() / "shared" / "models";
@@ -555,14 +569,20 @@ void run_benchmark(const Settings& s) {
   for (Job& job : shape_jobs(s)) jobs.push_back(std::move(job));
   for (Job& job : turned_jobs(s)) jobs.push_back(std::move(job));
 
+  const double reference_before = reference_seconds();
   std::vector<RunResult> runs;
   for (const Job& job : jobs) {
     if (selected(s, job.name)) runs.push_back(run_job(s, job));
   }
+  const std::string speed_note =
+      "Machine speed: a reference workload (bench/decompose_bench.cpp, "
+      "reference_seconds) took " +
+      general(reference_before) + " s before the runs and " + general(reference_seconds()) +
+      " s after them.";
   const fs::path results = s.source_dir / "bench" / "results";
   fs::create_directories(results);
   const std::string stem = today() + "-" + s.label;
-  write_markdown(s, runs, results / (stem + ".md"), models_note);
+  write_markdown(s, runs, results / (stem + ".md"), models_note + " " + speed_note);
   write_csv(s, runs, results / (stem + ".csv"));
   std::cout << "wrote " << (results / (stem + ".md")).string() << " and .csv\n";
 }
