@@ -227,6 +227,29 @@ TEST(CandidateSets, ASetResolvedAsAnEarlierOneIsNotCutAgain) {
   }
 }
 
+// Validation decides, not the block count: a turned blob (bench case "turned 96") whose two
+// merged candidate sets, the ones with the fewest blocks, fail validation (the validator
+// cannot compute the overlap of one merged block with its neighbours exactly). The next cut
+// set is validated and kept. When that overlap becomes computable, this input no longer
+// reaches the fallback and another one is needed here.
+TEST(CandidateSets, WhenTheSetsWithFewestBlocksFailValidationTheNextValidOneIsKept) {
+  const Mesh turned = apply_rotation(shapes::blob({0.16, 21, 76180}), parse_rotation("138,193,32"));
+  const Decomposition d = decompose(turned, DecomposeOptions{});
+  ASSERT_TRUE(d.validation);
+  EXPECT_TRUE(d.validation->valid) << to_text(*d.validation);
+  const CandidateSetTrial& kept = d.candidate_set_trials[d.chosen_candidate_set];
+  EXPECT_TRUE(kept.validated && kept.valid);
+  EXPECT_EQ(kept.blocks, static_cast<int>(d.blocks.blocks.size()));
+  int failed = 0;
+  for (const CandidateSetTrial& t : d.candidate_set_trials) {
+    if (!t.validated || t.valid) continue;
+    ++failed;
+    EXPECT_TRUE(t.cut);
+    EXPECT_LT(t.blocks, kept.blocks);  // validated first for having fewer blocks
+  }
+  EXPECT_GT(failed, 0);
+}
+
 // A model not aligned with the axes: the blocks are cut in the milling frame and rotated back
 // for the files, which rounds again. Two vertices a few ulps apart once met there, leaving
 // faces of zero area in a written block (INVALID); they are merged now.
