@@ -222,8 +222,9 @@ TEST(CandidateSets, ASetResolvedAsAnEarlierOneIsNotCutAgain) {
   const nlohmann::json json = decomposition_json(d, options, "spiky-cube.obj");
   EXPECT_FALSE(json["candidate_sets"][0].contains("same_as"));
   for (std::size_t k = 0; k < d.candidate_set_trials.size(); ++k) {
-    if (d.candidate_set_trials[k].same_as >= 0)
+    if (d.candidate_set_trials[k].same_as >= 0) {
       EXPECT_EQ(json["candidate_sets"][k]["same_as"], d.candidate_set_trials[k].same_as);
+    }
   }
 }
 
