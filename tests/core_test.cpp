@@ -1,11 +1,14 @@
-#include <gtest/gtest.h>
-
+#include <cmath>
 #include <filesystem>
 
+#include <gtest/gtest.h>
+
+#include "hfb/core/box_set_key.hpp"
 #include "hfb/core/error.hpp"
 #include "hfb/core/geometry.hpp"
 #include "hfb/core/staged_output.hpp"
 #include "hfb/core/units.hpp"
+
 #include "support/support.hpp"
 
 namespace fs = std::filesystem;
@@ -35,6 +38,25 @@ TEST(Box, InteriorOverlapIgnoresTouchingFaces) {
   EXPECT_DOUBLE_EQ(a.intersection(overlapping).volume(), 0.125);
   EXPECT_TRUE(Box{}.empty());
   EXPECT_EQ(Box{}.volume(), 0.0);
+}
+
+TEST(BoxSetKey, TheSetsOrderAndRepeatsDoNotMatterItsBoxesDo) {
+  const Box a{Vec3(0, 0, 0), Vec3(1, 1, 1)};
+  const Box b{Vec3(0.5, 0, 0), Vec3(2, 1, 1)};
+  const Box c{Vec3(0, 0.5, 0), Vec3(1, 2, 1)};
+  const BoxSetKeyHash hash;
+  const BoxSetKey key = box_set_key({1}, a, {b, c});
+  EXPECT_EQ(box_set_key({1}, a, {c, b, c}), key);
+  EXPECT_EQ(hash(box_set_key({1}, a, {c, b})), hash(key));
+  EXPECT_NE(box_set_key({2}, a, {b, c}), key);  // another tag
+  EXPECT_NE(box_set_key({1}, b, {a, c}), key);  // the box is not one of the set
+  EXPECT_NE(box_set_key({1}, a, {b}), key);
+  const Box near_c{Vec3(0, 0.5, 0), Vec3(1, std::nextafter(2.0, 3.0), 1)};
+  EXPECT_NE(box_set_key({1}, a, {b, near_c}), key);
+  // -0 and 0 are the same coordinate, so the same key with the same hash.
+  const Box negative_zero{Vec3(-0.0, 0, 0), Vec3(1, 1, 1)};
+  EXPECT_EQ(box_set_key({}, negative_zero, {}), box_set_key({}, a, {}));
+  EXPECT_EQ(hash(box_set_key({}, negative_zero, {})), hash(box_set_key({}, a, {})));
 }
 
 TEST(Units, Conversions) {

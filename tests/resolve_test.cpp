@@ -665,3 +665,67 @@ TEST(Merge, ALowerBaseIsRaisedWhenWhatItGivesUpCarriesNoUncoveredSurface) {
 
 }  // namespace
 }  // namespace hfb
+
+#include "hfb/cover/cover.hpp"
+#include "hfb/field/grid.hpp"
+#include "hfb/orient/rotation.hpp"
+
+namespace hfb {
+namespace {
+
+// The obstacle lies in the closed box of a box before p and not in that box's face looking
+// along p's direction: cut away with that box (the statement of improve.cpp's rule, checked
+// here against every earlier box).
+bool cut_away_before(const Corners& obstacle, const std::vector<ResolvedBox>& order, int p) {
+  const Direction d = order[p].direction;
+  const int axis = axis_of(d);
+  for (int k = 0; k < p; ++k) {
+    const Box& earlier = order[k].box;
+    const double face = sign_of(d) > 0 ? earlier.hi[axis] : earlier.lo[axis];
+    const bool inside = std::all_of(obstacle.begin(), obstacle.end(),
+                                    [&](const Vec3& c) { return earlier.contains(c); });
+    const bool in_face = std::all_of(obstacle.begin(), obstacle.end(),
+                                     [&](const Vec3& c) { return c[axis] == face; });
+    if (inside && !in_face) return true;
+  }
+  return false;
+}
+
+// The merges check again only the boxes a merge can have made invalid (those overlapping the
+// two boxes merged); every box of the final order is checked here, on grown candidate sets.
+TEST(Merge, EveryBoxOfTheImprovedOrderHoldsOnlyObstaclesEarlierBoxesCutAway) {
+  const std::vector<Mesh> shapes = {
+      apply_rotation(shapes::torus({1.0, 0.216, 62, 7}), parse_rotation("61,84,241")),
+      shapes::blob({.resolution = 16, .seed = 7}), shapes::mushroom({.dome_height = 0.3})};
+  int merges = 0;
+  for (const Mesh& shape : shapes) {
+    const Grid grid = make_grid(shape, {});
+    GrowOptions grow;
+    grow.exact.min_step = grid.spacing();
+    const Candidates c = grow_candidates(shape, grow);
+    std::vector<PlacedBox> placed;
+    for (int i : cover_candidates(c).chosen)
+      placed.push_back({c.boxes[i].box, c.boxes[i].direction});
+    const MaterialGrid cells(c.mesh, grid);
+    const MaterialVolume volume{[&](const Vec3& p) { return cells.cells_below(p); },
+                                cells.cell_volume()};
+    const MaterialProbe material(c.mesh);
+    const CoverageIndex coverage(c.mesh);
+    const SizeLimits limits{bounding_box(c.mesh), std::nullopt};
+    const SnapContext snap{c.mesh, c.obstacles, limits, coverage};
+    const ResolveResult r = resolve_overlaps(
+        placed, material, volume, ResolveOptions{}.with_grid_defaults(grid.spacing()), &snap);
+    merges += r.stats.merged;
+    expect_valid_order(r.order, material);
+    for (int p = 0; p < static_cast<int>(r.order.size()); ++p) {
+      const auto excused = [&](const Corners& o) { return cut_away_before(o, r.order, p); };
+      EXPECT_FALSE(c.obstacles[static_cast<int>(r.order[p].direction)].meets_open_box(
+          r.order[p].box, excused))
+          << "box " << p << " of " << r.order.size();
+    }
+  }
+  EXPECT_GT(merges, 0);
+}
+
+}  // namespace
+}  // namespace hfb

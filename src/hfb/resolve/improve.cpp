@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <optional>
+#include <unordered_map>
+
+#include "hfb/core/box_set_key.hpp"
 
 namespace hfb {
 namespace {
@@ -10,70 +13,13 @@ PlacedBox placed(const ResolvedBox& b) {
   return {b.box, b.direction};
 }
 
-RegionMeasure measure_at(const std::vector<ResolvedBox>& order, int p,
-                         const MaterialVolume& volume) {
-  std::vector<Box> removed;
+// The boxes before position p overlapping its box: all that its block and validity depend on.
+std::vector<Box> earlier_overlapping(const std::vector<ResolvedBox>& order, int p) {
+  std::vector<Box> earlier;
   for (int k = 0; k < p; ++k) {
-    if (order[k].box.overlaps_interior(order[p].box)) removed.push_back(order[k].box);
+    if (order[k].box.overlaps_interior(order[p].box)) earlier.push_back(order[k].box);
   }
-  return measure_region(order[p].box, removed, volume);
-}
-
-// Blocks, poor blocks and the smallest block over some positions of an order.
-struct Tally {
-  int pieces = 0;
-  int poor = 0;
-  double smallest = std::numeric_limits<double>::infinity();
-
-  void add(const RegionMeasure& m, const QualityThresholds& t) {
-    pieces += m.pieces;
-    poor += is_poor(m, t) ? 1 : 0;
-    if (m.pieces > 0) smallest = std::min(smallest, m.smallest_piece);
-  }
-  // Fewer blocks without more poor ones, or fewer poor ones without more blocks.
-  [[nodiscard]] bool improves_on(const Tally& before) const {
-    return (pieces < before.pieces && poor <= before.poor) ||
-           (poor < before.poor && pieces <= before.pieces);
-  }
-};
-
-// measure_at for the positions of one order, each computed when first asked for: the merge
-// search tallies the same order around every pair of boxes it tries.
-class OrderMeasures {
- public:
-  OrderMeasures(const std::vector<ResolvedBox>& order, const MaterialVolume& volume)
-      : order_(order), volume_(volume), measures_(order.size()) {}
-
-  [[nodiscard]] const std::vector<ResolvedBox>& order() const { return order_; }
-  const RegionMeasure& at(int p) {
-    if (!measures_[p]) measures_[p] = measure_at(order_, p, volume_);
-    return *measures_[p];
-  }
-  /// After the order changed.
-  void forget() { measures_.assign(order_.size(), std::nullopt); }
-
- private:
-  const std::vector<ResolvedBox>& order_;
-  const MaterialVolume& volume_;
-  std::vector<std::optional<RegionMeasure>> measures_;
-};
-
-// Over the positions from `first` on whose boxes overlap `near` (the others keep their block).
-Tally tally_near(OrderMeasures& measures, int first, const Box& near,
-                 const QualityThresholds& thresholds) {
-  Tally t;
-  const std::vector<ResolvedBox>& order = measures.order();
-  for (int k = first; k < static_cast<int>(order.size()); ++k) {
-    if (order[k].box.overlaps_interior(near)) t.add(measures.at(k), thresholds);
-  }
-  return t;
-}
-
-// The same for an order measured once.
-Tally tally_near(const std::vector<ResolvedBox>& order, int first, const Box& near,
-                 const ImproveContext& context) {
-  OrderMeasures measures(order, context.volume);
-  return tally_near(measures, first, near, context.thresholds);
+  return earlier;
 }
 
 bool contains(const Box& outer, const Box& inner) {
@@ -94,35 +40,158 @@ bool swallowed(const Corners& obstacle, const Box& box, Direction d) {
   return !in_face;
 }
 
-// The block of the box at p is a valid height field apart from the faces of earlier boxes
-// (which the conflicts check): the box is inside the domain and the chamber, and every
-// obstacle of its direction inside it is swallowed by an earlier box.
-bool box_valid_at(const std::vector<ResolvedBox>& order, int p, const SnapContext& checks) {
-  const ResolvedBox& b = order[p];
+// The block of box b is a valid height field apart from the faces of the earlier boxes (which
+// the conflicts check): the box is inside the domain and the chamber, and every obstacle of its
+// direction inside it is swallowed by an earlier box. An obstacle meeting the open box lies
+// inside an earlier box only if that box overlaps it: `earlier` need hold no other.
+bool box_valid_after(const ResolvedBox& b, const std::vector<Box>& earlier,
+                     const SnapContext& checks) {
   if (!contains(checks.limits.domain, b.box) || !checks.limits.admits(b.box, b.direction)) {
     return false;
   }
   const auto excused = [&](const Corners& obstacle) {
-    for (int k = 0; k < p; ++k) {
-      if (swallowed(obstacle, order[k].box, b.direction)) return true;
-    }
-    return false;
+    return std::any_of(earlier.begin(), earlier.end(),
+                       [&](const Box& e) { return swallowed(obstacle, e, b.direction); });
   };
   return !checks.obstacles[static_cast<int>(b.direction)].meets_open_box(b.box, excused);
 }
 
-// Whether the order stays valid after the box at p changed or moved: no earlier box conflicts
-// with it, it conflicts with no later box, and (with checks) every box from `first` on, whose
-// earlier boxes may have changed, is still valid where it stands.
-bool valid_after_change(const std::vector<ResolvedBox>& order, int p, int first,
-                        const ImproveContext& context) {
-  for (int k = 0; k < static_cast<int>(order.size()); ++k) {
-    if (k < p && conflicts(placed(order[k]), placed(order[p]), context.material)) return false;
-    if (k > p && conflicts(placed(order[p]), placed(order[k]), context.material)) return false;
+// What the improvements ask about the orders they try, each answer worked out once: an order
+// tried differs from the order before it in a few boxes, and the merges try the same pairs
+// again after each merge elsewhere. Not thread-safe.
+class OrderMemo {
+ public:
+  explicit OrderMemo(const ImproveContext& context) : context_(context) {}
+
+  [[nodiscard]] const ImproveContext& context() const { return context_; }
+
+  const RegionMeasure& measure_at(const std::vector<ResolvedBox>& order, int p) {
+    const std::vector<Box> earlier = earlier_overlapping(order, p);
+    BoxSetKey key = box_set_key({}, order[p].box, earlier);
+    const auto found = measures_.find(key);
+    if (found != measures_.end()) return found->second;
+    return measures_.emplace(std::move(key), measure_region(order[p].box, earlier, context_.volume))
+        .first->second;
   }
-  if (context.checks == nullptr) return true;
+
+  // conflicts(), remembered where the boxes overlap (elsewhere it is cheap).
+  bool conflicts(const ResolvedBox& b1, const ResolvedBox& b2) {
+    if (!b1.box.overlaps_interior(b2.box)) return false;
+    // The direction of b1 does not matter.
+    BoxSetKey key = box_set_key({static_cast<int>(b2.direction)}, b2.box, {b1.box});
+    const auto found = conflicts_.find(key);
+    if (found != conflicts_.end()) return found->second;
+    const bool edge = hfb::conflicts(placed(b1), placed(b2), context_.material);
+    conflicts_.emplace(std::move(key), edge);
+    return edge;
+  }
+
+  bool box_valid_at(const std::vector<ResolvedBox>& order, int p) {
+    const std::vector<Box> earlier = earlier_overlapping(order, p);
+    BoxSetKey key = box_set_key({static_cast<int>(order[p].direction)}, order[p].box, earlier);
+    const auto found = valid_.find(key);
+    if (found != valid_.end()) return found->second;
+    const bool valid = box_valid_after(order[p], earlier, *context_.checks);
+    valid_.emplace(std::move(key), valid);
+    return valid;
+  }
+
+ private:
+  const ImproveContext& context_;
+  std::unordered_map<BoxSetKey, RegionMeasure, BoxSetKeyHash> measures_;
+  std::unordered_map<BoxSetKey, bool, BoxSetKeyHash> conflicts_;
+  std::unordered_map<BoxSetKey, bool, BoxSetKeyHash> valid_;
+};
+
+// Blocks, poor blocks and the smallest block over some positions of an order.
+struct Tally {
+  int pieces = 0;
+  int poor = 0;
+  double smallest = std::numeric_limits<double>::infinity();
+
+  void add(const RegionMeasure& m, const QualityThresholds& t) {
+    pieces += m.pieces;
+    poor += is_poor(m, t) ? 1 : 0;
+    if (m.pieces > 0) smallest = std::min(smallest, m.smallest_piece);
+  }
+  // Fewer blocks without more poor ones, or fewer poor ones without more blocks.
+  [[nodiscard]] bool improves_on(const Tally& before) const {
+    return (pieces < before.pieces && poor <= before.poor) ||
+           (poor < before.poor && pieces <= before.pieces);
+  }
+};
+
+// measure_at for the positions of one order, and how many of its boxes cover each face, each
+// computed when first asked for: the merge search asks them of the same order around every
+// pair of boxes it tries.
+class OrderMeasures {
+ public:
+  OrderMeasures(const std::vector<ResolvedBox>& order, OrderMemo& memo)
+      : order_(order), memo_(memo), measures_(order.size(), nullptr) {}
+
+  [[nodiscard]] const std::vector<ResolvedBox>& order() const { return order_; }
+  const RegionMeasure& at(int p) {
+    if (measures_[p] == nullptr) measures_[p] = &memo_.measure_at(order_, p);
+    return *measures_[p];
+  }
+  const std::vector<int>& covering(const SnapContext& checks) {
+    if (!covering_) {
+      covering_.emplace(checks.mesh.faces.size(), 0);
+      for (const ResolvedBox& b : order_) {
+        for (int f : checks.coverage.covered_faces(b.box)) ++(*covering_)[f];
+      }
+    }
+    return *covering_;
+  }
+  /// After the order changed.
+  void forget() {
+    measures_.assign(order_.size(), nullptr);
+    covering_.reset();
+  }
+
+ private:
+  const std::vector<ResolvedBox>& order_;
+  OrderMemo& memo_;
+  std::vector<const RegionMeasure*> measures_;
+  std::optional<std::vector<int>> covering_;
+};
+
+// Over the positions from `first` on whose boxes overlap `near` (the others keep their block).
+Tally tally_near(OrderMeasures& measures, int first, const Box& near,
+                 const QualityThresholds& thresholds) {
+  Tally t;
+  const std::vector<ResolvedBox>& order = measures.order();
   for (int k = first; k < static_cast<int>(order.size()); ++k) {
-    if (!box_valid_at(order, k, *context.checks)) return false;
+    if (order[k].box.overlaps_interior(near)) t.add(measures.at(k), thresholds);
+  }
+  return t;
+}
+
+// The same for an order measured once.
+Tally tally_near(const std::vector<ResolvedBox>& order, int first, const Box& near,
+                 OrderMemo& memo) {
+  OrderMeasures measures(order, memo);
+  return tally_near(measures, first, near, memo.context().thresholds);
+}
+
+// Whether the order stays valid after the box at p changed or moved and the boxes `gone` left
+// the earlier boxes of some from `first` on: no earlier box conflicts with the box at p, it
+// conflicts with no later box, and (with checks) it and every box from `first` on that
+// overlaps a box gone is still valid where it stands. The others can only have gained earlier
+// boxes, which swallow more obstacles, never fewer.
+bool valid_after_change(const std::vector<ResolvedBox>& order, int p, int first,
+                        const std::vector<Box>& gone, OrderMemo& memo) {
+  for (int k = 0; k < static_cast<int>(order.size()); ++k) {
+    if (k < p && memo.conflicts(order[k], order[p])) return false;
+    if (k > p && memo.conflicts(order[p], order[k])) return false;
+  }
+  if (memo.context().checks == nullptr) return true;
+  const auto affected = [&](int k) {
+    return k == p || std::any_of(gone.begin(), gone.end(),
+                                 [&](const Box& g) { return g.overlaps_interior(order[k].box); });
+  };
+  for (int k = first; k < static_cast<int>(order.size()); ++k) {
+    if (affected(k) && !memo.box_valid_at(order, k)) return false;
   }
   return true;
 }
@@ -146,8 +215,9 @@ struct Candidate {
 
 // The best kept move of the poor block at p ahead of an earlier box it overlaps. `measures`
 // holds those of `order`.
-std::optional<Candidate> best_raise(const std::vector<ResolvedBox>& order, int p,
-                                    const ImproveContext& context, OrderMeasures& measures) {
+std::optional<Candidate> best_raise(const std::vector<ResolvedBox>& order, int p, OrderMemo& memo,
+                                    OrderMeasures& measures) {
+  const ImproveContext& context = memo.context();
   const PlacedBox v = placed(order[p]);
   std::optional<Candidate> best;
   for (int q = p - 1; q >= 0; --q) {
@@ -158,9 +228,9 @@ std::optional<Candidate> best_raise(const std::vector<ResolvedBox>& order, int p
     std::vector<ResolvedBox> moved = order;
     std::rotate(moved.begin() + q, moved.begin() + p, moved.begin() + p + 1);
     // v now has fewer boxes before it; the others only more.
-    if (context.checks != nullptr && !box_valid_at(moved, q, *context.checks)) continue;
+    if (context.checks != nullptr && !memo.box_valid_at(moved, q)) continue;
     const Tally before = tally_near(measures, q, v.box, context.thresholds);
-    const Tally after = tally_near(moved, q, v.box, context);
+    const Tally after = tally_near(moved, q, v.box, memo);
     Candidate c{before, after, std::move(moved)};
     if (after.improves_on(before) && (!best || c.better_than(*best))) best = std::move(c);
   }
@@ -193,9 +263,10 @@ Box raised_hull(const Box& a, const Box& b, Direction d) {
 }
 
 // Raising the base gives up what boxes i and j held below it: allowed when every triangle near
-// the parts given up is covered by the merged box or by another box of the order.
+// the parts given up is covered by the merged box or by another box of the order. `covering`
+// counts the boxes of the order covering each face.
 bool keeps_coverage(const std::vector<ResolvedBox>& order, int i, int j, const Box& merged,
-                    const SnapContext& checks) {
+                    const SnapContext& checks, const std::vector<int>& covering) {
   const Direction d = order[i].direction;
   const int axis = axis_of(d);
   for (int k : {i, j}) {
@@ -204,11 +275,9 @@ bool keeps_coverage(const std::vector<ResolvedBox>& order, int i, int j, const B
     if (!(lost.lo[axis] < lost.hi[axis])) continue;
     for (int f : checks.coverage.faces_meeting(lost)) {
       if (covers(checks.mesh, f, merged)) continue;
-      bool elsewhere = false;
-      for (int m = 0; m < static_cast<int>(order.size()) && !elsewhere; ++m) {
-        elsewhere = m != i && m != j && covers(checks.mesh, f, order[m].box);
-      }
-      if (!elsewhere) return false;
+      const int by_pair = (covers(checks.mesh, f, order[i].box) ? 1 : 0) +
+                          (covers(checks.mesh, f, order[j].box) ? 1 : 0);
+      if (covering[f] == by_pair) return false;
     }
   }
   return true;
@@ -218,14 +287,15 @@ bool keeps_coverage(const std::vector<ResolvedBox>& order, int i, int j, const B
 // or by that box with the lower base raised (paper 4.4, post-processing). `measures` holds
 // those of `order`.
 std::optional<Candidate> best_merge_of(const std::vector<ResolvedBox>& order, int i, int j,
-                                       const ImproveContext& context, OrderMeasures& measures) {
+                                       OrderMemo& memo, OrderMeasures& measures) {
+  const ImproveContext& context = memo.context();
   const Box lowered = hull(order[i].box, order[j].box);
   const Box raised = raised_hull(order[i].box, order[j].box, order[i].direction);
   std::optional<Tally> before;  // tallied once a changed order is valid
   std::optional<Candidate> best;
   std::vector<Box> shapes = {lowered};
   if (raised != lowered && (raised.extent().array() > 0.0).all() &&
-      keeps_coverage(order, i, j, raised, *context.checks)) {
+      keeps_coverage(order, i, j, raised, *context.checks, measures.covering(*context.checks))) {
     shapes.push_back(raised);
   }
   for (const Box& merged : shapes) {
@@ -234,9 +304,9 @@ std::optional<Candidate> best_merge_of(const std::vector<ResolvedBox>& order, in
       candidate.erase(candidate.begin() + j);
       candidate[i].box = merged;
       std::rotate(candidate.begin() + i, candidate.begin() + i + 1, candidate.begin() + at + 1);
-      if (!valid_after_change(candidate, at, i, context)) continue;
+      if (!valid_after_change(candidate, at, i, {order[i].box, order[j].box}, memo)) continue;
       if (!before) before = tally_near(measures, i, lowered, context.thresholds);
-      const Tally after = tally_near(candidate, i, lowered, context);
+      const Tally after = tally_near(candidate, i, lowered, memo);
       Candidate c{*before, after, std::move(candidate)};
       if (after.improves_on(*before) && (!best || c.better_than(*best))) best = std::move(c);
     }
@@ -245,15 +315,15 @@ std::optional<Candidate> best_merge_of(const std::vector<ResolvedBox>& order, in
 }
 
 std::optional<std::vector<ResolvedBox>> best_merge(const std::vector<ResolvedBox>& order,
-                                                   const ImproveContext& context) {
+                                                   OrderMemo& memo) {
   std::optional<Candidate> best;
-  OrderMeasures measures(order, context.volume);
+  OrderMeasures measures(order, memo);
   for (int i = 0; i < static_cast<int>(order.size()); ++i) {
     for (int j = i + 1; j < static_cast<int>(order.size()); ++j) {
       if (order[i].direction != order[j].direction || !touch(order[i].box, order[j].box)) {
         continue;
       }
-      std::optional<Candidate> c = best_merge_of(order, i, j, context, measures);
+      std::optional<Candidate> c = best_merge_of(order, i, j, memo, measures);
       if (c && (!best || c->better_than(*best))) best = std::move(c);
     }
   }
@@ -261,24 +331,22 @@ std::optional<std::vector<ResolvedBox>> best_merge(const std::vector<ResolvedBox
   return std::move(best->order);
 }
 
-}  // namespace
-
-int count_poor_blocks(const std::vector<ResolvedBox>& order, const ImproveContext& context) {
+int count_poor_blocks(const std::vector<ResolvedBox>& order, OrderMemo& memo) {
   Tally t;
   for (int p = 0; p < static_cast<int>(order.size()); ++p) {
-    t.add(measure_at(order, p, context.volume), context.thresholds);
+    t.add(memo.measure_at(order, p), memo.context().thresholds);
   }
   return t.poor;
 }
 
-int raise_poor_blocks(std::vector<ResolvedBox>& order, const ImproveContext& context) {
+int raise_poor_blocks(std::vector<ResolvedBox>& order, OrderMemo& memo) {
   int moves = 0;
-  OrderMeasures measures(order, context.volume);
+  OrderMeasures measures(order, memo);
   for (bool moved = true; moved;) {
     moved = false;
     for (int p = 0; p < static_cast<int>(order.size()); ++p) {
-      if (!is_poor(measures.at(p), context.thresholds)) continue;
-      if (std::optional<Candidate> c = best_raise(order, p, context, measures)) {
+      if (!is_poor(measures.at(p), memo.context().thresholds)) continue;
+      if (std::optional<Candidate> c = best_raise(order, p, memo, measures)) {
         order = std::move(c->order);
         measures.forget();
         ++moves;
@@ -289,14 +357,28 @@ int raise_poor_blocks(std::vector<ResolvedBox>& order, const ImproveContext& con
   return moves;
 }
 
-int merge_same_direction(std::vector<ResolvedBox>& order, const ImproveContext& context) {
-  if (context.checks == nullptr) return 0;
+int merge_same_direction(std::vector<ResolvedBox>& order, OrderMemo& memo) {
   int merges = 0;
-  while (std::optional<std::vector<ResolvedBox>> merged = best_merge(order, context)) {
+  while (std::optional<std::vector<ResolvedBox>> merged = best_merge(order, memo)) {
     order = std::move(*merged);
     ++merges;
   }
   return merges;
+}
+
+}  // namespace
+
+ImproveStats improve_order(std::vector<ResolvedBox>& order, const ImproveContext& context,
+                           const ImproveSteps& steps) {
+  OrderMemo memo(context);
+  ImproveStats stats;
+  if (steps.reorder) stats.reordered += raise_poor_blocks(order, memo);
+  if (steps.merge && context.checks != nullptr) {
+    stats.merged = merge_same_direction(order, memo);
+    if (steps.reorder) stats.reordered += raise_poor_blocks(order, memo);
+  }
+  stats.poor_blocks = count_poor_blocks(order, memo);
+  return stats;
 }
 
 }  // namespace hfb

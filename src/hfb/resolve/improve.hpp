@@ -32,16 +32,23 @@ struct ImproveContext {
   const SnapContext* checks = nullptr;
 };
 
-/// Blocks of the order estimated tiny or narrow.
-int count_poor_blocks(const std::vector<ResolvedBox>& order, const ImproveContext& context);
+struct ImproveSteps {
+  bool reorder = true;  ///< move poor blocks ahead of the boxes they overlap
+  bool merge = true;    ///< merge same-direction boxes (only with `ImproveContext::checks`)
+};
 
-/// Modified processing order; returns the moves kept. Assumes and keeps a valid order.
-int raise_poor_blocks(std::vector<ResolvedBox>& order, const ImproveContext& context);
+struct ImproveStats {
+  int reordered = 0;    ///< poor blocks moved ahead
+  int merged = 0;       ///< pairs of boxes merged
+  int poor_blocks = 0;  ///< blocks estimated tiny or narrow in the final order
+};
 
-/// Merges of same-direction boxes, best first; returns how many (none without
-/// `context.checks`). A merged box may hold obstacles of its direction only inside earlier boxes
-/// (they are cut away with them), which later moves respect. Coverage only grows. Keeps a valid
+/// Paper 4.4 after the order is found: poor blocks moved ahead, then merges of same-direction
+/// boxes, best first, then poor blocks ahead again (a merge changes its neighbours' blocks).
+/// A merged box may hold obstacles of its direction only inside earlier boxes (they are cut
+/// away with them), which later moves respect. Coverage only grows. Assumes and keeps a valid
 /// order.
-int merge_same_direction(std::vector<ResolvedBox>& order, const ImproveContext& context);
+ImproveStats improve_order(std::vector<ResolvedBox>& order, const ImproveContext& context,
+                           const ImproveSteps& steps);
 
 }  // namespace hfb

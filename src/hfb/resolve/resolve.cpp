@@ -87,22 +87,18 @@ void break_one_cycle(std::vector<WorkingBox>& boxes, const std::vector<std::pair
   }
 }
 
-// Paper 4.4 after the order is found: poor blocks ahead, merges, poor blocks ahead again (a
-// merge changes its neighbours' blocks).
-void improve_order(ResolveResult& result, const MaterialProbe& material,
-                   const MaterialVolume& volume, const ResolveOptions& options,
-                   const SnapContext* snap) {
+// Paper 4.4 after the order is found (improve.hpp).
+void improve(ResolveResult& result, const MaterialProbe& material, const MaterialVolume& volume,
+             const ResolveOptions& options, const SnapContext* snap) {
   const ImproveContext context{
       material,
       volume,
       {std::max(options.tiny_volume, 0.0), std::max(options.narrow_width, 0.0)},
       snap};
-  if (options.reorder) result.stats.reordered += raise_poor_blocks(result.order, context);
-  if (options.merge && snap != nullptr) {
-    result.stats.merged = merge_same_direction(result.order, context);
-    if (options.reorder) result.stats.reordered += raise_poor_blocks(result.order, context);
-  }
-  result.stats.poor_blocks = count_poor_blocks(result.order, context);
+  const ImproveStats stats = improve_order(result.order, context, {options.reorder, options.merge});
+  result.stats.reordered = stats.reordered;
+  result.stats.merged = stats.merged;
+  result.stats.poor_blocks = stats.poor_blocks;
 }
 
 }  // namespace
@@ -151,7 +147,7 @@ ResolveResult resolve_overlaps(const std::vector<PlacedBox>& input, const Materi
   for (int v : reverse_topological_order(graph, remaining_volume)) {
     result.order.push_back({boxes[v].placed.box, boxes[v].placed.direction, boxes[v].source});
   }
-  improve_order(result, material, volume, options, snap);
+  improve(result, material, volume, options, snap);
   return result;
 }
 
