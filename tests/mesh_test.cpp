@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <limits>
 #include <numbers>
+#include <numeric>
 #include <random>
 #include <sstream>
 #include <string>
@@ -85,6 +86,37 @@ std::string read_error(const fs::path& path) {
     return e.what();
   }
   return "";
+}
+
+TEST(CanonicalOrder, TheOrderOfVerticesAndFacesNoLongerMatters) {
+  const Mesh mesh = combined(cube(), cube(Vec3(2, 0, 0)));
+  // The same mesh with its vertices renumbered, its faces shuffled and each started at
+  // another corner.
+  std::mt19937 rng(3);
+  std::vector<int> renumbered(mesh.vertices.size());
+  std::iota(renumbered.begin(), renumbered.end(), 0);
+  std::shuffle(renumbered.begin(), renumbered.end(), rng);
+  Mesh shuffled;
+  shuffled.vertices.resize(mesh.vertices.size());
+  for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+    shuffled.vertices[renumbered[v]] = mesh.vertices[v];
+  }
+  for (const Triangle& t : mesh.faces) {
+    Triangle f = {renumbered[t[0]], renumbered[t[1]], renumbered[t[2]]};
+    std::rotate(f.begin(), f.begin() + static_cast<int>(rng() % 3), f.end());
+    shuffled.faces.push_back(f);
+  }
+  std::shuffle(shuffled.faces.begin(), shuffled.faces.end(), rng);
+  ASSERT_NE(shuffled.faces, mesh.faces);
+
+  const Mesh canonical = in_canonical_order(mesh);
+  EXPECT_EQ(in_canonical_order(shuffled).vertices, canonical.vertices);
+  EXPECT_EQ(in_canonical_order(shuffled).faces, canonical.faces);
+  EXPECT_TRUE(std::is_sorted(canonical.faces.begin(), canonical.faces.end()));
+  EXPECT_EQ(canonical.vertices.front(), Vec3(0, 0, 0));
+  // Still the same solid: orientation kept.
+  EXPECT_DOUBLE_EQ(signed_volume(canonical), 2.0);
+  EXPECT_TRUE(check_solid(canonical).usable());
 }
 
 // ---- readers and writers ----------------------------------------------------------------

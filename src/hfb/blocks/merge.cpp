@@ -169,7 +169,7 @@ std::optional<Mesh> exact_union(const Mesh& a, const Mesh& b) {
   } catch (const std::exception&) {  // CGAL's precondition failures on degenerate input
     return std::nullopt;
   }
-  return cgal::from_surface_mesh(result);
+  return in_canonical_order(cgal::from_surface_mesh(result));
 }
 
 // Strict height field along d on the rounded mesh: faces against d lie in its lowest plane.

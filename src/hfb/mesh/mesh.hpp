@@ -33,5 +33,10 @@ double signed_volume(const Mesh& mesh);
 double mean_edge_length(const Mesh& mesh);
 /// Bounding box of face f.
 Box face_box(const Mesh& mesh, int f);
+/// The same mesh in a canonical order: vertices sorted by x, then y, then z (vertices at one
+/// point keep their order), each face starting at its least vertex (orientation kept), faces
+/// sorted. Meshes that differ only in that order become equal: CGAL's booleans return their
+/// results in an order that depends on memory addresses, so from one run to the next.
+Mesh in_canonical_order(const Mesh& mesh);
 
 }  // namespace hfb

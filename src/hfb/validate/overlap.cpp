@@ -26,9 +26,10 @@ namespace PMP = CGAL::Polygon_mesh_processing;
 
 /// Volume of an exactly computed mesh, evaluated on its coordinates rounded to doubles
 /// (relative error about 1e-15 of the pieces' size; summing lazy exact numbers instead would
-/// build an expression as deep as the mesh is large).
+/// build an expression as deep as the mesh is large), summed in an order that does not
+/// depend on memory addresses as CGAL's order does.
 double volume_of(const cgal::ExactMesh& mesh) {
-  return mesh.is_empty() ? 0.0 : signed_volume(cgal::from_surface_mesh(mesh));
+  return mesh.is_empty() ? 0.0 : signed_volume(in_canonical_order(cgal::from_surface_mesh(mesh)));
 }
 
 using cgal::ExactMesh;
