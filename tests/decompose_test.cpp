@@ -228,27 +228,22 @@ TEST(CandidateSets, ASetResolvedAsAnEarlierOneIsNotCutAgain) {
   }
 }
 
-// Validation decides, not the block count: a turned blob (bench case "turned 96") whose two
-// merged candidate sets, the ones with the fewest blocks, fail validation (the validator
-// cannot compute the overlap of one merged block with its neighbours exactly). The next cut
-// set is validated and kept. When that overlap becomes computable, this input no longer
-// reaches the fallback and another one is needed here.
-TEST(CandidateSets, WhenTheSetsWithFewestBlocksFailValidationTheNextValidOneIsKept) {
+// A turned blob (bench case "turned 96"): a merged block that rotating into the milling frame
+// folds (its file holds no fold) left its overlaps with five neighbours unmeasured, so its set,
+// the one with the fewest blocks (40), failed validation and a set of 52 was kept. Those pairs
+// are measured on the blocks as written now: the set with the fewest blocks is valid and kept.
+TEST(CandidateSets, ABlockThatRotatingFoldsIsMeasuredAsWritten) {
   const Mesh turned = apply_rotation(shapes::blob({0.16, 21, 76180}), parse_rotation("138,193,32"));
   const Decomposition d = decompose(turned, DecomposeOptions{});
   ASSERT_TRUE(d.validation);
   EXPECT_TRUE(d.validation->valid) << to_text(*d.validation);
+  EXPECT_EQ(d.validation->overlap.pairs_not_computed, 0);
   const CandidateSetTrial& kept = d.candidate_set_trials[d.chosen_candidate_set];
   EXPECT_TRUE(kept.validated && kept.valid);
-  EXPECT_EQ(kept.blocks, static_cast<int>(d.blocks.blocks.size()));
-  int failed = 0;
   for (const CandidateSetTrial& t : d.candidate_set_trials) {
-    if (!t.validated || t.valid) continue;
-    ++failed;
-    EXPECT_TRUE(t.cut);
-    EXPECT_LT(t.blocks, kept.blocks);  // validated first for having fewer blocks
+    EXPECT_FALSE(t.validated && !t.valid) << "seed " << t.seed;
+    if (t.cut) EXPECT_GE(t.blocks, kept.blocks) << "seed " << t.seed;
   }
-  EXPECT_GT(failed, 0);
 }
 
 // A model not aligned with the axes: the blocks are cut in the milling frame and rotated back

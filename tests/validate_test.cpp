@@ -19,6 +19,7 @@
 
 #include "hfb/core/error.hpp"
 #include "hfb/mesh/cgal_mesh.hpp"
+#include "hfb/mesh/check.hpp"
 #include "hfb/mesh/load.hpp"
 
 #include "support/box_union.hpp"
@@ -592,6 +593,25 @@ TEST(Overlap, PairsProvenDisjointAsGivenAreNotSnappedIntoAnOverlap) {
   EXPECT_EQ(report.pairs_tested, 1);
   EXPECT_EQ(report.total_volume, 0.0);
   EXPECT_TRUE(report.pairs.empty());
+}
+
+TEST(Overlap, ABlockFoldedInItsFrameIsMeasuredAsWritten) {
+  // Block 1 as its file holds it overlaps block 0 by 0.5; in the frame the overlaps are
+  // checked in, rounding folded it (here: a corner pushed through the opposite face, far
+  // beyond any weld), so corefinement cannot take it there.
+  const std::vector<Mesh> written = {union_of_boxes({box(0, 0, 0, 1, 1, 1)}),
+                                     union_of_boxes({box(0.5, 0, 0, 1.5, 1, 1)})};
+  std::vector<Mesh> folded = written;
+  Mesh& fold = folded[1];
+  const auto corner = std::find(fold.vertices.begin(), fold.vertices.end(), Vec3(1.5, 1, 1));
+  ASSERT_NE(corner, fold.vertices.end());
+  *corner = Vec3(1.5, 1, -0.5);
+  ASSERT_FALSE(check_solid(fold).usable());
+  const OverlapReport in_frame = check_overlaps(folded);
+  EXPECT_EQ(in_frame.pairs_not_computed, 1);
+  const OverlapReport as_written = check_overlaps(folded, 0.0, 0.0, written);
+  EXPECT_EQ(as_written.pairs_not_computed, 0);
+  EXPECT_NEAR(as_written.total_volume, 0.5, 1e-12);
 }
 
 TEST(Overlap, OnlyPairsWithOverlappingBoxesAreMeasured) {

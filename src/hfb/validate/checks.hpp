@@ -166,8 +166,12 @@ struct OverlapReport {
 /// pairs' volumes (marked upper_bound: the verdict "overlap within the tolerance" is decided
 /// all the same); otherwise those pairs are measured exactly by corefinement. Runs in
 /// parallel; the result does not depend on the thread count.
+/// `written`, when not empty, holds the same blocks as their files hold them, in another frame
+/// (`blocks` rotated back, up to rounding): a pair that corefinement cannot measure in
+/// `blocks`, because rounding into their frame folded one of them, is measured on those
+/// (volume does not change with the frame).
 OverlapReport check_overlaps(const std::vector<Mesh>& blocks, double snap_tolerance = 0.0,
-                             double volume_tolerance = 0.0);
+                             double volume_tolerance = 0.0, const std::vector<Mesh>& written = {});
 
 // ---------------------------------------------------------------------------------------
 // Coverage and containment, by deterministic sampling.

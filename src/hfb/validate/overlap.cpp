@@ -10,6 +10,7 @@
 #pragma GCC diagnostic pop
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <optional>
 
 #include <tbb/parallel_for.h>
@@ -219,7 +220,8 @@ OverlapVolume corefined_intersection_volume(const Mesh& a, const Mesh& b) {
 }
 
 OverlapReport check_overlaps(const std::vector<Mesh>& given_blocks, double snap_tolerance,
-                             double volume_tolerance) {
+                             double volume_tolerance, const std::vector<Mesh>& written) {
+  assert(written.empty() || written.size() == given_blocks.size());
   const std::vector<OverlapPair> tested = pairs_with_overlapping_boxes(given_blocks);
   // First the exact plane filter on the blocks as given: a proven pair overlaps by exactly 0.
   // Only the pairs it cannot prove are snapped (snapping can move a contact face a few ulps
@@ -253,9 +255,14 @@ OverlapReport check_overlaps(const std::vector<Mesh>& given_blocks, double snap_
   if (total_bound * volume_bound_rounding > volume_tolerance / volume_bound_rounding) {
     tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
       if (!candidates[k].overlap.upper_bound) return;
-      const auto a = measurable(blocks, given_blocks, candidates[k].first);
-      const auto b = measurable(blocks, given_blocks, candidates[k].second);
+      const int first = candidates[k].first;
+      const int second = candidates[k].second;
+      const auto a = measurable(blocks, given_blocks, first);
+      const auto b = measurable(blocks, given_blocks, second);
       candidates[k].overlap = a && b ? corefined_volume(*a, *b) : OverlapVolume{0.0, false};
+      if (!candidates[k].overlap.computed && !written.empty()) {
+        candidates[k].overlap = corefined_intersection_volume(written[first], written[second]);
+      }
     });
   }
 

@@ -185,15 +185,17 @@ void add_global_failures(ValidationReport& r) {
 
 void fill_overlaps(const std::vector<Component>& components, ValidationReport& report) {
   std::vector<Mesh> usable;
+  std::vector<Mesh> written;  // as given: rotating may fold a block (validate_decomposition)
   std::vector<int> block_of;
   for (int i = 0; i < static_cast<int>(components.size()); ++i) {
     if (!report.blocks[i].topology.ok()) continue;
     usable.push_back(components[i].mesh);
+    written.push_back(components[i].written);
     block_of.push_back(i);
   }
   report.overlap_skipped_blocks = static_cast<int>(components.size() - usable.size());
   report.overlap = check_overlaps(usable, report.options.plane_tolerance * report.diagonal,
-                                  report.options.overlap_tolerance * report.solid_volume);
+                                  report.options.overlap_tolerance * report.solid_volume, written);
   for (OverlapPair& p : report.overlap.pairs) {
     p.first = block_of[p.first];
     p.second = block_of[p.second];
