@@ -263,6 +263,42 @@ TEST(Conflicts, CrossingBoxesConflictBothWaysAndResolutionSplitsOne) {  // Fig. 
   }
 }
 
+TEST(Conflicts, TheCachedGraphIsTheGraphOfThePairwiseTestsAsBoxesChange) {
+  const Mesh solid = shapes::sphere();
+  const Box bb = bounding_box(solid);
+  const MaterialProbe material(solid);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const auto random_box = [&] {
+    Vec3 a, b;
+    for (int axis = 0; axis < 3; ++axis) {
+      a[axis] = unit(rng);
+      b[axis] = unit(rng);
+    }
+    return PlacedBox{part(bb, a.cwiseMin(b), a.cwiseMax(b)),
+                     all_directions[static_cast<std::size_t>(rng() % 6)]};
+  };
+  std::vector<PlacedBox> boxes(30);
+  for (PlacedBox& b : boxes) b = random_box();
+  ConflictCache cache(material);
+  int edges = 0;
+  for (int round = 0; round < 4; ++round) {
+    const Digraph graph = conflict_graph(boxes, cache);
+    for (int i = 0; i < static_cast<int>(boxes.size()); ++i) {
+      std::vector<int> expected;
+      for (int j = 0; j < static_cast<int>(boxes.size()); ++j) {
+        if (i != j && conflicts(boxes[i], boxes[j], material)) expected.push_back(j);
+      }
+      EXPECT_EQ(graph[i], expected) << "round " << round << ", box " << i;
+      edges += static_cast<int>(expected.size());
+    }
+    // As after a split: boxes replaced and added; the answers kept must not be stale.
+    for (int k = 0; k < 5; ++k) boxes[rng() % boxes.size()] = random_box();
+    boxes.push_back(random_box());
+  }
+  EXPECT_GT(edges, 0);
+}
+
 TEST(Resolve, OrderTakesTheSmallestAvailableBlockFirst) {  // Fig. 9
   const Mesh solid = shapes::box({.size_x = 4, .size_y = 1, .size_z = 1});
   const Box bb = bounding_box(solid);

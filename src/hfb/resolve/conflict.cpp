@@ -19,17 +19,53 @@ bool conflicts(const PlacedBox& b1, const PlacedBox& b2, const MaterialProbe& ma
   return material.rectangle_meets_interior(axis, face, b1.box.intersection(b2.box));
 }
 
-std::vector<std::vector<int>> conflict_graph(const std::vector<PlacedBox>& boxes,
-                                             const MaterialProbe& material) {
-  const int n = static_cast<int>(boxes.size());
-  std::vector<std::vector<char>> edge(n, std::vector<char>(n, 0));
-  tbb::parallel_for(0, n, [&](int i) {
-    for (int j = 0; j < n; ++j) edge[i][j] = i != j && conflicts(boxes[i], boxes[j], material);
+BoxSetKey ConflictCache::key(const PlacedBox& b1, const PlacedBox& b2) {
+  return box_set_key({static_cast<int>(b2.direction)}, b2.box, {b1.box});  // b1's does not matter
+}
+
+bool ConflictCache::operator()(const PlacedBox& b1, const PlacedBox& b2) {
+  if (!b1.box.overlaps_interior(b2.box)) return false;
+  BoxSetKey k = key(b1, b2);
+  const auto found = known_.find(k);
+  if (found != known_.end()) return found->second;
+  const bool edge = conflicts(b1, b2, material_);
+  known_.emplace(std::move(k), edge);
+  return edge;
+}
+
+void ConflictCache::add(const std::vector<std::pair<PlacedBox, PlacedBox>>& pairs) {
+  std::vector<BoxSetKey> keys;
+  std::vector<int> unknown;
+  for (int p = 0; p < static_cast<int>(pairs.size()); ++p) {
+    keys.push_back(key(pairs[p].first, pairs[p].second));
+    if (!known_.contains(keys.back())) unknown.push_back(p);
+  }
+  std::vector<char> edge(unknown.size(), 0);
+  tbb::parallel_for(0, static_cast<int>(unknown.size()), [&](int u) {
+    const auto& [b1, b2] = pairs[unknown[u]];
+    edge[u] = conflicts(b1, b2, material_) ? 1 : 0;
   });
+  for (int u = 0; u < static_cast<int>(unknown.size()); ++u) {
+    known_.emplace(std::move(keys[unknown[u]]), edge[u] != 0);
+  }
+}
+
+std::vector<std::vector<int>> conflict_graph(const std::vector<PlacedBox>& boxes,
+                                             ConflictCache& conflicts) {
+  const int n = static_cast<int>(boxes.size());
+  std::vector<std::pair<PlacedBox, PlacedBox>> overlapping;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      if (i != j && boxes[i].box.overlaps_interior(boxes[j].box)) {
+        overlapping.emplace_back(boxes[i], boxes[j]);
+      }
+    }
+  }
+  conflicts.add(overlapping);
   std::vector<std::vector<int>> graph(n);
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
-      if (edge[i][j]) graph[i].push_back(j);
+      if (i != j && conflicts(boxes[i], boxes[j])) graph[i].push_back(j);
     }
   }
   return graph;

@@ -3,8 +3,11 @@
 // not be subtracted from b2 (b2 is processed first).
 #pragma once
 
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
+#include "hfb/core/box_set_key.hpp"
 #include "hfb/core/geometry.hpp"
 #include "hfb/resolve/material.hpp"
 
@@ -21,8 +24,27 @@ struct PlacedBox {
 /// does, b2 minus b1 falls apart into two valid slabs).
 bool conflicts(const PlacedBox& b1, const PlacedBox& b2, const MaterialProbe& material);
 
+/// conflicts() with each answer for boxes that overlap worked out once: overlap resolution
+/// asks again about the same boxes after each split and in each order it tries. Not
+/// thread-safe.
+class ConflictCache {
+ public:
+  explicit ConflictCache(const MaterialProbe& material) : material_(material) {}
+
+  [[nodiscard]] const MaterialProbe& material() const { return material_; }
+  /// conflicts(b1, b2, material()).
+  bool operator()(const PlacedBox& b1, const PlacedBox& b2);
+  /// Works out the answers not known yet for these pairs of overlapping boxes, in parallel.
+  void add(const std::vector<std::pair<PlacedBox, PlacedBox>>& pairs);
+
+ private:
+  [[nodiscard]] static BoxSetKey key(const PlacedBox& b1, const PlacedBox& b2);
+  const MaterialProbe& material_;
+  std::unordered_map<BoxSetKey, bool, BoxSetKeyHash> known_;
+};
+
 /// Adjacency lists (sorted) of the conflict graph over `boxes`.
 std::vector<std::vector<int>> conflict_graph(const std::vector<PlacedBox>& boxes,
-                                             const MaterialProbe& material);
+                                             ConflictCache& conflicts);
 
 }  // namespace hfb

@@ -74,16 +74,8 @@ class OrderMemo {
         .first->second;
   }
 
-  // conflicts(), remembered where the boxes overlap (elsewhere it is cheap).
   bool conflicts(const ResolvedBox& b1, const ResolvedBox& b2) {
-    if (!b1.box.overlaps_interior(b2.box)) return false;
-    // The direction of b1 does not matter.
-    BoxSetKey key = box_set_key({static_cast<int>(b2.direction)}, b2.box, {b1.box});
-    const auto found = conflicts_.find(key);
-    if (found != conflicts_.end()) return found->second;
-    const bool edge = hfb::conflicts(placed(b1), placed(b2), context_.material);
-    conflicts_.emplace(std::move(key), edge);
-    return edge;
+    return context_.conflicts(placed(b1), placed(b2));
   }
 
   bool box_valid_at(const std::vector<ResolvedBox>& order, int p) {
@@ -99,7 +91,6 @@ class OrderMemo {
  private:
   const ImproveContext& context_;
   std::unordered_map<BoxSetKey, RegionMeasure, BoxSetKeyHash> measures_;
-  std::unordered_map<BoxSetKey, bool, BoxSetKeyHash> conflicts_;
   std::unordered_map<BoxSetKey, bool, BoxSetKeyHash> valid_;
 };
 
@@ -224,7 +215,7 @@ std::optional<Candidate> best_raise(const std::vector<ResolvedBox>& order, int p
     if (!order[q].box.overlaps_interior(v.box)) continue;
     // Moving v ahead of q subtracts v from q: not allowed when q minus v is no valid block,
     // and then not ahead of anything earlier either.
-    if (conflicts(v, placed(order[q]), context.material)) break;
+    if (memo.conflicts(order[p], order[q])) break;
     std::vector<ResolvedBox> moved = order;
     std::rotate(moved.begin() + q, moved.begin() + p, moved.begin() + p + 1);
     // v now has fewer boxes before it; the others only more.

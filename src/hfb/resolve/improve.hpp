@@ -25,7 +25,7 @@ struct ResolvedBox {
 };
 
 struct ImproveContext {
-  const MaterialProbe& material;
+  ConflictCache& conflicts;  ///< of the solid's material; shared with the conflict graph
   const MaterialVolume& volume;
   QualityThresholds thresholds;
   /// Obstacles and size limits a merged box must respect; nullptr: no merges.

@@ -88,10 +88,10 @@ void break_one_cycle(std::vector<WorkingBox>& boxes, const std::vector<std::pair
 }
 
 // Paper 4.4 after the order is found (improve.hpp).
-void improve(ResolveResult& result, const MaterialProbe& material, const MaterialVolume& volume,
+void improve(ResolveResult& result, ConflictCache& conflicts, const MaterialVolume& volume,
              const ResolveOptions& options, const SnapContext* snap) {
   const ImproveContext context{
-      material,
+      conflicts,
       volume,
       {std::max(options.tiny_volume, 0.0), std::max(options.narrow_width, 0.0)},
       snap};
@@ -121,7 +121,8 @@ ResolveResult resolve_overlaps(const std::vector<PlacedBox>& input, const Materi
   boxes.reserve(placed.size());
   for (int i = 0; i < static_cast<int>(placed.size()); ++i) boxes.push_back({placed[i], i});
 
-  Digraph graph = conflict_graph(placed_boxes(boxes), material);
+  ConflictCache conflicts(material);
+  Digraph graph = conflict_graph(placed_boxes(boxes), conflicts);
   for (const auto& out : graph) result.stats.conflict_edges += static_cast<int>(out.size());
   const auto cycles = elementary_cycles(graph, options.max_reported_cycles);
   result.stats.cycles = cycles.size();
@@ -134,7 +135,7 @@ ResolveResult resolve_overlaps(const std::vector<PlacedBox>& input, const Materi
     }
     break_one_cycle(boxes, edges, volume, material, options.cut_across);
     ++result.stats.splits;
-    graph = conflict_graph(placed_boxes(boxes), material);
+    graph = conflict_graph(placed_boxes(boxes), conflicts);
   }
 
   // Kahn's order; "smallest" is the material the box would get after the boxes before it.
@@ -147,7 +148,7 @@ ResolveResult resolve_overlaps(const std::vector<PlacedBox>& input, const Materi
   for (int v : reverse_topological_order(graph, remaining_volume)) {
     result.order.push_back({boxes[v].placed.box, boxes[v].placed.direction, boxes[v].source});
   }
-  improve(result, material, volume, options, snap);
+  improve(result, conflicts, volume, options, snap);
   return result;
 }
 
