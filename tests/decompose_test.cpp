@@ -242,7 +242,9 @@ TEST(CandidateSets, ABlockThatRotatingFoldsIsMeasuredAsWritten) {
   EXPECT_TRUE(kept.validated && kept.valid);
   for (const CandidateSetTrial& t : d.candidate_set_trials) {
     EXPECT_FALSE(t.validated && !t.valid) << "seed " << t.seed;
-    if (t.cut) EXPECT_GE(t.blocks, kept.blocks) << "seed " << t.seed;
+    if (t.cut) {
+      EXPECT_GE(t.blocks, kept.blocks) << "seed " << t.seed;
+    }
   }
 }
 
