@@ -4,6 +4,8 @@
 
 #include <cstddef>
 #include <initializer_list>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "hfb/core/geometry.hpp"
@@ -23,5 +25,18 @@ struct BoxSetKeyHash {
 /// coordinates give equal keys (-0 is taken as 0).
 BoxSetKey box_set_key(std::initializer_list<int> tags, const Box& box,
                       const std::vector<Box>& others);
+
+/// Answers remembered by key.
+template <class Value>
+using BoxSetMemo = std::unordered_map<BoxSetKey, Value, BoxSetKeyHash>;
+
+/// The answer remembered for `key`, else `compute()`, remembered. The reference stays valid
+/// while the memo lives.
+template <class Value, class Compute>
+const Value& remembered(BoxSetMemo<Value>& memo, BoxSetKey key, const Compute& compute) {
+  const auto found = memo.find(key);
+  if (found != memo.end()) return found->second;
+  return memo.emplace(std::move(key), compute()).first->second;
+}
 
 }  // namespace hfb

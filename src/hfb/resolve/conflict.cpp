@@ -25,12 +25,7 @@ BoxSetKey ConflictCache::key(const PlacedBox& b1, const PlacedBox& b2) {
 
 bool ConflictCache::operator()(const PlacedBox& b1, const PlacedBox& b2) {
   if (!b1.box.overlaps_interior(b2.box)) return false;
-  BoxSetKey k = key(b1, b2);
-  const auto found = known_.find(k);
-  if (found != known_.end()) return found->second;
-  const bool edge = conflicts(b1, b2, material_);
-  known_.emplace(std::move(k), edge);
-  return edge;
+  return remembered(known_, key(b1, b2), [&] { return conflicts(b1, b2, material_); });
 }
 
 void ConflictCache::add(const std::vector<std::pair<PlacedBox, PlacedBox>>& pairs) {

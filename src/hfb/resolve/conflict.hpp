@@ -3,7 +3,6 @@
 // not be subtracted from b2 (b2 is processed first).
 #pragma once
 
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -40,7 +39,7 @@ class ConflictCache {
  private:
   [[nodiscard]] static BoxSetKey key(const PlacedBox& b1, const PlacedBox& b2);
   const MaterialProbe& material_;
-  std::unordered_map<BoxSetKey, bool, BoxSetKeyHash> known_;
+  BoxSetMemo<bool> known_;
 };
 
 /// Adjacency lists (sorted) of the conflict graph over `boxes`.

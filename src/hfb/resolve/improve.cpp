@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <optional>
-#include <unordered_map>
 
 #include "hfb/core/box_set_key.hpp"
 
@@ -67,11 +66,8 @@ class OrderMemo {
 
   const RegionMeasure& measure_at(const std::vector<ResolvedBox>& order, int p) {
     const std::vector<Box> earlier = earlier_overlapping(order, p);
-    BoxSetKey key = box_set_key({}, order[p].box, earlier);
-    const auto found = measures_.find(key);
-    if (found != measures_.end()) return found->second;
-    return measures_.emplace(std::move(key), measure_region(order[p].box, earlier, context_.volume))
-        .first->second;
+    return remembered(measures_, box_set_key({}, order[p].box, earlier),
+                      [&] { return measure_region(order[p].box, earlier, context_.volume); });
   }
 
   bool conflicts(const ResolvedBox& b1, const ResolvedBox& b2) {
@@ -80,18 +76,15 @@ class OrderMemo {
 
   bool box_valid_at(const std::vector<ResolvedBox>& order, int p) {
     const std::vector<Box> earlier = earlier_overlapping(order, p);
-    BoxSetKey key = box_set_key({static_cast<int>(order[p].direction)}, order[p].box, earlier);
-    const auto found = valid_.find(key);
-    if (found != valid_.end()) return found->second;
-    const bool valid = box_valid_after(order[p], earlier, *context_.checks);
-    valid_.emplace(std::move(key), valid);
-    return valid;
+    return remembered(valid_,
+                      box_set_key({static_cast<int>(order[p].direction)}, order[p].box, earlier),
+                      [&] { return box_valid_after(order[p], earlier, *context_.checks); });
   }
 
  private:
   const ImproveContext& context_;
-  std::unordered_map<BoxSetKey, RegionMeasure, BoxSetKeyHash> measures_;
-  std::unordered_map<BoxSetKey, bool, BoxSetKeyHash> valid_;
+  BoxSetMemo<RegionMeasure> measures_;
+  BoxSetMemo<bool> valid_;
 };
 
 // Blocks, poor blocks and the smallest block over some positions of an order.
