@@ -28,40 +28,45 @@ bool ConflictCache::operator()(const PlacedBox& b1, const PlacedBox& b2) {
   return remembered(known_, key(b1, b2), [&] { return conflicts(b1, b2, material_); });
 }
 
-void ConflictCache::add(const std::vector<std::pair<PlacedBox, PlacedBox>>& pairs) {
-  std::vector<BoxSetKey> keys;
+std::vector<char> ConflictCache::of_pairs(
+    const std::vector<std::pair<PlacedBox, PlacedBox>>& pairs) {
+  std::vector<char> edges(pairs.size(), 0);
+  std::vector<BoxSetKey> keys(pairs.size());
   std::vector<int> unknown;
   for (int p = 0; p < static_cast<int>(pairs.size()); ++p) {
-    keys.push_back(key(pairs[p].first, pairs[p].second));
-    if (!known_.contains(keys.back())) unknown.push_back(p);
+    keys[p] = key(pairs[p].first, pairs[p].second);
+    const auto found = known_.find(keys[p]);
+    if (found == known_.end()) {
+      unknown.push_back(p);
+    } else {
+      edges[p] = found->second ? 1 : 0;
+    }
   }
-  std::vector<char> edge(unknown.size(), 0);
   tbb::parallel_for(0, static_cast<int>(unknown.size()), [&](int u) {
     const auto& [b1, b2] = pairs[unknown[u]];
-    edge[u] = conflicts(b1, b2, material_) ? 1 : 0;
+    edges[unknown[u]] = conflicts(b1, b2, material_) ? 1 : 0;
   });
-  for (int u = 0; u < static_cast<int>(unknown.size()); ++u) {
-    known_.emplace(std::move(keys[unknown[u]]), edge[u] != 0);
-  }
+  for (int p : unknown) known_.emplace(std::move(keys[p]), edges[p] != 0);
+  return edges;
 }
 
 std::vector<std::vector<int>> conflict_graph(const std::vector<PlacedBox>& boxes,
                                              ConflictCache& conflicts) {
   const int n = static_cast<int>(boxes.size());
+  std::vector<std::pair<int, int>> indices;
   std::vector<std::pair<PlacedBox, PlacedBox>> overlapping;
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
       if (i != j && boxes[i].box.overlaps_interior(boxes[j].box)) {
+        indices.emplace_back(i, j);
         overlapping.emplace_back(boxes[i], boxes[j]);
       }
     }
   }
-  conflicts.add(overlapping);
-  std::vector<std::vector<int>> graph(n);
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) {
-      if (i != j && conflicts(boxes[i], boxes[j])) graph[i].push_back(j);
-    }
+  const std::vector<char> edges = conflicts.of_pairs(overlapping);
+  std::vector<std::vector<int>> graph(n);  // sorted: pairs listed by i, then j
+  for (std::size_t p = 0; p < indices.size(); ++p) {
+    if (edges[p]) graph[indices[p].first].push_back(indices[p].second);
   }
   return graph;
 }

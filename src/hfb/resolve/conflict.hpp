@@ -30,11 +30,11 @@ class ConflictCache {
  public:
   explicit ConflictCache(const MaterialProbe& material) : material_(material) {}
 
-  [[nodiscard]] const MaterialProbe& material() const { return material_; }
-  /// conflicts(b1, b2, material()).
+  /// conflicts(b1, b2, material).
   bool operator()(const PlacedBox& b1, const PlacedBox& b2);
-  /// Works out the answers not known yet for these pairs of overlapping boxes, in parallel.
-  void add(const std::vector<std::pair<PlacedBox, PlacedBox>>& pairs);
+  /// The same for each of these pairs of overlapping boxes, in their order; the answers not
+  /// known yet are worked out in parallel.
+  std::vector<char> of_pairs(const std::vector<std::pair<PlacedBox, PlacedBox>>& pairs);
 
  private:
   [[nodiscard]] static BoxSetKey key(const PlacedBox& b1, const PlacedBox& b2);
