@@ -537,10 +537,10 @@ TEST(Overlap, TouchingBlocksHaveZeroOverlap) {
     EXPECT_TRUE(v.computed);
     EXPECT_EQ(v.volume, 0.0);
   }
-  // Exact geometry, volume evaluated in doubles.
-  EXPECT_NEAR(intersection_volume(a, a).volume, 1.0, 1e-15);
-  EXPECT_NEAR(intersection_volume(a, union_of_boxes({box(0.5, 0, 0, 2, 1, 1)})).volume, 0.5, 1e-15);
-  EXPECT_NEAR(intersection_volume(a, union_of_boxes({box(0, 0, 0, 0.5, 1, 1)})).volume, 0.5, 1e-15);
+  // Exact geometry, exact volumes.
+  EXPECT_EQ(intersection_volume(a, a).volume, 1.0);
+  EXPECT_EQ(intersection_volume(a, union_of_boxes({box(0.5, 0, 0, 2, 1, 1)})).volume, 0.5);
+  EXPECT_EQ(intersection_volume(a, union_of_boxes({box(0, 0, 0, 0.5, 1, 1)})).volume, 0.5);
 }
 
 // CGAL's corefinement crashes (release builds) or loops on inputs that are no closed,
@@ -624,6 +624,28 @@ TEST(Overlap, OnlyPairsWithOverlappingBoxesAreMeasured) {
   EXPECT_EQ(report.pairs[0].first, 0);
   EXPECT_EQ(report.pairs[0].second, 2);
   EXPECT_DOUBLE_EQ(report.total_volume, 0.5);
+}
+
+TEST(Overlap, TheVolumeDoesNotDependOnHowTheFacesAreTriangulated) {
+  // The same cube triangulated three ways (its faces split at x = 0.8, at y = 0.7, or not),
+  // each against a rotated cube. CGAL triangulates the intersection after the input (and after
+  // memory addresses: the thread count), and a sum in doubles differs with the triangulation
+  // in its last digits; the exact volume does not.
+  const Mesh rotated =
+      test::transformed(union_of_boxes({box(0, 0, 0, 1, 1, 1)}), rotation(Vec3(1, 2, 3), 37.0));
+  const std::vector<Mesh> cubes = {
+      union_of_boxes({box(0.3, 0.3, 0.3, 1.3, 1.3, 1.3)}),
+      union_of_boxes({box(0.3, 0.3, 0.3, 0.8, 1.3, 1.3), box(0.8, 0.3, 0.3, 1.3, 1.3, 1.3)}),
+      union_of_boxes({box(0.3, 0.3, 0.3, 1.3, 0.7, 1.3), box(0.3, 0.7, 0.3, 1.3, 1.3, 1.3)})};
+  ASSERT_NE(cubes[0].faces.size(), cubes[1].faces.size());
+  const OverlapVolume reference = corefined_intersection_volume(rotated, cubes[0]);
+  ASSERT_TRUE(reference.computed);
+  EXPECT_GT(reference.volume, 0.05);
+  for (const Mesh& cube : {cubes[1], cubes[2]}) {
+    const OverlapVolume v = corefined_intersection_volume(rotated, cube);
+    EXPECT_TRUE(v.computed);
+    EXPECT_EQ(v.volume, reference.volume);
+  }
 }
 
 TEST(Coverage, DistancesAndUncoveredShare) {

@@ -12,6 +12,7 @@
 #include <array>
 #include <cassert>
 #include <optional>
+#include <vector>
 
 #include <tbb/parallel_for.h>
 
@@ -25,15 +26,35 @@ namespace {
 
 namespace PMP = CGAL::Polygon_mesh_processing;
 
-/// Volume of an exactly computed mesh, evaluated on its coordinates rounded to doubles
-/// (relative error about 1e-15 of the pieces' size; summing lazy exact numbers instead would
-/// build an expression as deep as the mesh is large), summed in an order that does not
-/// depend on memory addresses as CGAL's order does.
-double volume_of(const cgal::ExactMesh& mesh) {
-  return mesh.is_empty() ? 0.0 : signed_volume(in_canonical_order(cgal::from_surface_mesh(mesh)));
+using cgal::ExactMesh;
+using ExactNumber = cgal::Epeck::FT::ET;
+
+/// Six times the volume of an exactly computed mesh, in exact arithmetic: it does not depend on
+/// how CGAL triangulated the faces, which depends on memory addresses (and so on the thread
+/// count), as a sum in doubles would. Its coordinates are evaluated exactly in any case
+/// (cgal::rounded).
+ExactNumber six_volume(const ExactMesh& mesh) {
+  ExactNumber sum = 0;
+  std::vector<cgal::Epeck::Point_3> loop;
+  for (auto f : mesh.faces()) {
+    loop.clear();
+    for (auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) loop.push_back(mesh.point(v));
+    const auto& a = CGAL::exact(loop[0]);
+    for (std::size_t i = 1; i + 1 < loop.size(); ++i) {
+      const auto& b = CGAL::exact(loop[i]);
+      const auto& c = CGAL::exact(loop[i + 1]);
+      sum += a.x() * (b.y() * c.z() - b.z() * c.y()) + a.y() * (b.z() * c.x() - b.x() * c.z()) +
+             a.z() * (b.x() * c.y() - b.y() * c.x());
+    }
+  }
+  return sum;
 }
 
-using cgal::ExactMesh;
+/// An exact volume (from six_volume) rounded to the nearest double.
+double volume_in_doubles(const ExactNumber& six_volume) {
+  const auto bounds = CGAL::to_interval(six_volume / 6);
+  return bounds.first == bounds.second ? bounds.first : 0.5 * (bounds.first + bounds.second);
+}
 
 enum class Boolean { intersection, difference, union_ };
 
@@ -66,17 +87,15 @@ std::optional<ExactMesh> boolean(ExactMesh a, ExactMesh b, Boolean op) {
   return result;
 }
 
-/// vol(A n B) from whichever boolean CGAL can produce as a manifold. Rounding may leave the
-/// differences a few ulps below zero.
+/// vol(A n B) from whichever boolean CGAL can produce as a manifold, exactly, then rounded.
 std::optional<double> overlap_by_booleans(const ExactMesh& a, const ExactMesh& b) {
-  if (const auto r = boolean(a, b, Boolean::intersection)) return volume_of(*r);
+  if (const auto r = boolean(a, b, Boolean::intersection)) return volume_in_doubles(six_volume(*r));
   if (const auto r = boolean(a, b, Boolean::difference))
-    return std::max(0.0, volume_of(a) - volume_of(*r));
+    return volume_in_doubles(six_volume(a) - six_volume(*r));
   if (const auto r = boolean(b, a, Boolean::difference))
-    return std::max(0.0, volume_of(b) - volume_of(*r));
-  if (const auto r = boolean(a, b, Boolean::union_)) {
-    return std::max(0.0, volume_of(a) + volume_of(b) - volume_of(*r));
-  }
+    return volume_in_doubles(six_volume(b) - six_volume(*r));
+  if (const auto r = boolean(a, b, Boolean::union_))
+    return volume_in_doubles(six_volume(a) + six_volume(b) - six_volume(*r));
   return std::nullopt;
 }
 
