@@ -46,6 +46,7 @@ struct Settings {
   std::string orientation = "auto";      ///< --orientation of decompose: auto or none
   int orientations = 1;                  ///< --orientations of decompose, 1..13
   int turned = 0;                        ///< generated shapes with random parameters, turned
+  int first_turned = 1;                  ///< number (and seed) of the first of them, >= 1
   double overhang_degrees = 0.0;         ///< --overhang of decompose, degrees [0, 89]
   bool height_limits = true;             ///< false: every run without a height limit
   fs::path hfblocks = HFB_CLI_PATH;      ///< the CLI binary
@@ -293,7 +294,7 @@ std::vector<Job> turned_jobs(const Settings& s) {
   const fs::path folder = s.work_dir / "turned";
   fs::create_directories(folder);
   std::vector<Job> jobs;
-  for (int k = 1; k <= s.turned; ++k) {
+  for (int k = s.first_turned; k < s.first_turned + s.turned; ++k) {
     hfb::SplitMix64 rng(static_cast<std::uint64_t>(k));
     const TurnedShape shape = draw_shape(rng);
     const std::string name = "turned " + std::to_string(k) + " " + shape.name;
@@ -611,6 +612,10 @@ int run_command_line(int argc, char** argv) {
                  "Also N generated shapes with random parameters, turned at random, 0..1000")
       ->check(CLI::Range(0, 1000))
       ->default_str("0");
+  app.add_option("--first-turned", s.first_turned,
+                 "Number (and seed) of the first turned shape: cases K..K+N-1, 1..100000")
+      ->check(CLI::Range(1, 100000))
+      ->default_str("1");
   app.add_option("--overhang", s.overhang_degrees,
                  "decompose --overhang DEG: the overhang allowed (validated with it), [0, 89]; "
                  "shows what the paper's tolerance buys")
