@@ -595,6 +595,20 @@ TEST(Overlap, PairsProvenDisjointAsGivenAreNotSnappedIntoAnOverlap) {
   EXPECT_TRUE(report.pairs.empty());
 }
 
+TEST(Overlap, ABlockSnappedIsNeverMeasuredAgainstOneAsGiven) {
+  // Block 0's thin slab (2e-4 thick) collapses when coordinates are snapped at 1e-3, so it is
+  // measured as given; the slab's side at x = 0.9996 would pull block 1's contact face, at
+  // 1 less one ulp, 4e-4 into block 0. As given, the two overlap by a slab one ulp thick.
+  const std::vector<Mesh> blocks = {
+      union_of_boxes({box(0, 0, 0, 1, 1, 1), box(0, 0, 1, 0.9996, 1, 1.0002)}),
+      union_of_boxes({box(std::nextafter(1.0, 0.0), 0, 0, 2, 1, 1)})};
+  const OverlapReport report = check_overlaps(blocks, 1e-3);
+  EXPECT_EQ(report.pairs_tested, 1);
+  EXPECT_EQ(report.pairs_not_computed, 0);
+  EXPECT_GT(report.total_volume, 0.0);
+  EXPECT_LT(report.total_volume, 1e-15);
+}
+
 TEST(Overlap, ABlockFoldedInItsFrameIsMeasuredAsWritten) {
   // Block 1 as its file holds it overlaps block 0 by 0.5; in the frame the overlaps are
   // checked in, rounding folded it (here: a corner pushed through the opposite face, far

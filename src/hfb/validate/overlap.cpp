@@ -126,19 +126,29 @@ Mesh box_mesh(const Box& box) {
   return mesh;
 }
 
+// What CGAL's corefinement requires of its inputs, and crashes or loops without: a closed
+// 2-manifold without degenerate faces or self-intersections. Snapping coordinates together
+// can break this in a block that passed its own checks.
+bool corefinable(const Mesh& mesh) {
+  return check_solid(mesh).usable();
+}
+
 /// `blocks` with the coordinates that agree within `tolerance` on an axis made equal, so
 /// that contact faces moved off their common plane by a few ulps (rotation round trips,
 /// rounding of exact booleans) are exactly coplanar again: exact corefinement of nearly
-/// coplanar faces is orders of magnitude slower. A block that this would make degenerate or
-/// self-intersecting is kept as given.
-std::vector<Mesh> snap_coordinates(const std::vector<Mesh>& blocks, double tolerance) {
-  std::vector<Mesh> snapped = blocks;
-  if (tolerance <= 0.0) return snapped;
-  snap_close_coordinates(snapped, tolerance);
+/// coplanar faces is orders of magnitude slower. `kept[b]` tells whether block b's snapped copy
+/// can be measured (is corefinable); it is only worked out for the blocks `needed`.
+struct SnappedBlocks {
+  std::vector<Mesh> meshes;
+  std::vector<char> kept;
+};
+
+SnappedBlocks snap_coordinates(const std::vector<Mesh>& blocks, double tolerance,
+                               const std::vector<char>& needed) {
+  SnappedBlocks snapped{blocks, std::vector<char>(blocks.size(), 0)};
+  if (tolerance > 0.0) snap_close_coordinates(snapped.meshes, tolerance);
   tbb::parallel_for(std::size_t{0}, blocks.size(), [&](std::size_t b) {
-    if (snapped[b].vertices != blocks[b].vertices && !check_topology(snapped[b]).ok()) {
-      snapped[b] = blocks[b];
-    }
+    if (needed[b]) snapped.kept[b] = corefinable(snapped.meshes[b]);
   });
   return snapped;
 }
@@ -171,22 +181,31 @@ std::optional<ExactMesh> clipped(const ExactMesh& mesh, const Box& own, const Bo
   return result;
 }
 
-// What CGAL's corefinement requires of its inputs, and crashes or loops without: a closed
-// 2-manifold without degenerate faces or self-intersections. Snapping coordinates together
-// can break this in a block that passed its own checks.
-bool corefinable(const Mesh& mesh) {
-  return check_solid(mesh).usable();
+// Block i as given, or with its rounding noise welded when corefinement cannot take it as
+// given (a block rotated into the milling frame can fold where its vertices lie a few ulps
+// apart; the weld moves them by at most 4096 ulps, far below the overlap tolerance); nullopt
+// when neither is corefinable.
+std::optional<Mesh> measurable(const Mesh& given) {
+  if (corefinable(given)) return given;
+  return weld_rounding_noise(given);
 }
 
-// Block i as corefinement can measure it: snapped if that copy is corefinable, else as given,
-// else as given with its rounding noise welded (a block rotated into the milling frame can
-// fold where its vertices lie a few ulps apart; the weld moves them by at most 4096 ulps,
-// far below the overlap tolerance); nullopt when none is.
-std::optional<Mesh> measurable(const std::vector<Mesh>& snapped, const std::vector<Mesh>& given,
-                               int i) {
-  if (corefinable(snapped[i])) return snapped[i];
-  if (corefinable(given[i])) return given[i];
-  return weld_rounding_noise(given[i]);
+// The two blocks of a pair as they are bounded and measured: both snapped when both snapped
+// copies are kept, else both as given. Never one of each: snapping moves a contact face by up
+// to the tolerance, and a block snapped against one as given overlaps it there (a turned,
+// faceted torus: 1e-9 of its volume, where the blocks as given overlap by 1e-16).
+struct PairInOneFrame {
+  const Mesh& first;
+  const Mesh& second;
+  bool snapped;
+};
+
+PairInOneFrame in_one_frame(const SnappedBlocks& snapped, const std::vector<Mesh>& given,
+                            const OverlapPair& pair) {
+  if (snapped.kept[pair.first] && snapped.kept[pair.second]) {
+    return {snapped.meshes[pair.first], snapped.meshes[pair.second], true};
+  }
+  return {given[pair.first], given[pair.second], false};
 }
 
 // The pairs of blocks whose bounding boxes share interior points: the only ones that can
@@ -225,6 +244,14 @@ OverlapVolume corefined_volume(const Mesh& a, const Mesh& b) {
   return {0.0, false};
 }
 
+// The overlap of a pair in one frame: snapped (corefinable, as kept), else as given.
+OverlapVolume measured(const PairInOneFrame& pair) {
+  if (pair.snapped) return corefined_volume(pair.first, pair.second);
+  const auto a = measurable(pair.first);
+  const auto b = measurable(pair.second);
+  return a && b ? corefined_volume(*a, *b) : OverlapVolume{0.0, false};
+}
+
 }  // namespace
 
 OverlapVolume intersection_volume(const Mesh& a, const Mesh& b) {
@@ -254,15 +281,15 @@ OverlapReport check_overlaps(const std::vector<Mesh>& given_blocks, double snap_
   for (std::size_t k = 0; k < tested.size(); ++k) {
     if (!proven[k]) candidates.push_back(tested[k]);
   }
-  const std::vector<Mesh> blocks = snap_coordinates(given_blocks, snap_tolerance);
+  std::vector<char> needed(given_blocks.size(), 0);
+  for (const OverlapPair& pair : candidates) needed[pair.first] = needed[pair.second] = 1;
+  const SnappedBlocks snapped = snap_coordinates(given_blocks, snap_tolerance, needed);
   // The snapped pairs: proven ones overlap by exactly 0, any other by at most the volume of
   // the boxes left unproven.
   tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
+    const PairInOneFrame pair = in_one_frame(snapped, given_blocks, candidates[k]);
     double bound = 0.0;
-    for (const Box& region :
-         overlap_regions(blocks[candidates[k].first], blocks[candidates[k].second])) {
-      bound += region.volume();
-    }
+    for (const Box& region : overlap_regions(pair.first, pair.second)) bound += region.volume();
     candidates[k].overlap = {bound * volume_bound_rounding, true, bound > 0.0};
   });
   double total_bound = 0.0;
@@ -274,13 +301,10 @@ OverlapReport check_overlaps(const std::vector<Mesh>& given_blocks, double snap_
   if (total_bound * volume_bound_rounding > volume_tolerance / volume_bound_rounding) {
     tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
       if (!candidates[k].overlap.upper_bound) return;
-      const int first = candidates[k].first;
-      const int second = candidates[k].second;
-      const auto a = measurable(blocks, given_blocks, first);
-      const auto b = measurable(blocks, given_blocks, second);
-      candidates[k].overlap = a && b ? corefined_volume(*a, *b) : OverlapVolume{0.0, false};
+      candidates[k].overlap = measured(in_one_frame(snapped, given_blocks, candidates[k]));
       if (!candidates[k].overlap.computed && !written.empty()) {
-        candidates[k].overlap = corefined_intersection_volume(written[first], written[second]);
+        candidates[k].overlap = corefined_intersection_volume(written[candidates[k].first],
+                                                              written[candidates[k].second]);
       }
     });
   }
