@@ -119,25 +119,27 @@ class OrderMeasures {
     return *measures_[p];
   }
   const std::vector<int>& covering(const SnapContext& checks) {
-    if (!covering_) {
-      covering_.emplace(checks.mesh.faces.size(), 0);
+    if (!covering_known_) {
+      covering_.assign(checks.mesh.faces.size(), 0);
       for (const ResolvedBox& b : order_) {
-        for (int f : checks.coverage.covered_faces(b.box)) ++(*covering_)[f];
+        for (int f : checks.coverage.covered_faces(b.box)) ++covering_[f];
       }
+      covering_known_ = true;
     }
-    return *covering_;
+    return covering_;
   }
   /// After the order changed.
   void forget() {
     measures_.assign(order_.size(), nullptr);
-    covering_.reset();
+    covering_known_ = false;
   }
 
  private:
   const std::vector<ResolvedBox>& order_;
   OrderMemo& memo_;
   std::vector<const RegionMeasure*> measures_;
-  std::optional<std::vector<int>> covering_;
+  std::vector<int> covering_;  // an optional<vector> here trips GCC 12's -Wmaybe-uninitialized
+  bool covering_known_ = false;
 };
 
 // Over the positions from `first` on whose boxes overlap `near` (the others keep their block).
