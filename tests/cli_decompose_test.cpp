@@ -149,6 +149,10 @@ TEST(CliDecompose, BadArgumentsAndInputsGetTheirExitCodes) {
   EXPECT_EQ(split.exit_code, 2);
   EXPECT_NE(split.err.find("--split-below"), std::string::npos) << split.err;
   EXPECT_EQ(run_cli({"decompose", input.string()}).exit_code, 2);  // no -o
+  // A spacing given is kept or refused, never coarsened behind the user's back.
+  const auto fine = run_cli({"decompose", input.string(), "-o", out, "--grid-spacing", "0.01"});
+  EXPECT_EQ(fine.exit_code, 2);
+  EXPECT_NE(fine.err.find("--grid-spacing"), std::string::npos) << fine.err;
   const auto missing = run_cli({"decompose", (dir / "nothing.obj").string(), "-o", out});
   EXPECT_EQ(missing.exit_code, 3);
   EXPECT_NE(missing.err.find("nothing.obj"), std::string::npos) << missing.err;

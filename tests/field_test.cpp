@@ -469,6 +469,26 @@ TEST(Depth, MaterialVolumeIsExactToTheCellsTheSurfaceCrosses) {
   EXPECT_FALSE(material.cell_inside(1, 1, 1));
 }
 
+TEST(Grid, AMeshFinerThanTheCellLimitGetsTheFinestGridThatFits) {
+  const Mesh sphere = icosphere(Vec3(0.1, 0.2, 0.3));
+  GridOptions options;
+  options.spacing_scale = 0.05;  // about 200 cells across
+  options.max_cells = 100;
+  const Grid grid = make_grid(sphere, options);
+  EXPECT_EQ(grid.cells(), 100);
+  EXPECT_GT(grid.spacing(), mean_edge_length(sphere) * options.spacing_scale);
+  // The finest that fits: one ulp less needs a cell more.
+  const double side = bounding_box(sphere).extent().maxCoeff();
+  EXPECT_EQ(std::ceil(side / grid.spacing()), 100 - 2 * options.padding_cells);
+  EXPECT_GT(std::ceil(side / std::nextafter(grid.spacing(), 0.0)), 100 - 2 * options.padding_cells);
+  // A grid that fits is left as asked.
+  options.spacing_scale = 1.0;
+  EXPECT_EQ(make_grid(sphere, options).spacing(), mean_edge_length(sphere));
+  options.spacing_scale = 0.05;
+  options.coarsen_to_fit = false;
+  EXPECT_THROW(make_grid(sphere, options), UsageError);
+}
+
 TEST(FieldSet, BuildsTheGridFromTheMeshAndChecksItsOptions) {
   const Mesh sphere = icosphere(Vec3(0.1, 0.2, 0.3));
   FieldOptions options;
@@ -495,6 +515,7 @@ TEST(FieldSet, BuildsTheGridFromTheMeshAndChecksItsOptions) {
   }
   FieldOptions bad = options;
   bad.grid.spacing_scale = 0.01;  // far too many cells
+  bad.grid.coarsen_to_fit = false;
   EXPECT_THROW(build_fields(sphere, bad), UsageError);
   bad = options;
   bad.forbidden_value = 0;

@@ -217,7 +217,10 @@ void add_decompose_command(CLI::App& root, int& exit_status) {
       ->default_str("0.05");
   command
       ->add_option("--grid-spacing", args->options.field.grid.spacing_scale,
-                   "Field grid spacing as a multiple of the mean edge length (0, 100]")
+                   "Field grid spacing as a multiple of the mean edge length (0, 100]; by "
+                   "default 1, raised where the grid would exceed 400 cells per axis (a dense "
+                   "mesh); a spacing given here is kept, or refused if it needs more cells")
+      ->each([args](const std::string&) { args->options.field.grid.coarsen_to_fit = false; })
       ->default_str("1");
   command->add_option("--seed", args->options.grow.random_seed, "Random seed of the seed order")
       ->default_str("1");

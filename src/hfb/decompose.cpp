@@ -686,7 +686,12 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
           find_deep_nodes(working, grid, options.field.max_height->in_model_units(working)).points;
     }
     material_grid.emplace(working, grid);
-    return concat(grid.cells(), "^3 cells of ", spacing, ", ", deep_points.size(), " deep points");
+    const double asked = mean_edge_length(working) * options.field.grid.spacing_scale;
+    return concat(grid.cells(), "^3 cells of ", spacing,
+                  spacing > asked ? concat(" (", spacing / asked, " x the spacing asked, to fit ",
+                                           options.field.grid.max_cells, " cells per axis)")
+                                  : std::string(),
+                  ", ", deep_points.size(), " deep points");
   });
 
   // Grow, cover and resolve every candidate set; cut and merge the most promising; the valid

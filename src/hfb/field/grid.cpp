@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "hfb/core/error.hpp"
@@ -59,20 +60,28 @@ Grid make_grid(const Mesh& mesh, const GridOptions& options) {
                      std::to_string(options.max_cells));
   }
   const Box bounds = bounding_box(mesh);
-  const double spacing = mean_edge_length(mesh) * options.spacing_scale;
+  const double side = bounds.extent().maxCoeff();
+  const int inner_limit = options.max_cells - 2 * options.padding_cells;
+  double spacing = mean_edge_length(mesh) * options.spacing_scale;
   if (bounds.empty() || !(spacing > 0.0)) {
     throw InputError("cannot build a grid over an empty mesh or one whose edges all have length 0");
   }
-  const double side = bounds.extent().maxCoeff();
-  const double inner = std::max(1.0, std::ceil(side / spacing));
+  double inner = std::max(1.0, std::ceil(side / spacing));
+  if (inner > inner_limit && options.coarsen_to_fit) {
+    // The smallest spacing that fits, rounded up until ceil(side / spacing) does.
+    spacing = side / inner_limit;
+    while (std::ceil(side / spacing) > inner_limit)
+      spacing = std::nextafter(spacing, std::numeric_limits<double>::infinity());
+    inner = std::ceil(side / spacing);
+  }
   const double cells = inner + 2.0 * options.padding_cells;
   if (cells > options.max_cells) {
     std::ostringstream message;
     message << "the field grid would need " << cells << " cells per axis (bounding cube " << side
             << " / spacing " << spacing << "), more than the limit of " << options.max_cells
-            << "; use a larger grid spacing scale (at least "
-            << options.spacing_scale * inner / (options.max_cells - 2.0 * options.padding_cells)
-            << ") or raise the limit";
+            << "; use a grid spacing of at least " << options.spacing_scale * inner / inner_limit
+            << " mean edge lengths (--grid-spacing), or leave it at its default, which coarsens "
+               "the grid to fit";
     throw UsageError(message.str());
   }
   const Vec3 origin = bounds.center() - Vec3::Constant(0.5 * cells * spacing);

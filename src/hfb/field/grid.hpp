@@ -17,8 +17,12 @@ struct GridOptions {
   /// stencil (two nodes either way) of every node near the mesh inside the grid.
   int padding_cells = 3;
   /// Largest number of cells per axis allowed (8..2000); the fields take about 60 bytes per
-  /// node, so 400 cells cost about 4 GB. Beyond it the build fails and says what to do.
+  /// node, so 400 cells cost about 4 GB.
   int max_cells = 400;
+  /// When the spacing would need more than max_cells cells per axis: true, the spacing is
+  /// raised until the grid fits (a mesh far finer than its shape, as a dense scan, whose mean
+  /// edge length says nothing of its features); false, the build fails and says what fits.
+  bool coarsen_to_fit = true;
 };
 
 /// A cube of n x n x n cells of width h; node (i, j, k), 0 <= i, j, k <= n, sits at
@@ -58,8 +62,8 @@ class Grid {
 };
 
 /// The paper's grid for `mesh`: spacing = mean edge length x spacing_scale over the bounding
-/// cube, centred on the bounding box. Throws UsageError when the options are out of range or
-/// the grid would exceed max_cells.
+/// cube, centred on the bounding box, raised to fit max_cells when coarsen_to_fit. Throws
+/// UsageError when the options are out of range or the grid would exceed max_cells.
 Grid make_grid(const Mesh& mesh, const GridOptions& options);
 
 }  // namespace hfb
