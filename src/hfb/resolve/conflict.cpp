@@ -4,28 +4,47 @@
 
 namespace hfb {
 
-bool conflicts(const PlacedBox& b1, const PlacedBox& b2, const MaterialProbe& material) {
+namespace {
+
+// b1's face looking along b2's direction, as an axis and a coordinate.
+std::pair<int, double> face_along(const PlacedBox& b1, const PlacedBox& b2) {
+  const int axis = axis_of(b2.direction);
+  return {axis, sign_of(b2.direction) > 0 ? b1.box.hi[axis] : b1.box.lo[axis]};
+}
+
+// The tests on the two boxes alone: whether only the material can still rule the conflict out.
+bool may_conflict(const PlacedBox& b1, const PlacedBox& b2) {
   if (!b1.box.overlaps_interior(b2.box)) return false;
-  const Direction d = b2.direction;
-  const int axis = axis_of(d);
-  const double face = sign_of(d) > 0 ? b1.box.hi[axis] : b1.box.lo[axis];
+  const auto [axis, face] = face_along(b1, b2);
   if (!(b2.box.lo[axis] < face && face < b2.box.hi[axis])) return false;
   bool spans = true;
   for (int other = 0; other < 3; ++other) {
     if (other == axis) continue;
     spans = spans && b1.box.lo[other] <= b2.box.lo[other] && b1.box.hi[other] >= b2.box.hi[other];
   }
-  if (spans) return false;
+  return !spans;
+}
+
+// The exact material test, for boxes that may conflict.
+bool face_meets_material(const PlacedBox& b1, const PlacedBox& b2, const MaterialProbe& material) {
+  const auto [axis, face] = face_along(b1, b2);
   return material.rectangle_meets_interior(axis, face, b1.box.intersection(b2.box));
+}
+
+}  // namespace
+
+bool conflicts(const PlacedBox& b1, const PlacedBox& b2, const MaterialProbe& material) {
+  return may_conflict(b1, b2) && face_meets_material(b1, b2, material);
 }
 
 BoxSetKey ConflictCache::key(const PlacedBox& b1, const PlacedBox& b2) {
   return box_set_key({static_cast<int>(b2.direction)}, b2.box, {b1.box});  // b1's does not matter
 }
 
+// Only the material test is remembered: the box tests cost less than a key.
 bool ConflictCache::operator()(const PlacedBox& b1, const PlacedBox& b2) {
-  if (!b1.box.overlaps_interior(b2.box)) return false;
-  return remembered(known_, key(b1, b2), [&] { return conflicts(b1, b2, material_); });
+  if (!may_conflict(b1, b2)) return false;
+  return remembered(known_, key(b1, b2), [&] { return face_meets_material(b1, b2, material_); });
 }
 
 std::vector<char> ConflictCache::of_pairs(
@@ -34,6 +53,7 @@ std::vector<char> ConflictCache::of_pairs(
   std::vector<BoxSetKey> keys(pairs.size());
   std::vector<int> unknown;
   for (int p = 0; p < static_cast<int>(pairs.size()); ++p) {
+    if (!may_conflict(pairs[p].first, pairs[p].second)) continue;
     keys[p] = key(pairs[p].first, pairs[p].second);
     const auto found = known_.find(keys[p]);
     if (found == known_.end()) {
@@ -44,7 +64,7 @@ std::vector<char> ConflictCache::of_pairs(
   }
   tbb::parallel_for(0, static_cast<int>(unknown.size()), [&](int u) {
     const auto& [b1, b2] = pairs[unknown[u]];
-    edges[unknown[u]] = conflicts(b1, b2, material_) ? 1 : 0;
+    edges[unknown[u]] = face_meets_material(b1, b2, material_) ? 1 : 0;
   });
   for (int p : unknown) known_.emplace(std::move(keys[p]), edges[p] != 0);
   return edges;
