@@ -194,7 +194,7 @@ INSTANTIATE_TEST_SUITE_P(
         Unusable{"crossing.obj", obj_text(combined(cube(), cube(Vec3(0.5, 0.5, 0.5)))),
                  "components 1 and 2 intersect each other"},
         Unusable{"nested.obj", obj_text(combined(cube(Vec3::Zero(), 3), cube(Vec3(1, 1, 1)))),
-                 "component 2 lies inside component 1"},
+                 "component 2 lies inside another component but faces outward"},
         Unusable{"huge.stl", binary_stl_claiming(1U << 31), "declares 2147483648 triangles"},
         Unusable{
             "huge.ply",

@@ -16,6 +16,7 @@
 #include "hfb/orient/rotation.hpp"
 #include "hfb/shapes/shapes.hpp"
 
+#include "support/meshes.hpp"
 #include "support/support.hpp"
 
 namespace hfb {
@@ -331,6 +332,30 @@ TEST(CandidateSets, ATurnedStaircaseIsOneBlock) {
   ASSERT_TRUE(d.validation);
   EXPECT_TRUE(d.validation->valid) << to_text(*d.validation);
   EXPECT_EQ(d.blocks.blocks.size(), 1U);
+}
+
+// A closed surface may hold cavities (the paper's only requirement is a closed surface): their
+// walls are faces like any other, and blocks around them stay height fields.
+TEST(Cavities, AHollowBoxIsTwoPocketedHalves) {
+  const Mesh hollow =
+      test::combined(test::cube(Vec3::Zero(), 3), test::inverted(test::cube(Vec3(1, 1, 1))));
+  const Decomposition d = decompose(hollow, {});
+  ASSERT_TRUE(d.validation);
+  EXPECT_TRUE(d.validation->valid) << to_text(*d.validation);
+  EXPECT_EQ(d.blocks.blocks.size(), 2U);
+  double volume = 0.0;
+  for (const Block& b : d.blocks.blocks) volume += b.volume;
+  EXPECT_NEAR(volume, 26.0, 1e-9);
+}
+
+TEST(Cavities, ABoxAroundATorusShapedCavityIsValid) {
+  const Mesh ring = shapes::torus();
+  const Box around = bounding_box(ring);
+  const Mesh box = test::cube(around.lo - Vec3::Constant(0.5), around.extent().maxCoeff() + 1.0);
+  const Decomposition d = decompose(test::combined(box, test::inverted(ring)), {});
+  ASSERT_TRUE(d.validation);
+  EXPECT_TRUE(d.validation->valid) << to_text(*d.validation);
+  EXPECT_NEAR(d.validation->total_block_relative, 1.0, 1e-6);
 }
 
 // A model with walls along the axes, turned in floating point: the orientation turns it back

@@ -562,22 +562,39 @@ TEST(CheckSolid, FoldedCubeSelfIntersects) {
   EXPECT_FALSE(check.usable());
 }
 
-TEST(CheckSolid, NestedCubesAreReported) {
-  const SolidCheck check =
+TEST(CheckSolid, ACavityFacingIntoItselfIsPartOfTheSolid) {
+  // A hollow cube: the inner cube's faces point into the cavity, away from the material.
+  const SolidCheck hollow =
       check_solid(combined(cube(Vec3::Zero(), 3), inverted(cube(Vec3(1, 1, 1)))));
-  EXPECT_EQ(check.intersecting_face_pairs, 0);
-  ASSERT_EQ(check.nested_components.size(), 1U);
-  EXPECT_EQ(check.nested_components[0], (std::pair<int, int>{1, 0}));
-  EXPECT_EQ(check.inward_components(), 1);
-  EXPECT_FALSE(check.usable());
-  EXPECT_NE(describe_problems(check).find("component 2 lies inside component 1"),
-            std::string::npos);
+  EXPECT_EQ(hollow.intersecting_face_pairs, 0);
+  ASSERT_EQ(hollow.nested_components.size(), 1U);
+  EXPECT_EQ(hollow.nested_components[0], (std::pair<int, int>{1, 0}));
+  ASSERT_EQ(hollow.components.size(), 2U);
+  EXPECT_EQ(hollow.components[0].depth, 0);
+  EXPECT_EQ(hollow.components[1].depth, 1);
+  EXPECT_EQ(hollow.misoriented_components(), 0);
+  EXPECT_TRUE(hollow.usable()) << describe_problems(hollow);
+  // Facing out of it, the inner cube is a part inside the solid, or a cavity turned inside
+  // out: refused either way.
+  const SolidCheck nested = check_solid(combined(cube(Vec3::Zero(), 3), cube(Vec3(1, 1, 1))));
+  EXPECT_EQ(nested.misoriented_components(), 1);
+  EXPECT_FALSE(nested.usable());
+  EXPECT_NE(
+      describe_problems(nested).find("component 2 lies inside another component but faces outward"),
+      std::string::npos)
+      << describe_problems(nested);
+  // A part inside the cavity (depth 2) faces outward again.
+  const SolidCheck island = check_solid(combined(
+      combined(cube(Vec3::Zero(), 5), inverted(cube(Vec3(1, 1, 1), 3))), cube(Vec3(2, 2, 2))));
+  ASSERT_EQ(island.components.size(), 3U);
+  EXPECT_EQ(island.components[2].depth, 2);
+  EXPECT_TRUE(island.usable()) << describe_problems(island);
 }
 
 TEST(CheckSolid, InvertedCubeIsInward) {
   const SolidCheck check = check_solid(inverted(cube()));
   EXPECT_TRUE(check.closed_manifold());
-  EXPECT_EQ(check.inward_components(), 1);
+  EXPECT_EQ(check.misoriented_components(), 1);
   EXPECT_FALSE(check.usable());
   EXPECT_NE(describe_problems(check).find("oriented inward"), std::string::npos);
 }
@@ -687,6 +704,18 @@ TEST(Repair, InwardComponentsAreFlipped) {
   EXPECT_EQ(orient_outward(mesh), 0);
 }
 
+TEST(Repair, OnlyComponentsOutsideCavitiesAreFlipped) {
+  // An inverted hollow cube whose cavity faces into itself: the outer cube is flipped.
+  Mesh hollow = combined(inverted(cube(Vec3::Zero(), 3)), inverted(cube(Vec3(1, 1, 1))));
+  EXPECT_EQ(orient_outward(hollow), 1);
+  EXPECT_TRUE(check_solid(hollow).usable()) << describe_problems(check_solid(hollow));
+  // A cube inside a cube, both outward: which it is (a cavity or a part left inside) is not
+  // guessed; the check refuses it.
+  Mesh nested = combined(cube(Vec3::Zero(), 3), cube(Vec3(1, 1, 1)));
+  EXPECT_EQ(orient_outward(nested), 0);
+  EXPECT_FALSE(check_solid(nested).usable());
+}
+
 TEST(Repair, OpenComponentIsNotFlipped) {
   Mesh mesh = inverted(cube());
   mesh.faces.pop_back();
@@ -713,7 +742,7 @@ TEST(Repair, RepairSolidFixesOnlyWhatTheModeAllows) {
   EXPECT_EQ(strict_report.components_flipped, 0);
   const SolidCheck check = check_solid(strict);
   EXPECT_EQ(check.degenerate_faces, 1);
-  EXPECT_EQ(check.inward_components(), 1);
+  EXPECT_EQ(check.misoriented_components(), 1);
   EXPECT_FALSE(check.usable());
 }
 

@@ -13,7 +13,12 @@
 #include <optional>
 #include <set>
 
+// GCC 12 reports a false -Wmaybe-uninitialized inside CGAL's self-intersection test that
+// corefinement instantiates with Epeck (as in validate/overlap.cpp).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
+#pragma GCC diagnostic pop
 #include <tbb/parallel_for.h>
 
 #include "hfb/blocks/region_clip.hpp"

@@ -125,32 +125,11 @@ cgal::InexactMesh component_mesh(const Mesh& mesh, const topology::Components& c
   return cgal::to_surface_mesh<cgal::InexactMesh>(part);
 }
 
-/// Components that lie inside another one; tested with a vertex of each, which is exact
-/// enough because closed components that do not intersect are either nested or apart.
+/// The nested pairs and depths of the components; tested only when nothing intersects.
 void find_nesting(const Mesh& mesh, const topology::Components& components, SolidCheck& check) {
-  const int count = static_cast<int>(check.components.size());
-  std::vector<int> first_vertex(count, -1);
-  for (int f = static_cast<int>(mesh.faces.size()) - 1; f >= 0; --f) {
-    if (components.of_face[f] >= 0) first_vertex[components.of_face[f]] = mesh.faces[f][0];
-  }
-  using Inside = CGAL::Side_of_triangle_mesh<cgal::InexactMesh, cgal::Epick>;
-  for (int outer = 0; outer < count; ++outer) {
-    std::unique_ptr<cgal::InexactMesh> outer_mesh;
-    std::unique_ptr<Inside> inside;
-    for (int inner = 0; inner < count; ++inner) {
-      if (inner == outer || !box_inside(check.components[inner].box, check.components[outer].box))
-        continue;
-      if (!inside) {
-        outer_mesh = std::make_unique<cgal::InexactMesh>(component_mesh(mesh, components, outer));
-        inside = std::make_unique<Inside>(*outer_mesh);
-      }
-      const Vec3& p = mesh.vertices[first_vertex[inner]];
-      if ((*inside)(cgal::Epick::Point_3(p.x(), p.y(), p.z())) == CGAL::ON_BOUNDED_SIDE) {
-        check.nested_components.emplace_back(inner, outer);
-      }
-    }
-  }
-  std::sort(check.nested_components.begin(), check.nested_components.end());
+  const std::vector<bool> closed(check.components.size(), true);
+  const std::vector<int> depth = nesting_depths(mesh, components, closed, &check.nested_components);
+  for (std::size_t c = 0; c < depth.size(); ++c) check.components[c].depth = depth[c];
 }
 
 std::string plural(int count, const std::string& singular, const std::string& plural_form) {
@@ -174,6 +153,43 @@ std::string join(const std::vector<std::string>& parts, const std::string& separ
 }
 
 }  // namespace
+
+std::vector<int> nesting_depths(const Mesh& mesh, const topology::Components& components,
+                                const std::vector<bool>& closed,
+                                std::vector<std::pair<int, int>>* nested) {
+  const int count = components.count;
+  std::vector<int> first_vertex(count, -1);
+  std::vector<Box> box(count);
+  for (int f = static_cast<int>(mesh.faces.size()) - 1; f >= 0; --f) {
+    const int c = components.of_face[f];
+    if (c < 0) continue;
+    first_vertex[c] = mesh.faces[f][0];
+    for (int v : mesh.faces[f]) box[c].extend(mesh.vertices[v]);
+  }
+  std::vector<int> depth(count, 0);
+  std::vector<std::pair<int, int>> pairs;
+  using Inside = CGAL::Side_of_triangle_mesh<cgal::InexactMesh, cgal::Epick>;
+  for (int outer = 0; outer < count; ++outer) {
+    if (!closed[outer]) continue;
+    std::unique_ptr<cgal::InexactMesh> outer_mesh;
+    std::unique_ptr<Inside> inside;
+    for (int inner = 0; inner < count; ++inner) {
+      if (inner == outer || !closed[inner] || !box_inside(box[inner], box[outer])) continue;
+      if (!inside) {
+        outer_mesh = std::make_unique<cgal::InexactMesh>(component_mesh(mesh, components, outer));
+        inside = std::make_unique<Inside>(*outer_mesh);
+      }
+      const Vec3& p = mesh.vertices[first_vertex[inner]];
+      if ((*inside)(cgal::Epick::Point_3(p.x(), p.y(), p.z())) == CGAL::ON_BOUNDED_SIDE) {
+        pairs.emplace_back(inner, outer);
+        ++depth[inner];
+      }
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  if (nested != nullptr) *nested = std::move(pairs);
+  return depth;
+}
 
 std::optional<std::vector<std::pair<int, int>>> intersecting_faces(const Mesh& mesh) {
   cgal::InexactMesh sm;
@@ -212,14 +228,14 @@ bool SolidCheck::closed_manifold() const {
          non_manifold_vertices == 0;
 }
 
-int SolidCheck::inward_components() const {
+int SolidCheck::misoriented_components() const {
   return static_cast<int>(std::count_if(components.begin(), components.end(),
-                                        [](const ComponentCheck& c) { return c.inward(); }));
+                                        [](const ComponentCheck& c) { return c.misoriented(); }));
 }
 
 bool SolidCheck::usable() const {
-  return faces > 0 && degenerate_faces == 0 && closed_manifold() && inward_components() == 0 &&
-         intersections_tested && intersecting_face_pairs == 0 && nested_components.empty();
+  return faces > 0 && degenerate_faces == 0 && closed_manifold() && misoriented_components() == 0 &&
+         intersections_tested && intersecting_face_pairs == 0;
 }
 
 bool is_closed_manifold(const Mesh& mesh) {
@@ -306,10 +322,30 @@ std::string describe_problems(const SolidCheck& check) {
                               "degenerate (zero-area) faces") +
                        " that cannot be removed without opening the mesh; remesh");
   }
-  const int inward = check.inward_components();
+  int inward = 0;
+  std::vector<std::string> cavities;  // walls of cavities that face away from them
+  for (int c = 0; c < static_cast<int>(check.components.size()); ++c) {
+    if (!check.components[c].misoriented()) continue;
+    if (check.components[c].depth % 2 == 0) {
+      ++inward;
+    } else {
+      cavities.push_back(std::to_string(c + 1));
+    }
+  }
   if (inward > 0) {
     problems.push_back(plural(inward, "component is", "components are") +
                        " oriented inward (faces point into the solid); flip their faces");
+  }
+  if (cavities.size() == 1) {
+    problems.push_back("component " + cavities[0] +
+                       " lies inside another component but faces outward: flip its faces if it "
+                       "is a cavity's wall (they must point into the cavity), or remove it if it "
+                       "is a part left inside the solid");
+  } else if (cavities.size() > 1) {
+    problems.push_back("components " + join(cavities, ", ") +
+                       " lie inside other components but face outward: flip their faces if they "
+                       "are cavities' walls (they must point into the cavity), or remove them if "
+                       "they are parts left inside the solid");
   }
   const auto within = check.intersecting_face_pairs;
   if (within > 0) {
@@ -320,17 +356,6 @@ std::string describe_problems(const SolidCheck& check) {
               " intersect each other)";
     }
     problems.push_back(text + "; repair the mesh, e.g. with a boolean union of its parts");
-  }
-  if (!check.nested_components.empty()) {
-    const auto& nested = check.nested_components;
-    const std::string which =
-        nested.size() == 1 ? "component " + std::to_string(nested[0].first + 1) +
-                                 " lies inside component " + std::to_string(nested[0].second + 1)
-                           : std::to_string(nested.size()) + " components lie inside others (" +
-                                 component_list(nested, " in ") + ")";
-    problems.push_back(which +
-                       ": a cavity or a nested part, which cannot be milled; remove the inner "
-                       "component");
   }
   return join(problems, "; ");
 }

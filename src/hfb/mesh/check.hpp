@@ -10,6 +10,7 @@
 
 #include "hfb/core/geometry.hpp"
 #include "hfb/mesh/mesh.hpp"
+#include "hfb/mesh/topology.hpp"
 
 namespace hfb {
 
@@ -26,8 +27,15 @@ struct ComponentCheck {
 
   /// Genus of a closed 2-manifold component, from V - E + F = 2 - 2 genus; nullopt otherwise.
   [[nodiscard]] std::optional<int> genus() const;
+  /// How many other components it lies inside (0 when nesting was not tested): at an odd
+  /// depth it is the wall of a cavity, whose faces point into the cavity.
+  int depth = 0;
+
   /// A closed component whose faces point inside.
   [[nodiscard]] bool inward() const { return closed_manifold && signed_volume < 0.0; }
+  /// A closed component oriented against its depth: inward at an even depth (an outer
+  /// surface, or a part inside a cavity), outward at an odd one (a cavity's wall).
+  [[nodiscard]] bool misoriented() const { return closed_manifold && inward() != (depth % 2 == 1); }
 };
 
 /// Everything that can keep a triangle mesh from bounding a solid.
@@ -49,20 +57,30 @@ struct SolidCheck {
   int intersecting_face_pairs = 0;
   /// Component pairs (i < j, 0-based) that have intersecting faces.
   std::vector<std::pair<int, int>> intersecting_components;
-  /// (inner, outer) component pairs: inner lies inside outer (a cavity or a nested part).
+  /// (inner, outer) component pairs: inner lies inside outer (a cavity's wall, or a part
+  /// inside a cavity). Allowed when every component is oriented as its depth says.
   std::vector<std::pair<int, int>> nested_components;
 
   /// No boundary, non-manifold or misoriented edge and no non-manifold vertex.
   [[nodiscard]] bool closed_manifold() const;
-  [[nodiscard]] int inward_components() const;
+  [[nodiscard]] int misoriented_components() const;
   /// The mesh bounds a solid every later stage can work on.
   [[nodiscard]] bool usable() const;
 };
 
-/// Checks topology (edges, vertices, components, genus), orientation, degenerate faces,
-/// self-intersections (CGAL, exact predicates) and nested components. Faces must index
+/// Checks topology (edges, vertices, components, genus), orientation (outward, cavities'
+/// walls into the cavity), degenerate faces, self-intersections (CGAL, exact predicates) and
+/// nesting. Faces must index
 /// existing vertices and coordinates must be finite (read_polygon_soup guarantees both).
 SolidCheck check_solid(const Mesh& mesh);
+
+/// For each component of `mesh` (numbered as `components`), how many others it lies inside,
+/// tested with one vertex: exact enough for closed components that do not intersect, which
+/// are nested or apart. Components not `closed` are neither tested nor counted. `nested`, when
+/// given, receives the (inner, outer) pairs, sorted.
+std::vector<int> nesting_depths(const Mesh& mesh, const topology::Components& components,
+                                const std::vector<bool>& closed,
+                                std::vector<std::pair<int, int>>* nested = nullptr);
 
 /// The faces form a closed, consistently oriented 2-manifold: every edge has two faces running
 /// opposite ways along it and every vertex's faces form one fan (topology only, no

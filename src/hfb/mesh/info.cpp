@@ -1,5 +1,6 @@
 #include "hfb/mesh/info.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -62,9 +63,12 @@ MeshInfo mesh_info(const LoadedMesh& loaded, std::string file, Unit unit) {
     info.components.push_back({c.faces, c.vertices, c.genus().value_or(-1), c.signed_volume});
   }
   info.closed_manifold = loaded.check.closed_manifold();
-  info.outward = loaded.check.inward_components() == 0;
+  info.outward = loaded.check.misoriented_components() == 0;
   info.intersecting_face_pairs = loaded.check.intersecting_face_pairs;
   info.nested_components = static_cast<int>(loaded.check.nested_components.size());
+  info.cavities =
+      static_cast<int>(std::count_if(loaded.check.components.begin(), loaded.check.components.end(),
+                                     [](const ComponentCheck& c) { return c.depth % 2 == 1; }));
   info.box = bounding_box(loaded.mesh);
   info.surface_area = surface_area(loaded.mesh);
   info.volume = signed_volume(loaded.mesh);
@@ -80,7 +84,11 @@ std::string format_text(const MeshInfo& info) {
   std::string surface = info.closed_manifold ? "closed 2-manifold" : "not a closed 2-manifold";
   surface += info.outward ? ", outward oriented" : ", inward components";
   surface += info.intersecting_face_pairs == 0 ? ", no self-intersections" : ", self-intersecting";
-  if (info.nested_components > 0) surface += ", nested components";
+  if (info.cavities > 0) {
+    surface +=
+        ", " + std::to_string(info.cavities) + (info.cavities == 1 ? " cavity" : " cavities");
+  }
+  if (info.nested_components > info.cavities) surface += ", parts inside cavities";
   std::string text = info.file + "\n";
   const auto line = [&text](const char* label, const std::string& value) {
     char padded[24];
@@ -118,6 +126,7 @@ nlohmann::json to_json(const MeshInfo& info) {
       {"outward", info.outward},
       {"intersecting_face_pairs", info.intersecting_face_pairs},
       {"nested_components", info.nested_components},
+      {"cavities", info.cavities},
       {"bounding_box", {{"min", array(info.box.lo)}, {"max", array(info.box.hi)}}},
       {"size", array(info.box.extent())},
       {"size_mm", array(info.box.extent() * mm)},

@@ -26,9 +26,10 @@ struct MeshInfo {
   int vertices = 0;
   std::vector<Component> components;
   bool closed_manifold = false;
-  bool outward = false;
+  bool outward = false;  ///< every component faces away from the material
   int intersecting_face_pairs = 0;
-  int nested_components = 0;
+  int nested_components = 0;  ///< (inner, outer) pairs
+  int cavities = 0;           ///< components inside an odd number of others
   Box box;                    ///< model units
   double surface_area = 0.0;  ///< model units^2
   double volume = 0.0;        ///< model units^3

@@ -5,6 +5,7 @@
 #include <map>
 #include <numeric>
 
+#include "hfb/mesh/check.hpp"
 #include "hfb/mesh/topology.hpp"
 
 namespace hfb {
@@ -210,12 +211,16 @@ int orient_outward(Mesh& mesh) {
     const Vec3 a = mesh.vertices[t[0]] - origin;
     volume[c] += a.dot((mesh.vertices[t[1]] - origin).cross(mesh.vertices[t[2]] - origin));
   }
-  int flipped = 0;
-  for (int c = 0; c < components.count; ++c) flipped += closed[c] && volume[c] < 0.0 ? 1 : 0;
+  const std::vector<int> depth = nesting_depths(mesh, components, closed);
+  std::vector<bool> flip(components.count, false);
+  for (int c = 0; c < components.count; ++c) {
+    flip[c] = closed[c] && volume[c] < 0.0 && depth[c] % 2 == 0;
+  }
+  const auto flipped = static_cast<int>(std::count(flip.begin(), flip.end(), true));
   if (flipped == 0) return 0;
   for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
     const int c = components.of_face[f];
-    if (c >= 0 && closed[c] && volume[c] < 0.0) std::swap(mesh.faces[f][1], mesh.faces[f][2]);
+    if (c >= 0 && flip[c]) std::swap(mesh.faces[f][1], mesh.faces[f][2]);
   }
   return flipped;
 }

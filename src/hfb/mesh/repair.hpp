@@ -63,8 +63,11 @@ int snap_close_coordinates(std::vector<Mesh>& meshes, double tolerance);
 /// faces were removed; vertices left unused stay (see remove_unreferenced_vertices).
 int remove_degenerate_faces(Mesh& mesh);
 
-/// Reverses every closed, consistently oriented component whose signed volume is negative.
-/// Returns the number of components flipped.
+/// Reverses every closed, consistently oriented component whose signed volume is negative and
+/// that lies inside an even number of the others (an outer surface, or a part inside a
+/// cavity). One inside an odd number is left as it is: facing into the cavity it is a cavity's
+/// wall; facing out of it, it may as well be a part left inside the solid, which check_solid
+/// refuses rather than guess. Returns the number of components flipped.
 int orient_outward(Mesh& mesh);
 
 /// Applies the repairs `mode` allows, in order: unreferenced vertices, duplicate vertices,
