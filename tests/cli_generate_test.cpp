@@ -39,8 +39,8 @@ int entries_in(const fs::path& dir) {
 TEST(CliGenerate, ListsShapesAndParameters) {
   const auto result = run_cli({"generate", "--list"});
   EXPECT_EQ(result.exit_code, 0) << result.err;
-  for (const char* name : {"box:", "l-shape:", "stairs:", "mushroom:", "holed-slab:", "spiky-cube:",
-                           "sphere:", "torus:", "blob:"}) {
+  for (const char* name : {"box:", "l-shape:", "stairs:", "mushroom:", "holed-slab:", "hollow-box:",
+                           "spiky-cube:", "sphere:", "torus:", "blob:"}) {
     EXPECT_NE(result.out.find(name), std::string::npos) << name;
   }
   EXPECT_NE(result.out.find("spike_height (default 1)"), std::string::npos) << result.out;

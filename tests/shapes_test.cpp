@@ -100,6 +100,7 @@ struct ShapeCase {
   std::optional<double> area;    // analytic, model units^2
   double relative_tolerance;     // for volume and area: discretisation error allowed
   double min_angle_degrees;      // triangle quality this shape guarantees
+  int components = 1;            // of genus `genus` in all
 };
 
 std::ostream& operator<<(std::ostream& out, const ShapeCase& c) {
@@ -132,6 +133,8 @@ std::vector<ShapeCase> shape_cases() {
        1.64 + 4.0 / 9.0 * 1.6 * 1.6 * 0.3, std::nullopt, 0.01, 20.0},
       {"holed_slab", [] { return shapes::holed_slab({.resolution = 16}); }, 3, 2.625, 19.0, 1e-12,
        35.0},
+      {"hollow_box", [] { return shapes::hollow_box({.resolution = 6}); }, 0, 8.0 - 1.0,
+       6.0 * 4.0 + 6.0 * 1.0, 1e-12, 35.0, 2},
       {"spiky_cube", [=] { return shapes::spiky_cube(spiky); }, 0, spiky_volume(spiky),
        spiky_area(spiky), 1e-12, 30.0},
       // An inscribed polyhedron: smaller than the sphere by O(edge^2).
@@ -180,8 +183,8 @@ TEST_P(EveryShape, IsAClosedOrientedManifoldOfTheRightGenus) {
   const Topology t = topology(mesh);
   EXPECT_EQ(t.unmatched_edges, 0) << "open, non-manifold or inconsistently oriented edges";
   EXPECT_EQ(t.non_manifold_vertices, 0);
-  EXPECT_EQ(t.components, 1);
-  EXPECT_EQ(t.euler_characteristic, 2 - 2 * GetParam().genus);
+  EXPECT_EQ(t.components, GetParam().components);
+  EXPECT_EQ(t.euler_characteristic, 2 * GetParam().components - 2 * GetParam().genus);
   EXPECT_GT(signed_volume(mesh), 0.0) << "inward oriented";
 }
 
@@ -330,10 +333,10 @@ TEST(Registry, ListsEveryShapeWithItsDefaults) {
     EXPECT_FALSE(info.description.empty());
     EXPECT_FALSE(info.parameters.empty()) << info.name;
   }
-  EXPECT_EQ(names,
-            (std::vector<std::string>{"box", "l-shape", "stairs", "mushroom", "holed-slab",
-                                      "spiky-cube", "sphere", "noisy-sphere", "torus", "blob"}));
-  const auto torus = shapes::list_shapes()[8];
+  EXPECT_EQ(names, (std::vector<std::string>{"box", "l-shape", "stairs", "mushroom", "holed-slab",
+                                             "hollow-box", "spiky-cube", "sphere", "noisy-sphere",
+                                             "torus", "blob"}));
+  const auto torus = shapes::list_shapes()[9];
   ASSERT_EQ(torus.parameters.size(), 4u);
   EXPECT_EQ(torus.parameters[1].name, "minor_radius");
   EXPECT_EQ(torus.parameters[1].default_value, "0.35");

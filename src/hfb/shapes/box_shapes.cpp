@@ -60,6 +60,18 @@ Mesh l_shape(const LShapeOptions& o) {
   return mesh_layout(layout, o.resolution);
 }
 
+Mesh hollow_box(const HollowBoxOptions& o) {
+  require_positive("hollow-box", "size", o.size);
+  require(o.wall > 0.0 && o.wall < 0.5 * o.size, "hollow-box", "wall", o.wall,
+          "in (0, size / 2) model units");
+  require_in("hollow-box", "resolution", o.resolution, 1, 1000);
+  const std::vector<double> axis = {0.0, o.wall, o.size - o.wall, o.size};
+  // The middle cell of the 3 x 3 x 3 layout is the cavity.
+  const CellLayout layout = make_layout(
+      {{axis, axis, axis}}, [](int x, int y, int z) { return x != 1 || y != 1 || z != 1; });
+  return mesh_layout(layout, o.resolution);
+}
+
 Mesh stairs(const StairsOptions& o) {
   require_in("stairs", "steps", o.steps, 1, 1000);
   require_positive("stairs", "tread", o.tread);

@@ -152,6 +152,13 @@ const std::vector<Entry>& entries() {
            field("resolution", &HoledSlabOptions::resolution,
                  "grid cells along the longest side, [1, 1000]")},
           &holed_slab),
+      make_entry<HollowBoxOptions>(
+          "hollow-box", "cube with a cubic cavity in its middle (two components)",
+          {field("size", &HollowBoxOptions::size, "side length, model units, (0, 1e6]"),
+           field("wall", &HollowBoxOptions::wall, "wall thickness, model units, (0, size / 2)"),
+           field("resolution", &HollowBoxOptions::resolution,
+                 "grid cells along a side, [1, 1000]")},
+          &hollow_box),
       make_entry<SpikyCubeOptions>(
           "spiky-cube", "cube with square-pyramid spikes on its faces (the paper's Figure 6)",
           {field("size", &SpikyCubeOptions::size, "cube side length, model units, (0, 1e6]"),

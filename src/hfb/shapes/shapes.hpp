@@ -69,6 +69,15 @@ struct HoledSlabOptions {
 };
 Mesh holed_slab(const HoledSlabOptions& options = {});
 
+/// A cube with a cubic cavity in its middle (walls of equal thickness), minimum corner at the
+/// origin: two components, the cavity's wall facing into the cavity.
+struct HollowBoxOptions {
+  double size = 2.0;   ///< side length, model units, (0, 1e6]
+  double wall = 0.5;   ///< wall thickness, model units, (0, size / 2)
+  int resolution = 8;  ///< grid cells along a side, [1, 1000]
+};
+Mesh hollow_box(const HollowBoxOptions& options = {});
+
 /// A cube centred at the origin with square-pyramid spikes on its six faces (after the
 /// paper's cube-spike model, Figure 6): each face is split into spikes x spikes tiles, and
 /// each tile carries one pyramid on a centred square base.
