@@ -326,10 +326,10 @@ std::string describe_problems(const SolidCheck& check) {
   std::vector<std::string> cavities;  // walls of cavities that face away from them
   for (int c = 0; c < static_cast<int>(check.components.size()); ++c) {
     if (!check.components[c].misoriented()) continue;
-    if (check.components[c].depth % 2 == 0) {
-      ++inward;
-    } else {
+    if (check.components[c].cavity_wall()) {
       cavities.push_back(std::to_string(c + 1));
+    } else {
+      ++inward;
     }
   }
   if (inward > 0) {

@@ -33,9 +33,11 @@ struct ComponentCheck {
 
   /// A closed component whose faces point inside.
   [[nodiscard]] bool inward() const { return closed_manifold && signed_volume < 0.0; }
+  /// Inside an odd number of components: the wall of a cavity.
+  [[nodiscard]] bool cavity_wall() const { return depth % 2 == 1; }
   /// A closed component oriented against its depth: inward at an even depth (an outer
   /// surface, or a part inside a cavity), outward at an odd one (a cavity's wall).
-  [[nodiscard]] bool misoriented() const { return closed_manifold && inward() != (depth % 2 == 1); }
+  [[nodiscard]] bool misoriented() const { return closed_manifold && inward() != cavity_wall(); }
 };
 
 /// Everything that can keep a triangle mesh from bounding a solid.
@@ -70,8 +72,8 @@ struct SolidCheck {
 
 /// Checks topology (edges, vertices, components, genus), orientation (outward, cavities'
 /// walls into the cavity), degenerate faces, self-intersections (CGAL, exact predicates) and
-/// nesting. Faces must index
-/// existing vertices and coordinates must be finite (read_polygon_soup guarantees both).
+/// nesting. Faces must index existing vertices and coordinates must be finite
+/// (read_polygon_soup guarantees both).
 SolidCheck check_solid(const Mesh& mesh);
 
 /// For each component of `mesh` (numbered as `components`), how many others it lies inside,

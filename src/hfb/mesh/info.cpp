@@ -68,7 +68,7 @@ MeshInfo mesh_info(const LoadedMesh& loaded, std::string file, Unit unit) {
   info.nested_components = static_cast<int>(loaded.check.nested_components.size());
   info.cavities =
       static_cast<int>(std::count_if(loaded.check.components.begin(), loaded.check.components.end(),
-                                     [](const ComponentCheck& c) { return c.depth % 2 == 1; }));
+                                     [](const ComponentCheck& c) { return c.cavity_wall(); }));
   info.box = bounding_box(loaded.mesh);
   info.surface_area = surface_area(loaded.mesh);
   info.volume = signed_volume(loaded.mesh);

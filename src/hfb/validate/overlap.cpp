@@ -181,7 +181,7 @@ std::optional<ExactMesh> clipped(const ExactMesh& mesh, const Box& own, const Bo
   return result;
 }
 
-// Block i as given, or with its rounding noise welded when corefinement cannot take it as
+// A block as given, or with its rounding noise welded when corefinement cannot take it as
 // given (a block rotated into the milling frame can fold where its vertices lie a few ulps
 // apart; the weld moves them by at most 4096 ulps, far below the overlap tolerance); nullopt
 // when neither is corefinable.
