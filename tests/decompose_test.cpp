@@ -358,6 +358,18 @@ TEST(Cavities, ABoxAroundATorusShapedCavityIsValid) {
   EXPECT_NEAR(d.validation->total_block_relative, 1.0, 1e-6);
 }
 
+// The planes through a round cavity's extremes touch it at one point each; a block bounded
+// by such a plane was pinched there, and no candidate set was valid (exit 4) before boxes were
+// moved off those planes (grow/contacts.hpp).
+TEST(Cavities, ASphereAroundASphericalCavityIsValid) {
+  const Mesh hollow =
+      test::combined(shapes::sphere({1.0, 2}), test::inverted(shapes::sphere({0.6, 2})));
+  const Decomposition d = decompose(hollow, {});
+  EXPECT_EQ(d.candidates.stats.concave_contacts, 6);
+  ASSERT_TRUE(d.validation);
+  EXPECT_TRUE(d.validation->valid) << to_text(*d.validation);
+}
+
 // A model with walls along the axes, turned in floating point: the orientation turns it back
 // and snaps its walls flat, so it decomposes strictly (before, rounding tilted them so that
 // no axis saw some faces, and the run stopped with exit 3).

@@ -344,13 +344,11 @@ TEST(ExactGrowth, ACubeIsOneBlockFromItsTop) {
   EXPECT_DOUBLE_EQ(limited.extent().x(), 2.0);
 }
 
-// An upside-down T: a wide slab with a narrower slab on top. Every box must be valid and
-// every face covered; the result must not depend on the number of threads.
-Mesh stepped_solid() {
-  // Profile in x-z, extruded along y, built by hand (and turned outward if need be).
+// A prism along y from y = 0 to 1 over a profile in x-z, its two caps triangulated by `cap`
+// (triangles of profile indices), turned outward if need be.
+Mesh prism_along_y(const std::vector<std::pair<double, double>>& profile,
+                   const std::vector<Triangle>& cap) {
   Mesh m;
-  const std::vector<std::pair<double, double>> profile = {{0, 0}, {3, 0}, {3, 1}, {2, 1},
-                                                          {2, 2}, {1, 2}, {1, 1}, {0, 1}};
   const int n = static_cast<int>(profile.size());
   for (double y : {0.0, 1.0}) {
     for (const auto& [x, z] : profile) m.vertices.emplace_back(x, y, z);
@@ -360,10 +358,7 @@ Mesh stepped_solid() {
     m.faces.push_back({i, j, n + j});
     m.faces.push_back({i, n + j, n + i});
   }
-  // Caps: the profile split into three rectangles, fanned by hand to stay conforming.
-  const std::vector<Triangle> front = {{0, 1, 2}, {0, 2, 3}, {0, 3, 6},
-                                       {0, 6, 7}, {6, 3, 4}, {6, 4, 5}};
-  for (const Triangle& t : front) {
+  for (const Triangle& t : cap) {
     m.faces.push_back({t[0], t[2], t[1]});
     m.faces.push_back({n + t[0], n + t[1], n + t[2]});
   }
@@ -371,6 +366,14 @@ Mesh stepped_solid() {
     for (Triangle& t : m.faces) std::swap(t[1], t[2]);
   }
   return m;
+}
+
+// An upside-down T: a wide slab with a narrower slab on top. Every box must be valid and
+// every face covered; the result must not depend on the number of threads.
+Mesh stepped_solid() {
+  // The caps: the profile split into three rectangles, fanned by hand to stay conforming.
+  return prism_along_y({{0, 0}, {3, 0}, {3, 1}, {2, 1}, {2, 2}, {1, 2}, {1, 1}, {0, 1}},
+                       {{0, 1, 2}, {0, 2, 3}, {0, 3, 6}, {0, 6, 7}, {6, 3, 4}, {6, 4, 5}});
 }
 
 TEST(GrowCandidates, EveryFaceCoveredByValidBoxesWhateverTheThreads) {
@@ -789,6 +792,109 @@ TEST(ExactGrowth, SharedModelsGetValidCoveringBoxesWhateverTheThreads) {
   for (const auto& [file, height] : models) {
     check_growth(load_solid(*dir / file).mesh, GrowOptions{}, height, file);
   }
+}
+
+}  // namespace
+}  // namespace hfb
+
+#include "hfb/grow/contacts.hpp"
+#include "hfb/shapes/shapes.hpp"
+
+#include "support/meshes.hpp"
+
+namespace hfb {
+namespace {
+
+// A sphere of radius 1 around a spherical cavity of radius 0.6, both icospheres with a vertex
+// on each axis.
+Mesh hollow_sphere(int subdivisions) {
+  return test::combined(shapes::sphere({1.0, subdivisions}),
+                        test::inverted(shapes::sphere({0.6, subdivisions})));
+}
+
+// A prism along y whose top is a V groove: its bottom edge, along y at z = 0.4, is the only
+// place where the surface touches a plane from one side with outside space between.
+Mesh grooved_prism() {
+  // The caps fanned from the groove's bottom corner (the profile is star-shaped from it).
+  return prism_along_y({{0, 0}, {2, 0}, {2, 1}, {1, 0.4}, {0, 1}},
+                       {{3, 4, 0}, {3, 0, 1}, {3, 1, 2}});
+}
+
+TEST(Contacts, ACavityTouchesTheSixPlanesThroughItsExtremesAtOnePointEach) {
+  const ConcaveContacts contacts(hollow_sphere(2));
+  // The outer sphere's extremes are convex: the solid, not outside space, is between its faces.
+  EXPECT_EQ(contacts.size(), 6U);
+  // A box on the cavity's side of the plane x = -0.6 holding its lowest point in its face.
+  const Box inside = test::box(-0.6, -0.3, -0.3, -0.2, 0.3, 0.3);
+  EXPECT_TRUE(contacts.pinches(inside, 0, -1));
+  EXPECT_FALSE(contacts.pinches_beyond(inside, 0, -1));
+  // A box on the other side of that plane is not pinched, a box beside the point neither.
+  const Box outside = test::box(-1, -0.3, -0.3, -0.6, 0.3, 0.3);
+  EXPECT_FALSE(contacts.pinches(outside, 0, 1));
+  EXPECT_TRUE(contacts.pinches_beyond(outside, 0, 1));
+  EXPECT_FALSE(contacts.pinches(test::box(-0.6, 0.1, -0.3, -0.2, 0.3, 0.3), 0, -1));
+  // A face a hair off the plane touches nothing.
+  EXPECT_FALSE(contacts.pinches(test::box(-0.6 - 1e-9, -0.3, -0.3, -0.2, 0.3, 0.3), 0, -1));
+}
+
+TEST(Contacts, AGrooveTouchesThePlaneOfItsBottomEdgeAlongIt) {
+  const Mesh prism = grooved_prism();
+  const ConcaveContacts contacts(prism);
+  EXPECT_EQ(contacts.size(), 1U);
+  const Box above = test::box(0.5, 0.2, 0.4, 1.5, 0.8, 1.0);
+  EXPECT_TRUE(contacts.pinches(above, 2, -1));
+  EXPECT_TRUE(contacts.pinches_beyond(test::box(0.5, 0.2, 0.0, 1.5, 0.8, 0.4), 2, 1));
+  // Touching the edge's end at the rectangle's corner counts (the block would be pinched
+  // there too); a rectangle past the edge's end does not.
+  EXPECT_TRUE(contacts.pinches(test::box(1.0, 1.0, 0.4, 1.5, 1.5, 1.0), 2, -1));
+  EXPECT_FALSE(contacts.pinches(test::box(1.1, 0.2, 0.4, 1.5, 0.8, 1.0), 2, -1));
+  // No box face in another plane is affected.
+  EXPECT_FALSE(contacts.pinches(above, 0, -1));
+  EXPECT_FALSE(contacts.pinches(above, 2, 1));
+}
+
+TEST(Contacts, ClearingMovesFacesOffTheGrooveBottomAndKeepsBoxesValid) {
+  const Mesh prism = grooved_prism();
+  const ConcaveContacts contacts(prism);
+  const ObstacleSets obstacles = build_obstacle_sets(prism, 0.0, {});
+  const SizeLimits limits{bounding_box(prism), std::nullopt};
+  const ObstacleSet& up = obstacles[static_cast<int>(Direction::pos_z)];
+  const double clearance = 1e-7;
+  // A box above the edge grows a hair down (nothing faces down there but the bottom)...
+  const Box above = test::box(0.5, 0.2, 0.4, 1.5, 0.8, 1.0);
+  ASSERT_FALSE(up.meets_open_box(above));
+  const Box lowered = clear_contacts(above, Direction::pos_z, contacts, up, limits, clearance);
+  EXPECT_EQ(lowered.lo.z(), 0.4 - clearance);
+  EXPECT_EQ(lowered.hi, above.hi);
+  EXPECT_FALSE(up.meets_open_box(lowered));
+  EXPECT_FALSE(contacts.pinches(lowered, 2, -1));
+  // ... a box below it shrinks a hair.
+  const Box below = test::box(0.5, 0.2, 0.0, 1.5, 0.8, 0.4);
+  const Box shrunk = clear_contacts(below, Direction::pos_z, contacts, up, limits, clearance);
+  EXPECT_EQ(shrunk.hi.z(), 0.4 - clearance);
+  EXPECT_EQ(shrunk.lo, below.lo);
+  // A box that may not grow (here: its height is the chamber's) keeps its face.
+  const SizeLimits chamber{bounding_box(prism), Vec3(10, 10, 0.6)};
+  ASSERT_TRUE(chamber.admits(above, Direction::pos_z));
+  EXPECT_EQ(clear_contacts(above, Direction::pos_z, contacts, up, chamber, clearance), above);
+}
+
+TEST(GrowCandidates, NoCandidateOfAHollowSphereIsPinchedByItsCavity) {
+  const Mesh solid = hollow_sphere(2);
+  const Candidates candidates = grow_candidates(solid, GrowOptions{});
+  const ConcaveContacts contacts(candidates.mesh);
+  EXPECT_EQ(candidates.stats.concave_contacts, 6);
+  EXPECT_GT(candidates.stats.cleared_boxes, 0);
+  for (const CandidateBox& c : candidates.boxes) {
+    for (int axis = 0; axis < 3; ++axis) {
+      for (int side : {-1, 1}) {
+        EXPECT_FALSE(contacts.pinches(c.box, axis, side))
+            << "axis " << axis << ", side " << side << ": " << c.box.lo.transpose() << " to "
+            << c.box.hi.transpose();
+      }
+    }
+  }
+  check_growth(solid, GrowOptions{}, std::nullopt, "hollow sphere");
 }
 
 }  // namespace

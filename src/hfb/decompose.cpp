@@ -455,7 +455,8 @@ CandidateSet grow_to_resolve(const GrowthInputs& in, const DecomposeOptions& opt
     const GrowStats& g = set.candidates.stats;
     return concat(set.candidates.boxes.size(), " candidate boxes from ", g.seeds, " seeds (",
                   g.reseeded_faces, " faces seeded twice), ", g.refined_faces, " faces refined, ",
-                  g.shrunk_boxes, " boxes shrunk by the exact check");
+                  g.shrunk_boxes, " boxes shrunk by the exact check, ", g.cleared_boxes,
+                  " moved off ", g.concave_contacts, " touching points");
   });
   if (options.stop_after_boxes) return set;
 

@@ -114,6 +114,8 @@ json figures_json(const Decomposition& d) {
       {"refined_faces", d.candidates.stats.refined_faces},
       {"candidate_boxes", d.candidates.boxes.size()},
       {"shrunk_boxes", d.candidates.stats.shrunk_boxes},
+      {"concave_contacts", d.candidates.stats.concave_contacts},
+      {"cleared_boxes", d.candidates.stats.cleared_boxes},
       {"chosen_boxes", d.chosen.size()},
       {"cover_status", to_string(d.cover.status)},
       {"cover_lower_bound", d.cover.lower_bound},

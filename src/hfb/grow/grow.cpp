@@ -66,14 +66,23 @@ struct SeedRules {
   const ObstacleSets& obstacles;
   const SizeLimits& limits;
   double min_step;  // model units
+  /// When given, seeds are moved off the planes of the contacts that would pinch them
+  /// (clear_pinches), so that the boxes grown from them are not pinched there either.
+  const ConcaveContacts* contacts = nullptr;
 };
 
 // The valid seeds of face f, nearest axis first.
 std::vector<Seed> face_seeds(const Mesh& mesh, int f, const SeedRules& rules) {
   std::vector<Seed> seeds;
   for (Direction d : facing_directions(mesh, f)) {
-    auto box = seed_box(mesh, f, rules.obstacles[static_cast<int>(d)], rules.min_step);
-    if (box && rules.limits.admits(*box, d)) seeds.push_back({f, d, *box});
+    const ObstacleSet& obstacles = rules.obstacles[static_cast<int>(d)];
+    auto box = seed_box(mesh, f, obstacles, rules.min_step);
+    if (!box || !rules.limits.admits(*box, d)) continue;
+    if (rules.contacts) {
+      *box = clear_pinches(*box, d, *rules.contacts, obstacles, rules.limits,
+                           contact_clearance * rules.limits.domain.diagonal());
+    }
+    seeds.push_back({f, d, *box});
   }
   return seeds;
 }
@@ -206,6 +215,11 @@ struct Growth {
   const CoverageIndex& coverage;
   const GrowOptions& options;
   const FieldSet* fields;
+  const ConcaveContacts& contacts;
+
+  [[nodiscard]] SeedRules seed_rules() const {
+    return {obstacles, limits, options.exact.min_step, &contacts};
+  }
 
   // Appends one box per seed and growth order (the paper method: one per seed).
   void grow(const std::vector<Seed>& seeds, Candidates& out) const {
@@ -271,9 +285,7 @@ int reseed_sparse_faces(const Growth& growth, const std::vector<int>& order, Can
       const int f = order[cursor++];
       if (boxes_covering[f] >= options.reseed_below) continue;
       ++seeded;
-      for (Seed& s :
-           face_seeds(growth.mesh, f, {growth.obstacles, growth.limits, options.exact.min_step}))
-        batch.push_back(std::move(s));
+      for (Seed& s : face_seeds(growth.mesh, f, growth.seed_rules())) batch.push_back(std::move(s));
     }
     const std::size_t from = result.boxes.size();
     growth.grow(batch, result);
@@ -329,6 +341,29 @@ void split_candidates_into_patches(Candidates& candidates, const CoverageIndex& 
   candidates.covered_faces = std::move(covered);
 }
 
+// Moves candidate faces off the planes of concave contacts where that keeps each box valid and
+// covering what it covered, so that no block is pinched where the surface touches a box plane.
+void clear_candidate_contacts(Candidates& candidates, const ConcaveContacts& contacts,
+                              const CoverageIndex& coverage, const SizeLimits& limits) {
+  if (contacts.size() == 0) return;
+  const double clearance = contact_clearance * limits.domain.diagonal();
+  std::vector<char> cleared(candidates.boxes.size(), 0);
+  tbb::parallel_for(0, static_cast<int>(candidates.boxes.size()), [&](int i) {
+    CandidateBox& c = candidates.boxes[i];
+    const Box moved =
+        clear_contacts(c.box, c.direction, contacts,
+                       candidates.obstacles[static_cast<int>(c.direction)], limits, clearance);
+    if (moved == c.box) return;
+    std::vector<int> covered = coverage.covered_faces(moved);
+    const std::vector<int>& before = candidates.covered_faces[i];
+    if (!std::includes(covered.begin(), covered.end(), before.begin(), before.end())) return;
+    c.box = moved;
+    candidates.covered_faces[i] = std::move(covered);
+    cleared[i] = 1;
+  });
+  candidates.stats.cleared_boxes = static_cast<int>(std::count(cleared.begin(), cleared.end(), 1));
+}
+
 void check_reseed_below(const GrowOptions& options) {
   if (options.reseed_below < 0 || options.reseed_below > 1000) {
     throw UsageError("grow: reseed_below must be 0..1000, got " +
@@ -363,6 +398,8 @@ GrowthSurface prepare_growth(const Mesh& mesh, const GrowOptions& options,
   refine_until_seedable(surface.mesh, surface.obstacles, options, limits, deep_points,
                         surface.stats);
   surface.neighbours = face_neighbours(surface.mesh);
+  surface.contacts = ConcaveContacts(surface.mesh);
+  surface.stats.concave_contacts = static_cast<int>(surface.contacts.size());
   return surface;
 }
 
@@ -392,14 +429,12 @@ Candidates grow_candidates(const GrowthSurface& surface, const GrowOptions& opti
   const CoverageIndex& coverage = shared_coverage ? *shared_coverage : *own_coverage;
   const std::vector<int> order =
       seed_order(static_cast<int>(mesh.faces.size()), options.random_seed);
-  const Growth growth{mesh, obstacles, limits, coverage, options, fields};
+  const Growth growth{mesh, obstacles, limits, coverage, options, fields, surface.contacts};
   std::vector<char> covered(mesh.faces.size(), 0);
   count_start(counter, static_cast<std::int64_t>(mesh.faces.size()), "faces covered");
   for (std::size_t cursor = 0; cursor < order.size();) {
     const std::size_t first = result.boxes.size();
-    growth.grow(next_batch(mesh, {obstacles, limits, options.exact.min_step}, order, cursor,
-                           covered, options),
-                result);
+    growth.grow(next_batch(mesh, growth.seed_rules(), order, cursor, covered, options), result);
     for (std::size_t i = first; i < result.boxes.size(); ++i) {
       for (int f : result.covered_faces[i]) {
         count_add(counter, covered[f] ? 0 : 1);
@@ -420,6 +455,8 @@ Candidates grow_candidates(const GrowthSurface& surface, const GrowOptions& opti
     split_candidates_into_patches(result, coverage, surface.neighbours);
     remove_duplicates(result);
   }
+  clear_candidate_contacts(result, surface.contacts, coverage, limits);
+  remove_duplicates(result);
   return result;
 }
 

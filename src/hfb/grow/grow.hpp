@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "hfb/core/progress.hpp"
+#include "hfb/grow/contacts.hpp"
 #include "hfb/grow/coverage.hpp"
 #include "hfb/grow/exact_growth.hpp"
 #include "hfb/grow/paper_growth.hpp"
@@ -68,6 +69,8 @@ struct GrowStats {
   int shrunk_boxes = 0;       ///< boxes the exact check had to shrink
   int reseeded_faces = 0;     ///< faces seeded again by the second pass (reseed_below)
   int patch_splits = 0;       ///< extra boxes made by splitting boxes into surface pieces
+  int concave_contacts = 0;   ///< concave contacts of the surface (contacts.hpp)
+  int cleared_boxes = 0;      ///< candidates moved off contact planes after growth (seeds aside)
 };
 
 /// Per direction (indexed by Direction), what a box milled along it must not contain.
@@ -91,6 +94,7 @@ struct GrowthSurface {
   Mesh mesh;                                   ///< the input, after any refinement
   ObstacleSets obstacles;                      ///< for `mesh`
   std::vector<std::array<int, 3>> neighbours;  ///< face_neighbours(mesh)
+  ConcaveContacts contacts;                    ///< of `mesh`
   GrowStats stats;                             ///< the refinement's figures
 };
 
