@@ -72,7 +72,8 @@ TEST_P(GeneratedShape, DecomposesIntoValidBlocks) {
 
 INSTANTIATE_TEST_SUITE_P(Shapes, GeneratedShape,
                          ::testing::Values("box", "l-shape", "stairs", "holed-slab", "hollow-box",
-                                           "sphere", "torus", "mushroom", "spiky-cube", "blob"),
+                                           "sphere", "hollow-sphere", "torus", "mushroom",
+                                           "spiky-cube", "blob"),
                          [](const auto& info) {
                            std::string name = info.param;
                            std::erase(name, '-');

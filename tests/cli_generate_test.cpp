@@ -40,7 +40,7 @@ TEST(CliGenerate, ListsShapesAndParameters) {
   const auto result = run_cli({"generate", "--list"});
   EXPECT_EQ(result.exit_code, 0) << result.err;
   for (const char* name : {"box:", "l-shape:", "stairs:", "mushroom:", "holed-slab:", "hollow-box:",
-                           "spiky-cube:", "sphere:", "torus:", "blob:"}) {
+                           "spiky-cube:", "sphere:", "hollow-sphere:", "torus:", "blob:"}) {
     EXPECT_NE(result.out.find(name), std::string::npos) << name;
   }
   EXPECT_NE(result.out.find("spike_height (default 1)"), std::string::npos) << result.out;

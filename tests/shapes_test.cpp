@@ -140,6 +140,8 @@ std::vector<ShapeCase> shape_cases() {
       // An inscribed polyhedron: smaller than the sphere by O(edge^2).
       {"sphere", [] { return shapes::sphere({.radius = 1.5, .subdivisions = 2}); }, 0,
        4.0 / 3.0 * pi * std::pow(1.5, 3), 4.0 * pi * 1.5 * 1.5, 0.04, 40.0},
+      {"hollow_sphere", [] { return shapes::hollow_sphere(); }, 0,
+       4.0 / 3.0 * pi * (1.0 - std::pow(0.6, 3)), 4.0 * pi * (1.0 + 0.6 * 0.6), 0.04, 40.0, 2},
       // 24 segments around the tube lose about (2 pi / 24)^2 / 6 of the volume.
       {"torus",
        [] {
@@ -334,9 +336,9 @@ TEST(Registry, ListsEveryShapeWithItsDefaults) {
     EXPECT_FALSE(info.parameters.empty()) << info.name;
   }
   EXPECT_EQ(names, (std::vector<std::string>{"box", "l-shape", "stairs", "mushroom", "holed-slab",
-                                             "hollow-box", "spiky-cube", "sphere", "noisy-sphere",
-                                             "torus", "blob"}));
-  const auto torus = shapes::list_shapes()[9];
+                                             "hollow-box", "spiky-cube", "sphere", "hollow-sphere",
+                                             "noisy-sphere", "torus", "blob"}));
+  const auto torus = shapes::list_shapes()[10];
   ASSERT_EQ(torus.parameters.size(), 4u);
   EXPECT_EQ(torus.parameters[1].name, "minor_radius");
   EXPECT_EQ(torus.parameters[1].default_value, "0.35");

@@ -176,6 +176,13 @@ const std::vector<Entry>& entries() {
                                 {field("radius", &SphereOptions::radius, "model units, (0, 1e6]"),
                                  field("subdivisions", &SphereOptions::subdivisions, "[0, 9]")},
                                 &sphere),
+      make_entry<HollowSphereOptions>(
+          "hollow-sphere", "sphere around a spherical cavity (two components)",
+          {field("radius", &HollowSphereOptions::radius, "model units, (0, 1e6]"),
+           field("cavity_radius", &HollowSphereOptions::cavity_radius, "model units, (0, radius)"),
+           field("subdivisions", &HollowSphereOptions::subdivisions,
+                 "of both icospheres (40 * 4^subdivisions faces), [0, 9]")},
+          &hollow_sphere),
       make_entry<NoisySphereOptions>(
           "noisy-sphere",
           "icosphere with every vertex moved along its normal by a random amount (high-frequency "

@@ -96,6 +96,22 @@ Mesh sphere(const SphereOptions& o) {
   return mesh;
 }
 
+Mesh hollow_sphere(const HollowSphereOptions& o) {
+  require_positive("hollow-sphere", "radius", o.radius);
+  require(o.cavity_radius > 0.0 && o.cavity_radius < o.radius, "hollow-sphere", "cavity_radius",
+          o.cavity_radius, "in (0, radius) model units");
+  require_in("hollow-sphere", "subdivisions", o.subdivisions, 0, 9);
+  Mesh mesh = sphere({o.radius, o.subdivisions});
+  const Mesh cavity = sphere({o.cavity_radius, o.subdivisions});
+  const int offset = static_cast<int>(mesh.vertices.size());
+  mesh.vertices.insert(mesh.vertices.end(), cavity.vertices.begin(), cavity.vertices.end());
+  // Reversed: the cavity's wall faces into the cavity, away from the material.
+  for (const Triangle& t : cavity.faces) {
+    mesh.faces.push_back({t[0] + offset, t[2] + offset, t[1] + offset});
+  }
+  return mesh;
+}
+
 Mesh torus(const TorusOptions& o) {
   require_positive("torus", "major_radius", o.major_radius);
   require(o.minor_radius > 0.0 && o.minor_radius < o.major_radius, "torus", "minor_radius",

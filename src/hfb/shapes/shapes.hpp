@@ -98,6 +98,16 @@ struct SphereOptions {
 };
 Mesh sphere(const SphereOptions& options = {});
 
+/// A sphere around a concentric spherical cavity, both icospheres like `sphere` (two
+/// components, 40 * 4^subdivisions faces; the cavity's wall faces into the cavity). Each has a
+/// vertex on every axis, where the planes through the cavity's extremes touch it.
+struct HollowSphereOptions {
+  double radius = 1.0;         ///< model units, (0, 1e6]
+  double cavity_radius = 0.6;  ///< model units, (0, radius)
+  int subdivisions = 2;        ///< of both icospheres, [0, 9]
+};
+Mesh hollow_sphere(const HollowSphereOptions& options = {});
+
 /// A torus (genus 1) around the z axis, centred at the origin.
 struct TorusOptions {
   double major_radius = 1.0;   ///< centre of the tube to the z axis, model units, (0, 1e6]
