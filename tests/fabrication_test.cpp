@@ -327,46 +327,82 @@ TEST(AssemblySweep, NeighboursBesideOrBelowDoNotBlock) {
                                 tolerance));
 }
 
-TEST(AssemblyPlan, ReordersStackedSlabsProcessedOutOfOrder) {
-  // Three slabs stacked along z, all milled along +z; processed middle last, so that the
-  // inverse processing order (middle, top, bottom) leaves the bottom slab under the others.
+TEST(AssemblySweep, SlidingSurfaceFirstIsTheSweepAlongTheOtherWay) {
+  const Mesh block = box_mesh(Vec3(0, 0, 1), Vec3(1, 1, 2));
+  const Mesh below = box_mesh(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  const Mesh above = box_mesh(Vec3(0, 0, 2), Vec3(1, 1, 3));
+  const double tolerance = 1e-9;
+  // Milled along +z: base first it comes down from above, surface first up from below.
+  EXPECT_TRUE(blocks_insertion(block, Direction::pos_z, above, tolerance));
+  EXPECT_FALSE(blocks_insertion(block, Direction::pos_z, below, tolerance));
+  EXPECT_TRUE(blocks_insertion(block, Direction::neg_z, below, tolerance));
+  EXPECT_FALSE(blocks_insertion(block, Direction::neg_z, above, tolerance));
+}
+
+TEST(AssemblyPlan, ALidSlidesInSurfaceFirstWhenItsBaseSideIsTaken) {
+  // Two slabs milled along +z, the bottom one processed first: the inverse processing order
+  // places the top one first, and the bottom one then comes up from below, surface first.
   const std::vector<Block> blocks = {
       block(box_mesh(Vec3(0, 0, 0), Vec3(2, 2, 1)), Direction::pos_z, 0),
+      block(box_mesh(Vec3(0, 0, 1), Vec3(2, 2, 2)), Direction::pos_z, 1)};
+  const AssemblyPlan plan = plan_assembly(blocks, 1e-9);
+  ASSERT_EQ(plan.order.size(), 2u);
+  EXPECT_EQ(plan.order[0].block, 1);
+  EXPECT_EQ(plan.order[0].insertion, Direction::neg_z);  // nothing placed: base first
+  EXPECT_EQ(plan.order[1].block, 0);
+  EXPECT_EQ(plan.order[1].insertion, Direction::pos_z);
+  EXPECT_TRUE(plan.collision_free());
+}
+
+TEST(AssemblyPlan, ReordersStackedSlabsProcessedOutOfOrder) {
+  // Three slabs stacked along z, all milled along +z; processed middle first and bottom last,
+  // so that the inverse processing order (bottom, top, middle) leaves the middle slab between
+  // the others, blocked from above and from below.
+  const std::vector<Block> blocks = {
+      block(box_mesh(Vec3(0, 0, 0), Vec3(2, 2, 1)), Direction::pos_z, 2),
       block(box_mesh(Vec3(0, 0, 2), Vec3(2, 2, 3)), Direction::pos_z, 1),
-      block(box_mesh(Vec3(0, 0, 1), Vec3(2, 2, 2)), Direction::pos_z, 2)};
+      block(box_mesh(Vec3(0, 0, 1), Vec3(2, 2, 2)), Direction::pos_z, 0)};
   const AssemblyPlan plan = plan_assembly(blocks, 1e-9);
   ASSERT_EQ(plan.inverse_processing.size(), 3u);
-  EXPECT_EQ(plan.inverse_processing[0].block, 2);
+  EXPECT_EQ(plan.inverse_processing[0].block, 0);
   EXPECT_EQ(plan.inverse_processing[1].block, 1);
   EXPECT_TRUE(plan.inverse_processing[1].blocked_by.empty());
-  EXPECT_EQ(plan.inverse_processing[2].block, 0);
-  EXPECT_EQ(plan.inverse_processing[2].blocked_by, (std::vector<int>{2, 1}));
+  EXPECT_EQ(plan.inverse_processing[2].block, 2);
+  EXPECT_EQ(plan.inverse_processing[2].insertion, Direction::neg_z);  // a tie: base first
+  EXPECT_EQ(plan.inverse_processing[2].blocked_by, (std::vector<int>{1}));
   ASSERT_EQ(plan.order.size(), 3u);
   EXPECT_EQ(plan.order[0].block, 0);
   EXPECT_EQ(plan.order[1].block, 2);
   EXPECT_EQ(plan.order[2].block, 1);
+  for (const AssemblyStep& step : plan.order) EXPECT_EQ(step.insertion, Direction::neg_z);
   EXPECT_TRUE(plan.collision_free());
 }
 
 TEST(AssemblyPlan, ReportsABlockLockedBetweenOthers) {
-  // An L-shaped block milled along +z and a block milled along +x in its notch: each is in the
-  // other's way, whichever goes first.
-  const Mesh l_block =
-      joined(box_mesh(Vec3(0, 0, 0), Vec3(2, 1, 1)), box_mesh(Vec3(1, 0, 1), Vec3(2, 1, 2)));
-  const std::vector<Block> blocks = {
-      block(l_block, Direction::pos_z, 1),
-      block(box_mesh(Vec3(0, 0, 1), Vec3(1, 1, 2)), Direction::pos_x, 0)};
+  // A U milled along +z and, milled along +x, a block in its channel with a second part under
+  // the U's bar: whichever goes first, the other is in its way both down and up its axis.
+  const Mesh bar_and_left =
+      joined(box_mesh(Vec3(0, 0, 0), Vec3(3, 1, 1)), box_mesh(Vec3(0, 0, 1), Vec3(1, 1, 2)));
+  const Mesh u = joined(bar_and_left, box_mesh(Vec3(2, 0, 1), Vec3(3, 1, 2)));
+  const Mesh inside_and_under =
+      joined(box_mesh(Vec3(1, 0, 1), Vec3(2, 1, 2)), box_mesh(Vec3(1, 0, -1), Vec3(2, 1, 0)));
+  const std::vector<Block> blocks = {block(u, Direction::pos_z, 1),
+                                     block(inside_and_under, Direction::pos_x, 0)};
   const AssemblyPlan plan = plan_assembly(blocks, 1e-9);
   EXPECT_FALSE(plan.collision_free());
   ASSERT_EQ(plan.order.size(), 2u);
   EXPECT_EQ(plan.order[0].block, 0);  // the inverse processing order is kept
   EXPECT_EQ(plan.order[1].blocked_by, (std::vector<int>{0}));
-  // Without the notch's overhang, the same pair assembles: the +x block first, then the L.
+  // Without the part under the bar the pair assembles: the block first (once the U is in
+  // place, an upright is in its way either way), then the U up from below, surface first.
   const std::vector<Block> open = {
-      block(box_mesh(Vec3(0, 0, 0), Vec3(2, 1, 1)), Direction::pos_z, 1), blocks[1]};
+      blocks[0], block(box_mesh(Vec3(1, 0, 1), Vec3(2, 1, 2)), Direction::pos_x, 0)};
   const AssemblyPlan open_plan = plan_assembly(open, 1e-9);
   EXPECT_TRUE(open_plan.collision_free());
-  EXPECT_EQ(open_plan.order[0].block, 0);
+  ASSERT_EQ(open_plan.order.size(), 2u);
+  EXPECT_EQ(open_plan.order[0].block, 1);
+  EXPECT_EQ(open_plan.order[1].block, 0);
+  EXPECT_EQ(open_plan.order[1].insertion, Direction::pos_z);
 }
 
 TEST(FabricationFiles, ReportTheBlockThatDoesNotFitTheChamberAndTheAssemblyOrder) {
@@ -388,12 +424,13 @@ TEST(FabricationFiles, ReportTheBlockThatDoesNotFitTheChamberAndTheAssemblyOrder
   EXPECT_EQ(manifest["chamber"]["not_fitting"][0]["block"], 1);
   EXPECT_TRUE(manifest["blocks"][0]["fabrication"]["fits_chamber"].get<bool>());
   EXPECT_FALSE(manifest["blocks"][1]["fabrication"]["fits_chamber"].get<bool>());
-  // Processed bottom first, so the inverse order puts the top slab first: reordered.
-  EXPECT_EQ(manifest["assembly"]["order"], nlohmann::json::array({0, 1}));
-  EXPECT_TRUE(manifest["assembly"]["reordered"].get<bool>());
+  // Processed bottom first, so the inverse order puts the top slab first; the bottom one then
+  // comes up from below, surface first.
+  EXPECT_EQ(manifest["assembly"]["order"], nlohmann::json::array({1, 0}));
+  EXPECT_FALSE(manifest["assembly"]["reordered"].get<bool>());
   EXPECT_TRUE(manifest["assembly"]["collision_free"].get<bool>());
-  EXPECT_EQ(manifest["assembly"]["inverse_processing_order"][1]["blocked_by"],
-            nlohmann::json::array({1}));
+  EXPECT_EQ(manifest["blocks"][0]["fabrication"]["insertion_direction"], "+z");
+  EXPECT_EQ(manifest["blocks"][1]["fabrication"]["insertion_direction"], "-z");
   for (const char* file : {"fabrication/block-00.stl", "fabrication/block-01-height.png",
                            "fabrication/block-01-height.json", "assembly.3mf", "assembly.glb"})
     EXPECT_TRUE(fs::is_regular_file(dir / file)) << file;

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numeric>
 
+#include <tbb/parallel_for.h>
+
 #include "hfb/export/fabrication_pose.hpp"
 
 namespace hfb {
@@ -122,10 +124,13 @@ class FacetGrid {
   bool any_near(const Box& box, Visit visit) const {
     if (facets_.empty()) return false;
     const auto [x0, x1, y0, y1] = range(box);
-    for (int x = x0; x <= x1; ++x)
-      for (int y = y0; y <= y1; ++y)
-        for (int i : buckets_[x * cells_ + y])
+    for (int x = x0; x <= x1; ++x) {
+      for (int y = y0; y <= y1; ++y) {
+        for (int i : buckets_[x * cells_ + y]) {
           if (visit(facets_[i])) return true;
+        }
+      }
+    }
     return false;
   }
 
@@ -157,29 +162,53 @@ std::vector<int> inverse_processing_order(const std::vector<Block>& blocks) {
   return order;
 }
 
-// blocked[a][p]: a cannot slide in once p is in place.
-std::vector<std::vector<bool>> blocking_pairs(const std::vector<Block>& blocks, double tolerance) {
+// [a][p]: a cannot slide in along -d (base first), or along +d (surface first), once p is in
+// place; and per block the way fewer blocks are in (base first on ties), which orders them.
+struct Blocking {
+  std::vector<std::vector<bool>> base_first, surface_first, fewer;
+};
+
+Blocking blocking_pairs(const std::vector<Block>& blocks, double tolerance) {
   const std::size_t n = blocks.size();
-  std::vector<std::vector<bool>> blocked(n, std::vector<bool>(n, false));
-  for (std::size_t a = 0; a < n; ++a) {
+  const std::vector<std::vector<bool>> none(n, std::vector<bool>(n, false));
+  Blocking result{none, none, {}};
+  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t a) {
+    const Direction d = blocks[a].direction;
     for (std::size_t p = 0; p < n; ++p) {
       if (a == p) continue;
-      blocked[a][p] =
-          blocks_insertion(blocks[a].mesh, blocks[a].direction, blocks[p].mesh, tolerance);
+      result.base_first[a][p] = blocks_insertion(blocks[a].mesh, d, blocks[p].mesh, tolerance);
+      result.surface_first[a][p] =
+          blocks_insertion(blocks[a].mesh, opposite(d), blocks[p].mesh, tolerance);
     }
+  });
+  const auto count = [](const std::vector<bool>& v) {
+    return std::count(v.begin(), v.end(), true);
+  };
+  for (std::size_t a = 0; a < n; ++a) {
+    const bool flip = count(result.surface_first[a]) < count(result.base_first[a]);
+    result.fewer.push_back(flip ? result.surface_first[a] : result.base_first[a]);
   }
-  return blocked;
+  return result;
 }
 
-std::vector<AssemblyStep> steps(const std::vector<int>& sequence,
-                                const std::vector<std::vector<bool>>& blocked) {
+// The blocks placed before each one of `sequence` that are in its way: base first when none
+// is, else surface first when none is, else the way fewer are in (base first on ties).
+std::vector<AssemblyStep> steps(const std::vector<int>& sequence, const std::vector<Block>& blocks,
+                                const Blocking& blocking) {
   std::vector<AssemblyStep> result;
   for (std::size_t k = 0; k < sequence.size(); ++k) {
-    AssemblyStep step{sequence[k], {}};
+    const int a = sequence[k];
+    std::vector<int> base_first, surface_first;
     for (std::size_t j = 0; j < k; ++j) {
-      if (blocked[sequence[k]][sequence[j]]) step.blocked_by.push_back(sequence[j]);
+      if (blocking.base_first[a][sequence[j]]) base_first.push_back(sequence[j]);
+      if (blocking.surface_first[a][sequence[j]]) surface_first.push_back(sequence[j]);
     }
-    result.push_back(step);
+    const Direction d = blocks[a].direction;
+    if (surface_first.size() < base_first.size()) {
+      result.push_back({a, d, std::move(surface_first)});
+    } else {
+      result.push_back({a, opposite(d), std::move(base_first)});
+    }
   }
   return result;
 }
@@ -245,11 +274,11 @@ bool AssemblyPlan::collision_free() const {
 
 AssemblyPlan plan_assembly(const std::vector<Block>& blocks, double tolerance) {
   const std::vector<int> preferred = inverse_processing_order(blocks);
-  const auto blocked = blocking_pairs(blocks, tolerance);
+  const Blocking blocking = blocking_pairs(blocks, tolerance);
   AssemblyPlan plan;
   plan.tolerance = tolerance;
-  plan.inverse_processing = steps(preferred, blocked);
-  plan.order = steps(topological_order(preferred, blocked), blocked);
+  plan.inverse_processing = steps(preferred, blocks, blocking);
+  plan.order = steps(topological_order(preferred, blocking.fewer), blocks, blocking);
   return plan;
 }
 

@@ -164,7 +164,7 @@ std::vector<std::string> plan(const Decomposition& d, const std::vector<Posed>& 
   json order = json::array();
   for (std::size_t k = 0; k < assembly.order.size(); ++k) {
     const AssemblyStep& s = assembly.order[k];
-    const Direction insertion = opposite(d.blocks.blocks[s.block].direction);
+    const Direction insertion = s.insertion;
     json& entry = manifest["blocks"][s.block]["fabrication"];
     entry["assembly_step"] = k;
     entry["insertion_direction"] = std::string(to_string(insertion));
