@@ -47,6 +47,7 @@ struct Settings {
   int orientations = 1;                  ///< --orientations of decompose, 1..13
   int turned = 0;                        ///< generated shapes with random parameters, turned
   int first_turned = 1;                  ///< number (and seed) of the first of them, >= 1
+  bool turned_cavities = false;          ///< the turned shapes are shapes with cavities
   double overhang_degrees = 0.0;         ///< --overhang of decompose, degrees [0, 89]
   bool height_limits = true;             ///< false: every run without a height limit
   fs::path hfblocks = HFB_CLI_PATH;      ///< the CLI binary
@@ -249,42 +250,60 @@ struct TurnedShape {
   std::map<std::string, std::string> parameters;
 };
 
-TurnedShape draw_shape(hfb::SplitMix64& rng) {
-  const auto integer = [&](int lo, int hi) {
+// Parameter values drawn uniformly, as text for `generate -p`.
+struct ParameterDraw {
+  hfb::SplitMix64& rng;
+
+  [[nodiscard]] std::string integer(int lo, int hi) const {
     return std::to_string(lo + static_cast<int>(rng.below(hi - lo + 1)));
-  };
-  const auto real = [&](double lo, double hi) {
+  }
+  [[nodiscard]] std::string real(double lo, double hi) const {
     std::ostringstream text;
     text.precision(3);
     text << lo + (hi - lo) * rng.uniform();
     return text.str();
-  };
+  }
+};
+
+TurnedShape draw_shape(hfb::SplitMix64& rng) {
+  const ParameterDraw draw{rng};
   switch (rng.below(9)) {
     case 0:
-      return {"sphere", {{"subdivisions", integer(2, 4)}}};
+      return {"sphere", {{"subdivisions", draw.integer(2, 4)}}};
     case 1:
       return {"noisy-sphere",
-              {{"subdivisions", integer(2, 4)},
-               {"seed", integer(0, 99999)},
-               {"amplitude", real(0.0, 0.25)}}};
+              {{"subdivisions", draw.integer(2, 4)},
+               {"seed", draw.integer(0, 99999)},
+               {"amplitude", draw.real(0.0, 0.25)}}};
     case 2:
       return {"torus",
-              {{"minor_radius", real(0.2, 0.7)},
-               {"major_segments", integer(12, 72)},
-               {"minor_segments", integer(6, 24)}}};
+              {{"minor_radius", draw.real(0.2, 0.7)},
+               {"major_segments", draw.integer(12, 72)},
+               {"minor_segments", draw.integer(6, 24)}}};
     case 3:
-      return {"blob", {{"seed", integer(0, 99999)}, {"resolution", integer(12, 40)}}};
+      return {"blob", {{"seed", draw.integer(0, 99999)}, {"resolution", draw.integer(12, 40)}}};
     case 4:
-      return {"mushroom", {{"dome_height", real(0.0, 0.4)}, {"resolution", integer(6, 24)}}};
+      return {"mushroom",
+              {{"dome_height", draw.real(0.0, 0.4)}, {"resolution", draw.integer(6, 24)}}};
     case 5:
-      return {"stairs", {{"steps", integer(1, 7)}, {"resolution", integer(6, 24)}}};
+      return {"stairs", {{"steps", draw.integer(1, 7)}, {"resolution", draw.integer(6, 24)}}};
     case 6:
-      return {"l-shape", {{"thickness", real(0.2, 0.8)}, {"resolution", integer(6, 24)}}};
+      return {"l-shape", {{"thickness", draw.real(0.2, 0.8)}, {"resolution", draw.integer(6, 24)}}};
     case 7:
-      return {"holed-slab", {{"holes", integer(1, 5)}, {"resolution", integer(16, 44)}}};
+      return {"holed-slab", {{"holes", draw.integer(1, 5)}, {"resolution", draw.integer(16, 44)}}};
     default:
-      return {"spiky-cube", {{"spikes", integer(1, 3)}, {"resolution", integer(6, 16)}}};
+      return {"spiky-cube", {{"spikes", draw.integer(1, 3)}, {"resolution", draw.integer(6, 16)}}};
   }
+}
+
+// A shape with cavities and parameters drawn for a turned case (--turned-cavities).
+TurnedShape draw_shape_with_cavities(hfb::SplitMix64& rng) {
+  const ParameterDraw draw{rng};
+  if (rng.below(2) == 0) {
+    return {"hollow-box", {{"wall", draw.real(0.15, 0.85)}, {"resolution", draw.integer(2, 12)}}};
+  }
+  return {"hollow-sphere",
+          {{"cavity_radius", draw.real(0.2, 0.85)}, {"subdivisions", draw.integer(1, 3)}}};
 }
 
 // `s.turned` cases that no model on the project's machine resembles by construction: a
@@ -296,7 +315,7 @@ std::vector<Job> turned_jobs(const Settings& s) {
   std::vector<Job> jobs;
   for (int k = s.first_turned; k < s.first_turned + s.turned; ++k) {
     hfb::SplitMix64 rng(static_cast<std::uint64_t>(k));
-    const TurnedShape shape = draw_shape(rng);
+    const TurnedShape shape = s.turned_cavities ? draw_shape_with_cavities(rng) : draw_shape(rng);
     const std::string name = "turned " + std::to_string(k) + " " + shape.name;
     if (!selected(s, name)) continue;
     std::ostringstream angles;
@@ -616,6 +635,9 @@ int run_command_line(int argc, char** argv) {
                  "Number (and seed) of the first turned shape: cases K..K+N-1, 1..100000")
       ->check(CLI::Range(1, 100000))
       ->default_str("1");
+  app.add_flag("--turned-cavities", s.turned_cavities,
+               "The turned shapes are shapes with cavities (hollow box, hollow sphere), drawn "
+               "the same way");
   app.add_option("--overhang", s.overhang_degrees,
                  "decompose --overhang DEG: the overhang allowed (validated with it), [0, 89]; "
                  "shows what the paper's tolerance buys")

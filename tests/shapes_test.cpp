@@ -320,6 +320,10 @@ TEST(Shapes, OutOfRangeOptionsAreUsageErrors) {
   EXPECT_THROW(shapes::spiky_cube({.spike_base = 1.0}), UsageError);
   EXPECT_THROW(shapes::sphere({.subdivisions = 10}), UsageError);
   EXPECT_THROW(shapes::torus({.minor_radius = 1.0}), UsageError);
+  EXPECT_THROW(shapes::hollow_sphere({.cavity_radius = 1.0}), UsageError);
+  // An icosahedron's faces come within 0.795 of its centre: a cavity of 0.8 would cross them.
+  EXPECT_THROW(shapes::hollow_sphere({.cavity_radius = 0.8, .subdivisions = 0}), UsageError);
+  EXPECT_NO_THROW(shapes::hollow_sphere({.cavity_radius = 0.79, .subdivisions = 0}));
   EXPECT_THROW(shapes::blob({.thickness = std::nan("")}), UsageError);
   try {
     shapes::l_shape({.thickness = 2.0});

@@ -179,7 +179,8 @@ const std::vector<Entry>& entries() {
       make_entry<HollowSphereOptions>(
           "hollow-sphere", "sphere around a spherical cavity (two components)",
           {field("radius", &HollowSphereOptions::radius, "model units, (0, 1e6]"),
-           field("cavity_radius", &HollowSphereOptions::cavity_radius, "model units, (0, radius)"),
+           field("cavity_radius", &HollowSphereOptions::cavity_radius,
+                 "model units, (0, the outer faces' least distance to the centre)"),
            field("subdivisions", &HollowSphereOptions::subdivisions,
                  "of both icospheres (40 * 4^subdivisions faces), [0, 9]")},
           &hollow_sphere),

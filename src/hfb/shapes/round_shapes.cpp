@@ -1,4 +1,5 @@
 // Smooth shapes with analytic volumes: the icosphere and the torus.
+#include <algorithm>
 #include <cstdint>
 #include <map>
 #include <utility>
@@ -102,6 +103,14 @@ Mesh hollow_sphere(const HollowSphereOptions& o) {
           o.cavity_radius, "in (0, radius) model units");
   require_in("hollow-sphere", "subdivisions", o.subdivisions, 0, 9);
   Mesh mesh = sphere({o.radius, o.subdivisions});
+  // The cavity's vertices lie on its sphere: it must stay inside the outer faces' planes.
+  double inradius = o.radius;
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+    inradius = std::min(inradius, face_normal(mesh, f).dot(mesh.vertices[mesh.faces[f][0]]));
+  }
+  require(o.cavity_radius < inradius, "hollow-sphere", "cavity_radius", o.cavity_radius,
+          "below " + std::to_string(inradius) +
+              " model units, where the outer faces come closest to the centre");
   const Mesh cavity = sphere({o.cavity_radius, o.subdivisions});
   const int offset = static_cast<int>(mesh.vertices.size());
   mesh.vertices.insert(mesh.vertices.end(), cavity.vertices.begin(), cavity.vertices.end());

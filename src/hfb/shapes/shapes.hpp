@@ -102,9 +102,11 @@ Mesh sphere(const SphereOptions& options = {});
 /// components, 40 * 4^subdivisions faces; the cavity's wall faces into the cavity). Each has a
 /// vertex on every axis, where the planes through the cavity's extremes touch it.
 struct HollowSphereOptions {
-  double radius = 1.0;         ///< model units, (0, 1e6]
-  double cavity_radius = 0.6;  ///< model units, (0, radius)
-  int subdivisions = 2;        ///< of both icospheres, [0, 9]
+  double radius = 1.0;  ///< model units, (0, 1e6]
+  /// model units, (0, r): r is the outer faces' least distance to the centre (0.795 radius at
+  /// subdivisions 0, 0.98 at 2)
+  double cavity_radius = 0.6;
+  int subdivisions = 2;  ///< of both icospheres, [0, 9]
 };
 Mesh hollow_sphere(const HollowSphereOptions& options = {});
 
