@@ -1,7 +1,10 @@
 #include "hfb/resolve/improve.hpp"
 
 #include <algorithm>
+#include <map>
+#include <numeric>
 #include <optional>
+#include <utility>
 
 #include "hfb/core/box_set_key.hpp"
 
@@ -182,13 +185,12 @@ bool valid_after_change(const std::vector<ResolvedBox>& order, int p, int first,
   return true;
 }
 
-// A changed order with the tallies, before and after, of the positions the change affects.
-struct Candidate {
+// The tallies, before and after a change, of the positions the change affects.
+struct Gain {
   Tally before, after;
-  std::vector<ResolvedBox> order;
 
   // More blocks saved, then more poor blocks saved, then the larger smallest block.
-  [[nodiscard]] bool better_than(const Candidate& other) const {
+  [[nodiscard]] bool better_than(const Gain& other) const {
     const int saved = before.pieces - after.pieces;
     const int other_saved = other.before.pieces - other.after.pieces;
     if (saved != other_saved) return saved > other_saved;
@@ -197,6 +199,11 @@ struct Candidate {
     if (mended != other_mended) return mended > other_mended;
     return after.smallest > other.after.smallest;
   }
+};
+
+// A changed order and its gain.
+struct Candidate : Gain {
+  std::vector<ResolvedBox> order;
 };
 
 // The best kept move of the poor block at p ahead of an earlier box it overlaps. `measures`
@@ -217,7 +224,7 @@ std::optional<Candidate> best_raise(const std::vector<ResolvedBox>& order, int p
     if (context.checks != nullptr && !memo.box_valid_at(moved, q)) continue;
     const Tally before = tally_near(measures, q, v.box, context.thresholds);
     const Tally after = tally_near(moved, q, v.box, memo);
-    Candidate c{before, after, std::move(moved)};
+    Candidate c{{before, after}, std::move(moved)};
     if (after.improves_on(before) && (!best || c.better_than(*best))) best = std::move(c);
   }
   return best;
@@ -269,16 +276,32 @@ bool keeps_coverage(const std::vector<ResolvedBox>& order, int i, int j, const B
   return true;
 }
 
+// Boxes i < j of `order` replaced by `merged`, placed at `at` (i, or j - 1 once j is gone).
+std::vector<ResolvedBox> merged_order(const std::vector<ResolvedBox>& order, int i, int j,
+                                      const Box& merged, int at) {
+  std::vector<ResolvedBox> result = order;
+  result.erase(result.begin() + j);
+  result[i].box = merged;
+  std::rotate(result.begin() + i, result.begin() + i + 1, result.begin() + at + 1);
+  return result;
+}
+
+// The best kept merge of a pair: the merged box, where it goes, and the gain.
+struct MergeTry : Gain {
+  Box merged;
+  bool at_j = false;  ///< placed where j was (j - 1 once j is gone), else where i was
+};
+
 // Boxes i < j replaced, at i's place or at j's, by their bounding box (the higher base lowered)
 // or by that box with the lower base raised (paper 4.4, post-processing). `measures` holds
 // those of `order`.
-std::optional<Candidate> best_merge_of(const std::vector<ResolvedBox>& order, int i, int j,
-                                       OrderMemo& memo, OrderMeasures& measures) {
+std::optional<MergeTry> best_merge_of(const std::vector<ResolvedBox>& order, int i, int j,
+                                      OrderMemo& memo, OrderMeasures& measures) {
   const ImproveContext& context = memo.context();
   const Box lowered = hull(order[i].box, order[j].box);
   const Box raised = raised_hull(order[i].box, order[j].box, order[i].direction);
   std::optional<Tally> before;  // tallied once a changed order is valid
-  std::optional<Candidate> best;
+  std::optional<MergeTry> best;
   std::vector<Box> shapes = {lowered};
   if (raised != lowered && (raised.extent().array() > 0.0).all() &&
       keeps_coverage(order, i, j, raised, *context.checks, measures.covering(*context.checks))) {
@@ -286,36 +309,85 @@ std::optional<Candidate> best_merge_of(const std::vector<ResolvedBox>& order, in
   }
   for (const Box& merged : shapes) {
     for (int at : {i, j - 1}) {
-      std::vector<ResolvedBox> candidate = order;
-      candidate.erase(candidate.begin() + j);
-      candidate[i].box = merged;
-      std::rotate(candidate.begin() + i, candidate.begin() + i + 1, candidate.begin() + at + 1);
+      const std::vector<ResolvedBox> candidate = merged_order(order, i, j, merged, at);
       if (!valid_after_change(candidate, at, i, {order[i].box, order[j].box}, memo)) continue;
       if (!before) before = tally_near(measures, i, lowered, context.thresholds);
       const Tally after = tally_near(candidate, i, lowered, memo);
-      Candidate c{*before, after, std::move(candidate)};
-      if (after.improves_on(*before) && (!best || c.better_than(*best))) best = std::move(c);
+      MergeTry c{{*before, after}, merged, at != i};
+      if (after.improves_on(*before) && (!best || c.better_than(*best))) best = c;
     }
   }
   return best;
 }
 
-std::optional<std::vector<ResolvedBox>> best_merge(const std::vector<ResolvedBox>& order,
-                                                   OrderMemo& memo) {
-  std::optional<Candidate> best;
-  OrderMeasures measures(order, memo);
-  for (int i = 0; i < static_cast<int>(order.size()); ++i) {
-    for (int j = i + 1; j < static_cast<int>(order.size()); ++j) {
-      if (order[i].direction != order[j].direction || !touch(order[i].box, order[j].box)) {
-        continue;
+// The merges tried, by the identities of the two boxes (positions move as boxes merge). A try
+// depends only on the boxes near the pair's bounding box (the conflicts, validity and measures
+// of boxes overlapping it, the coverage of faces in it), so after a merge only the tries near
+// it are made again; the others are as they would be now.
+class MergeTries {
+ public:
+  explicit MergeTries(std::size_t boxes) : ids_(boxes) { std::iota(ids_.begin(), ids_.end(), 0); }
+
+  // The best merge of `order` (whose boxes these are), each pair tried at most once until
+  // something near it changes; ties go to the first pair in the order, as when all are tried.
+  struct Best {
+    MergeTry merge;
+    int i, j;
+  };
+  std::optional<Best> best(const std::vector<ResolvedBox>& order, OrderMemo& memo) {
+    std::optional<Best> best;
+    OrderMeasures measures(order, memo);
+    for (int i = 0; i < static_cast<int>(order.size()); ++i) {
+      for (int j = i + 1; j < static_cast<int>(order.size()); ++j) {
+        if (order[i].direction != order[j].direction || !touch(order[i].box, order[j].box)) {
+          continue;
+        }
+        const auto key = std::pair{ids_[i], ids_[j]};
+        auto it = tried_.find(key);
+        if (it == tried_.end()) {
+          it = tried_.emplace(key, best_merge_of(order, i, j, memo, measures)).first;
+        }
+        const std::optional<MergeTry>& c = it->second;
+        if (c && (!best || c->better_than(best->merge))) best = Best{*c, i, j};
       }
-      std::optional<Candidate> c = best_merge_of(order, i, j, memo, measures);
-      if (c && (!best || c->better_than(*best))) best = std::move(c);
     }
+    return best;
   }
-  if (!best) return std::nullopt;
-  return std::move(best->order);
-}
+
+  // Applies `merge` to `order`; forgets the tries it may change.
+  void apply(std::vector<ResolvedBox>& order, const Best& merge) {
+    const int at = merge.merge.at_j ? merge.j - 1 : merge.i;
+    const std::vector<Box> changed = {order[merge.i].box, order[merge.j].box, merge.merge.merged};
+    const int gone_i = ids_[merge.i], gone_j = ids_[merge.j];
+    order = merged_order(order, merge.i, merge.j, merge.merge.merged, at);
+    ids_.erase(ids_.begin() + merge.j);
+    ids_[merge.i] = next_id_++;
+    std::rotate(ids_.begin() + merge.i, ids_.begin() + merge.i + 1, ids_.begin() + at + 1);
+    // Near the change: the boxes gone and the merged one, and every box whose earlier boxes
+    // they were or are.
+    std::vector<Box> near = changed;
+    for (const ResolvedBox& b : order) {
+      if (std::any_of(changed.begin(), changed.end(),
+                      [&](const Box& c) { return c.overlaps_interior(b.box); })) {
+        near.push_back(b.box);
+      }
+    }
+    std::vector<int> position(next_id_, -1);
+    for (int k = 0; k < static_cast<int>(ids_.size()); ++k) position[ids_[k]] = k;
+    std::erase_if(tried_, [&](const auto& entry) {
+      const auto [a, b] = entry.first;
+      if (a == gone_i || a == gone_j || b == gone_i || b == gone_j) return true;
+      const Box pair = hull(order[position[a]].box, order[position[b]].box);
+      return std::any_of(near.begin(), near.end(),
+                         [&](const Box& n) { return n.intersects(pair); });
+    });
+  }
+
+ private:
+  std::vector<int> ids_;  ///< per position of the order, the identity of its box
+  int next_id_ = static_cast<int>(ids_.size());
+  std::map<std::pair<int, int>, std::optional<MergeTry>> tried_;
+};
 
 int count_poor_blocks(const std::vector<ResolvedBox>& order, OrderMemo& memo) {
   Tally t;
@@ -345,8 +417,9 @@ int raise_poor_blocks(std::vector<ResolvedBox>& order, OrderMemo& memo) {
 
 int merge_same_direction(std::vector<ResolvedBox>& order, OrderMemo& memo) {
   int merges = 0;
-  while (std::optional<std::vector<ResolvedBox>> merged = best_merge(order, memo)) {
-    order = std::move(*merged);
+  MergeTries tries(order.size());
+  while (const std::optional<MergeTries::Best> best = tries.best(order, memo)) {
+    tries.apply(order, *best);
     ++merges;
   }
   return merges;
