@@ -370,6 +370,21 @@ TEST(Cavities, ASphereAroundASphericalCavityIsValid) {
   EXPECT_TRUE(d.validation->valid) << to_text(*d.validation);
 }
 
+// A turned hollow sphere (case 80 of the bench's cavity sweep): a triangle piece repeating a
+// vertex where a cut passed through it gave a cap a constraint from a vertex to itself, which
+// crashes CGAL's constrained triangulation (a segfault, its check being off in Release).
+// Zero-length edges are left out of the caps now; this seed order was the one that crashed.
+TEST(Cavities, ATurnedHollowSphereCutsWithoutCrashing) {
+  const Mesh turned = apply_rotation(shapes::hollow_sphere({1.0, 0.757, 2}),
+                                     parse_rotation("163,61,144"));
+  DecomposeOptions options;
+  options.candidate_sets = 1;
+  options.grow.random_seed = 11;
+  const Decomposition d = decompose(turned, options);
+  ASSERT_TRUE(d.validation);
+  EXPECT_GT(d.blocks.blocks.size(), 100U);
+}
+
 // A model with walls along the axes, turned in floating point: the orientation turns it back
 // and snaps its walls flat, so it decomposes strictly (before, rounding tilted them so that
 // no axis saw some faces, and the run stopped with exit 3).

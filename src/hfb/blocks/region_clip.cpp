@@ -534,6 +534,9 @@ class Clip {
       const int n = static_cast<int>(piece.vertices.size());
       for (int k = 0; k < n; ++k) {
         const int a = piece.vertices[k], b = piece.vertices[(k + 1) % n];
+        // A piece may repeat a vertex where a cut passed through it: no edge there (and a
+        // constraint from a vertex to itself crashes the triangulation).
+        if (a == b) continue;
         for (int axis = 0; axis < 3; ++axis) {
           const int c = pool_.code(a, axis);
           if (c % 2 != 0 || c < 0 || pool_.code(b, axis) != c) continue;
