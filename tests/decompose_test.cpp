@@ -375,8 +375,8 @@ TEST(Cavities, ASphereAroundASphericalCavityIsValid) {
 // crashes CGAL's constrained triangulation (a segfault, its check being off in Release).
 // Zero-length edges are left out of the caps now; this seed order was the one that crashed.
 TEST(Cavities, ATurnedHollowSphereCutsWithoutCrashing) {
-  const Mesh turned = apply_rotation(shapes::hollow_sphere({1.0, 0.757, 2}),
-                                     parse_rotation("163,61,144"));
+  const Mesh turned =
+      apply_rotation(shapes::hollow_sphere({1.0, 0.757, 2}), parse_rotation("163,61,144"));
   DecomposeOptions options;
   options.candidate_sets = 1;
   options.grow.random_seed = 11;
