@@ -443,11 +443,6 @@ std::vector<Corners> obstacle_triangles(const Mesh& mesh, Direction d) {
   return obstacles;
 }
 
-bool contains_box(const Box& outer, const Box& inner) {
-  return (outer.lo.array() <= inner.lo.array()).all() &&
-         (outer.hi.array() >= inner.hi.array()).all();
-}
-
 TEST(PaperGrowth, GrowsOverACubeFromItsTopWithinTheChamber) {
   const Mesh cube = box_mesh(Vec3(0, 0, 0), Vec3(2, 1, 1));
   const FieldSet fields = fine_fields(cube, 0.1);
@@ -468,7 +463,7 @@ TEST(PaperGrowth, GrowsOverACubeFromItsTopWithinTheChamber) {
       grow_paper(seed, Direction::pos_z, fields, set, chamber, {}, {GrowthOrder::even, 0.05, 0.25});
   EXPECT_FALSE(limited.shrunk);
   EXPECT_TRUE(chamber.admits(limited.box, Direction::pos_z));
-  EXPECT_TRUE(contains_box(limited.box, seed));
+  EXPECT_TRUE(limited.box.contains(seed));
   EXPECT_GT(limited.box.extent().x(), 0.9);
   EXPECT_LE(limited.box.extent().x(), 1.0);
   EXPECT_EQ(limited.box.extent().y(), 1.0);
@@ -492,10 +487,10 @@ TEST(PaperGrowth, ABoxTheFieldMissesAnObstacleInIsShrunkUntilValid) {
       grow_paper(seed, Direction::pos_z, fields, set, limits, {}, shrink);
   EXPECT_TRUE(result.shrunk);
   EXPECT_FALSE(set.meets_open_box(result.box));
-  EXPECT_TRUE(contains_box(result.box, seed));
+  EXPECT_TRUE(result.box.contains(seed));
   const Box proposed = minimise_box_energy(seed, Direction::pos_z, fields, limits, {});
   EXPECT_TRUE(set.meets_open_box(proposed));
-  EXPECT_TRUE(contains_box(proposed, result.box));
+  EXPECT_TRUE(proposed.contains(result.box));
 }
 
 TEST(PaperGrowth, EveryFaceCoveredByValidBoxesWithinTheLimitsWhateverTheThreads) {

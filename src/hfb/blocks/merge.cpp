@@ -111,10 +111,6 @@ Profile profile(const Mesh& mesh, double overhang_degrees) {
   return p;
 }
 
-bool contains(const Box& outer, const Box& inner) {
-  return outer.contains(inner.lo) && outer.contains(inner.hi);
-}
-
 // Each face of `a` against d must end up in the union's base plane or be glued to faces of
 // `b` looking along d in the same plane (faces of the union only come from the two blocks):
 // their bounding box and area must hold a's there.
@@ -124,7 +120,7 @@ bool glued_or_in_base(const Profile& a, const Profile& b, Direction d, double ba
     const double h = -g.level;
     if (h == base) return true;
     const FlatLevel* glue = find_level(b.along(d).flat, h);
-    return glue != nullptr && contains(glue->rect, g.rect) && g.area <= glue->area * (1 + 1e-9);
+    return glue != nullptr && glue->rect.contains(g.rect) && g.area <= glue->area * (1 + 1e-9);
   });
 }
 

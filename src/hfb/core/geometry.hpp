@@ -57,6 +57,10 @@ struct Box {
   [[nodiscard]] bool contains(const Vec3& p) const {
     return (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all();
   }
+  /// Closed containment of a box.
+  [[nodiscard]] bool contains(const Box& inner) const {
+    return (lo.array() <= inner.lo.array()).all() && (inner.hi.array() <= hi.array()).all();
+  }
   /// True when the two boxes share interior points (touching faces do not count).
   [[nodiscard]] bool overlaps_interior(const Box& other) const {
     return (lo.array() < other.hi.array()).all() && (other.lo.array() < hi.array()).all();

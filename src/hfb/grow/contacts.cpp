@@ -133,9 +133,7 @@ Box clear_pinches(const Box& box, Direction d, const ConcaveContacts& contacts,
       double& face = side > 0 ? result.hi[axis] : result.lo[axis];
       const double start = face;
       face = start + side * clearance;
-      const bool valid = limits.domain.contains(result.lo) && limits.domain.contains(result.hi) &&
-                         limits.admits(result, d) && !obstacles.meets_open_box(result);
-      if (!valid) face = start;
+      if (!limits.holds(result, d) || obstacles.meets_open_box(result)) face = start;
     }
   }
   return result;

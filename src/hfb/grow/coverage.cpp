@@ -9,11 +9,6 @@
 namespace hfb {
 namespace {
 
-bool contained(const Box& inner, const Box& outer) {
-  return (inner.lo.array() >= outer.lo.array()).all() &&
-         (inner.hi.array() <= outer.hi.array()).all();
-}
-
 bool inside_open(const Box& inner, const Box& outer) {
   return (inner.lo.array() > outer.lo.array()).all() && (inner.hi.array() < outer.hi.array()).all();
 }
@@ -47,7 +42,7 @@ void sort_faces(std::vector<int>& faces) {
 // covers(), with the face's bounding box given: a face lies in the plane p[axis] = c exactly
 // when its bounding box is flat at c.
 bool covers_face(const Mesh& mesh, int face, const Box& face_bounds, const Box& box) {
-  if (!contained(face_bounds, box)) return false;
+  if (!box.contains(face_bounds)) return false;
   const auto flat_at = [&](int axis, double c) {
     return face_bounds.lo[axis] == c && face_bounds.hi[axis] == c;
   };

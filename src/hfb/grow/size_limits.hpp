@@ -19,6 +19,10 @@ struct SizeLimits {
   [[nodiscard]] double max_extent(const Box& box, int axis, Direction d) const;
   /// Whether the box respects the chamber.
   [[nodiscard]] bool admits(const Box& box, Direction d) const;
+  /// Whether the box lies in the domain and respects the chamber.
+  [[nodiscard]] bool holds(const Box& box, Direction d) const {
+    return domain.contains(box) && admits(box, d);
+  }
 };
 
 }  // namespace hfb

@@ -111,10 +111,6 @@ void find_intersections(const Mesh& mesh, const topology::Components& components
   list.erase(std::unique(list.begin(), list.end()), list.end());
 }
 
-bool box_inside(const Box& inner, const Box& outer) {
-  return outer.contains(inner.lo) && outer.contains(inner.hi);
-}
-
 cgal::InexactMesh component_mesh(const Mesh& mesh, const topology::Components& components, int c) {
   Mesh part;
   part.vertices = mesh.vertices;
@@ -174,7 +170,7 @@ std::vector<int> nesting_depths(const Mesh& mesh, const topology::Components& co
     std::unique_ptr<cgal::InexactMesh> outer_mesh;
     std::unique_ptr<Inside> inside;
     for (int inner = 0; inner < count; ++inner) {
-      if (inner == outer || !closed[inner] || !box_inside(box[inner], box[outer])) continue;
+      if (inner == outer || !closed[inner] || !box[outer].contains(box[inner])) continue;
       if (!inside) {
         outer_mesh = std::make_unique<cgal::InexactMesh>(component_mesh(mesh, components, outer));
         inside = std::make_unique<Inside>(*outer_mesh);

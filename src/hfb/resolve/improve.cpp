@@ -24,11 +24,6 @@ std::vector<Box> earlier_overlapping(const std::vector<ResolvedBox>& order, int 
   return earlier;
 }
 
-bool contains(const Box& outer, const Box& inner) {
-  return (outer.lo.array() <= inner.lo.array()).all() &&
-         (outer.hi.array() >= inner.hi.array()).all();
-}
-
 // An obstacle inside the closed box, not in its face looking along d: cut away with the box,
 // and not at the bottom of what lies beyond that face.
 bool swallowed(const Corners& obstacle, const Box& box, Direction d) {
@@ -48,9 +43,7 @@ bool swallowed(const Corners& obstacle, const Box& box, Direction d) {
 // inside an earlier box only if that box overlaps it: `earlier` need hold no other.
 bool box_valid_after(const ResolvedBox& b, const std::vector<Box>& earlier,
                      const SnapContext& checks) {
-  if (!contains(checks.limits.domain, b.box) || !checks.limits.admits(b.box, b.direction)) {
-    return false;
-  }
+  if (!checks.limits.holds(b.box, b.direction)) return false;
   const auto excused = [&](const Corners& obstacle) {
     return std::any_of(earlier.begin(), earlier.end(),
                        [&](const Box& e) { return swallowed(obstacle, e, b.direction); });

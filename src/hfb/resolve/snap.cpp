@@ -43,19 +43,12 @@ class CoverCounts {
   std::vector<std::vector<int>> covered_;
 };
 
-bool contains(const Box& outer, const Box& inner) {
-  return (outer.lo.array() <= inner.lo.array()).all() &&
-         (outer.hi.array() >= inner.hi.array()).all();
-}
-
 // A moved box is acceptable when it is still valid: inside the domain and the chamber, and, if it
 // grew, no obstacle of its direction meets its interior (checked exactly).
 bool still_valid(const PlacedBox& before, const Box& after, const SnapContext& context) {
   if (after.empty() || !(after.extent().array() > 0.0).all()) return false;
-  if (!contains(context.limits.domain, after) || !context.limits.admits(after, before.direction)) {
-    return false;
-  }
-  if (contains(before.box, after)) return true;
+  if (!context.limits.holds(after, before.direction)) return false;
+  if (before.box.contains(after)) return true;
   return !context.obstacles[static_cast<int>(before.direction)].meets_open_box(after);
 }
 
