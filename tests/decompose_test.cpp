@@ -362,8 +362,7 @@ TEST(Cavities, ABoxAroundATorusShapedCavityIsValid) {
 // by such a plane was pinched there, and no candidate set was valid (exit 4) before boxes were
 // moved off those planes (grow/contacts.hpp).
 TEST(Cavities, ASphereAroundASphericalCavityIsValid) {
-  const Mesh hollow =
-      test::combined(shapes::sphere({1.0, 2}), test::inverted(shapes::sphere({0.6, 2})));
+  const Mesh hollow = shapes::hollow_sphere();
   const Decomposition d = decompose(hollow, {});
   EXPECT_EQ(d.candidates.stats.concave_contacts, 6);
   ASSERT_TRUE(d.validation);

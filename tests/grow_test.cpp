@@ -795,17 +795,8 @@ TEST(ExactGrowth, SharedModelsGetValidCoveringBoxesWhateverTheThreads) {
 #include "hfb/grow/contacts.hpp"
 #include "hfb/shapes/shapes.hpp"
 
-#include "support/meshes.hpp"
-
 namespace hfb {
 namespace {
-
-// A sphere of radius 1 around a spherical cavity of radius 0.6, both icospheres with a vertex
-// on each axis.
-Mesh hollow_sphere(int subdivisions) {
-  return test::combined(shapes::sphere({1.0, subdivisions}),
-                        test::inverted(shapes::sphere({0.6, subdivisions})));
-}
 
 // A prism along y whose top is a V groove: its bottom edge, along y at z = 0.4, is the only
 // place where the surface touches a plane from one side with outside space between.
@@ -816,7 +807,7 @@ Mesh grooved_prism() {
 }
 
 TEST(Contacts, ACavityTouchesTheSixPlanesThroughItsExtremesAtOnePointEach) {
-  const ConcaveContacts contacts(hollow_sphere(2));
+  const ConcaveContacts contacts(shapes::hollow_sphere());
   // The outer sphere's extremes are convex: the solid, not outside space, is between its faces.
   EXPECT_EQ(contacts.size(), 6U);
   // A box on the cavity's side of the plane x = -0.6 holding its lowest point in its face.
@@ -875,7 +866,7 @@ TEST(Contacts, ClearingMovesFacesOffTheGrooveBottomAndKeepsBoxesValid) {
 }
 
 TEST(GrowCandidates, NoCandidateOfAHollowSphereIsPinchedByItsCavity) {
-  const Mesh solid = hollow_sphere(2);
+  const Mesh solid = shapes::hollow_sphere();
   const Candidates candidates = grow_candidates(solid, GrowOptions{});
   const ConcaveContacts contacts(candidates.mesh);
   EXPECT_EQ(candidates.stats.concave_contacts, 6);
