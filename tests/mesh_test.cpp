@@ -7,6 +7,7 @@
 #include <numbers>
 #include <numeric>
 #include <random>
+#include <set>
 #include <sstream>
 #include <string>
 #include <sys/stat.h>
@@ -659,11 +660,65 @@ TEST(Repair, RoundingNoiseIsWeldedWhenThatMakesTheSolidUsable) {
     if (mesh.faces[0][k] == 0) mesh.faces[0][k] = copy;
   }
   ASSERT_FALSE(check_solid(mesh).usable());
-  const std::optional<Mesh> welded = weld_rounding_noise(mesh);
+  const std::optional<Mesh> welded = mend_rounding_noise(mesh);
   ASSERT_TRUE(welded);
   EXPECT_TRUE(check_solid(*welded).usable());
   EXPECT_EQ(welded->vertices.size(), cube().vertices.size());
-  EXPECT_FALSE(weld_rounding_noise(cube()));  // nothing that close
+  EXPECT_FALSE(mend_rounding_noise(cube()));  // nothing that close
+}
+
+// The unit cube with a vertex C inserted on its edge (1,0,1)-(1,1,1): the side face P-Q-X
+// along it (in the plane x = 1) becomes P-C-X, C-Q-X and the sliver P-Q-C. With C an ulp above
+// the top (z = 1 + ulp, still in x = 1), the sliver lies over the side faces: a fold, as
+// rotating a block can leave one whose corner lay a few ulps from its longest edge.
+Mesh cube_with_folded_sliver() {
+  Mesh mesh = cube();
+  const auto vertex_at = [&](const Vec3& p) {
+    return static_cast<int>(std::find(mesh.vertices.begin(), mesh.vertices.end(), p) -
+                            mesh.vertices.begin());
+  };
+  const int a = vertex_at(Vec3(1, 0, 1)), b = vertex_at(Vec3(1, 1, 1));
+  const int c = static_cast<int>(mesh.vertices.size());
+  mesh.vertices.emplace_back(1.0, 0.5, std::nextafter(1.0, 2.0));
+  for (Triangle& t : mesh.faces) {
+    for (int k = 0; k < 3; ++k) {
+      const int p = t[k], q = t[(k + 1) % 3], x = t[(k + 2) % 3];
+      if (std::minmax(p, q) != std::minmax(a, b) || mesh.vertices[x].x() != 1.0) continue;
+      t = {p, c, x};
+      mesh.faces.push_back({c, q, x});
+      mesh.faces.push_back({p, q, c});
+      return mesh;
+    }
+  }
+  ADD_FAILURE() << "no side face along A-B";
+  return mesh;
+}
+
+TEST(Repair, AThinFaceIsFlippedAwayAcrossItsLongestEdge) {
+  Mesh mesh = cube_with_folded_sliver();
+  const std::size_t faces = mesh.faces.size();
+  const Triangle sliver = mesh.faces.back();
+  const auto thin = [&](const Mesh& /*mesh*/, const Triangle& t) {
+    return std::set<int>(t.begin(), t.end()) == std::set<int>(sliver.begin(), sliver.end());
+  };
+  EXPECT_EQ(flip_thin_faces(mesh, thin), 1);
+  EXPECT_EQ(mesh.faces.size(), faces);
+  EXPECT_EQ(std::count(mesh.faces.begin(), mesh.faces.end(), sliver), 0);
+  EXPECT_TRUE(check_solid(mesh).closed_manifold());
+  EXPECT_EQ(flip_thin_faces(mesh, thin), 0);  // nothing thin is left
+}
+
+TEST(Repair, AFaceRoundingFoldedOverIsMendedByAFlip) {
+  const Mesh folded = cube_with_folded_sliver();
+  const SolidCheck before = check_solid(folded);
+  ASSERT_TRUE(before.closed_manifold());
+  ASSERT_GT(before.intersecting_face_pairs, 0);
+  const std::optional<Mesh> mended = mend_rounding_noise(folded);
+  ASSERT_TRUE(mended);
+  EXPECT_TRUE(check_solid(*mended).usable());
+  EXPECT_EQ(mended->vertices, folded.vertices);  // flipped, nothing welded or moved
+  EXPECT_NEAR(signed_volume(*mended), 1.0, 1e-15);
+  EXPECT_FALSE(mend_rounding_noise(cube()));  // usable as it is
 }
 
 TEST(Repair, DegenerateFacesThatCancelAreRemoved) {

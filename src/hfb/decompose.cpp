@@ -163,13 +163,14 @@ Mesh to_input_frame(const Mesh& mesh, const Eigen::Matrix3d& rotation) {
 }
 
 // Rotating a block back rounds its vertices again. Vertices a few ulps apart (where a box
-// wall grazes a vertex or facet of the solid) can land on one point or swap sides, leaving
-// faces without area or folding the surface: a defect of the written file that the milling
-// frame's exact mesh does not have. Such vertices are welded (weld_rounding_noise); when no
-// weld gives a usable solid, only exactly equal ones are merged.
+// wall grazes a vertex or facet of the solid) can land on one point or swap sides, and a face
+// whose corner lay a few ulps from its longest edge can fold over, leaving faces without area
+// or a self-intersecting surface: a defect of the written file that the milling frame's exact
+// mesh does not have. It is mended (mend_rounding_noise); when no mend gives a usable solid,
+// only exactly equal vertices are merged.
 Mesh block_in_input_frame(const Mesh& block, const Eigen::Matrix3d& rotation) {
   Mesh mesh = to_input_frame(block, rotation);
-  if (std::optional<Mesh> welded = weld_rounding_noise(mesh)) return std::move(*welded);
+  if (std::optional<Mesh> mended = mend_rounding_noise(mesh)) return std::move(*mended);
   if (merge_duplicate_vertices(mesh) > 0) {
     remove_degenerate_faces(mesh);
     remove_unreferenced_vertices(mesh);
@@ -178,8 +179,10 @@ Mesh block_in_input_frame(const Mesh& block, const Eigen::Matrix3d& rotation) {
 }
 
 std::vector<Mesh> input_frame_blocks(const BlocksResult& blocks, const Eigen::Matrix3d& rotation) {
-  std::vector<Mesh> meshes;
-  for (const Block& b : blocks.blocks) meshes.push_back(block_in_input_frame(b.mesh, rotation));
+  std::vector<Mesh> meshes(blocks.blocks.size());
+  tbb::parallel_for(0, static_cast<int>(meshes.size()), [&](int i) {
+    meshes[i] = block_in_input_frame(blocks.blocks[i].mesh, rotation);
+  });
   return meshes;
 }
 

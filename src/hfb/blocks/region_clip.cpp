@@ -16,6 +16,7 @@
 
 #include "hfb/core/disjoint_sets.hpp"
 #include "hfb/mesh/check.hpp"
+#include "hfb/mesh/repair.hpp"
 
 namespace hfb {
 namespace {
@@ -867,54 +868,14 @@ void count_degenerate_faces(const Mesh& mesh, ClipDefects& defects) {
 }
 
 // A face whose rounded corners are collinear, C strictly between A and B, is repaired by
-// flipping AB: with the neighbour B-A-D the two faces become A-D-C and D-B-C, which cover
-// the same rounded surface (A-B-C had none) with positive areas. Returns the flips made.
+// flipping AB (flip_thin_faces): the two new faces cover the same rounded surface (A-B-C had
+// none) with positive areas, on the solid when either old one was. Returns the flips made.
 int flip_collinear_faces(Mesh& mesh, std::vector<char>& on_solid) {
-  std::unordered_map<std::uint64_t, int> face_of;  // directed edge (from, to) -> face
-  const auto directed = [](int from, int to) {
-    return (static_cast<std::uint64_t>(from) << 32) | static_cast<std::uint32_t>(to);
-  };
-  const auto index_face = [&](int f) {
-    for (int k = 0; k < 3; ++k) face_of[directed(mesh.faces[f][k], mesh.faces[f][(k + 1) % 3])] = f;
-  };
-  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) index_face(f);
-  int flips = 0;
-  for (bool progress = true; progress;) {
-    progress = false;
-    for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
-      const Triangle t = mesh.faces[f];
-      if (!collinear(mesh, t)) continue;
-      // The longest edge A-B is the one whose opposite corner C lies between its ends.
-      int k = 0;
-      for (int q = 1; q < 3; ++q) {
-        const auto len = [&](int e) {
-          return (mesh.vertices[t[e]] - mesh.vertices[t[(e + 1) % 3]]).squaredNorm();
-        };
-        if (len(q) > len(k)) k = q;
-      }
-      const int a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3];
-      const auto across = face_of.find(directed(b, a));
-      if (across == face_of.end()) continue;
-      const int g = across->second;
-      const Triangle& n = mesh.faces[g];
-      const int d = n[0] != a && n[0] != b ? n[0] : (n[1] != a && n[1] != b ? n[1] : n[2]);
-      if (d == c || face_of.count(directed(c, d)) || face_of.count(directed(d, c))) continue;
-      const Triangle first = {a, d, c}, second = {d, b, c};
-      if (collinear(mesh, first) || collinear(mesh, second)) continue;
-      for (int face : {f, g}) {
-        for (int q = 0; q < 3; ++q)
-          face_of.erase(directed(mesh.faces[face][q], mesh.faces[face][(q + 1) % 3]));
-      }
-      mesh.faces[f] = first;
-      mesh.faces[g] = second;
-      on_solid[f] = on_solid[g] = static_cast<char>(on_solid[f] || on_solid[g]);
-      index_face(f);
-      index_face(g);
-      ++flips;
-      progress = true;
-    }
-  }
-  return flips;
+  return flip_thin_faces(
+      mesh, [](const Mesh& m, const Triangle& t) { return collinear(m, t); },
+      [&](int f, int g) {
+        on_solid[f] = on_solid[g] = static_cast<char>(on_solid[f] || on_solid[g]);
+      });
 }
 
 // Distinct exact vertices that round to one double point (where the solid's surface passes

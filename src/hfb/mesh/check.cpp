@@ -18,6 +18,18 @@ namespace {
 using topology::EdgeTable;
 using topology::find_root;
 
+// The distance of a face's corner from the line through its longest edge (0 for a face
+// without area).
+double height_over_longest_edge(const Mesh& mesh, const Triangle& t) {
+  double longest = 0.0, twice_area = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    const Vec3 edge = mesh.vertices[t[(k + 1) % 3]] - mesh.vertices[t[k]];
+    longest = std::max(longest, edge.norm());
+    if (k == 0) twice_area = edge.cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]).norm();
+  }
+  return longest > 0.0 ? twice_area / longest : 0.0;
+}
+
 int corner_of(const Triangle& t, int vertex) {
   return t[0] == vertex ? 0 : (t[1] == vertex ? 1 : 2);
 }
@@ -356,16 +368,25 @@ std::string describe_problems(const SolidCheck& check) {
   return join(problems, "; ");
 }
 
-std::optional<Mesh> weld_rounding_noise(const Mesh& mesh) {
+std::optional<Mesh> mend_rounding_noise(const Mesh& mesh) {
   double magnitude = 0.0;
   for (const Vec3& p : mesh.vertices) magnitude = std::max(magnitude, p.cwiseAbs().maxCoeff());
   const double ulp = magnitude * std::numeric_limits<double>::epsilon();
+  std::optional<bool> usable_as_is;  // worked out when a flip is first considered
   for (double ulps : {1.0, 4.0, 16.0, 64.0, 256.0, 4096.0}) {
-    Mesh welded = mesh;
-    if (weld_close_vertices(welded, ulps * ulp) == 0) continue;
-    remove_degenerate_faces(welded);
-    remove_unreferenced_vertices(welded);
-    if (check_solid(welded).usable()) return welded;
+    const double tolerance = ulps * ulp;
+    Mesh mended = mesh;
+    const int welds = weld_close_vertices(mended, tolerance);
+    remove_degenerate_faces(mended);
+    remove_unreferenced_vertices(mended);
+    if (welds > 0 && check_solid(mended).usable()) return mended;
+    const int flips = flip_thin_faces(mended, [tolerance](const Mesh& m, const Triangle& t) {
+      return height_over_longest_edge(m, t) <= tolerance;
+    });
+    if (flips == 0) continue;
+    if (!usable_as_is) usable_as_is = check_solid(mesh).usable();
+    if (*usable_as_is) continue;  // thin faces that fold nothing stay
+    if (check_solid(mended).usable()) return mended;
   }
   return std::nullopt;
 }

@@ -95,13 +95,15 @@ bool is_closed_manifold(const Mesh& mesh);
 /// when the faces do not form an oriented 2-manifold surface that could be tested.
 std::optional<std::vector<std::pair<int, int>>> intersecting_faces(const Mesh& mesh);
 
-/// `mesh` with the vertices that rounding left a few ulps apart welded, as when a mesh is
-/// rotated and its near-coincident vertices land on one point or swap sides: the smallest
-/// of 1, 4, 16, 64, 256 and 4096 rounding units of its largest coordinate within which
-/// weld_close_vertices makes it a usable solid (check_solid), with the faces between the
-/// welded vertices removed. nullopt when no vertices are that close or no weld makes it
-/// usable (larger tolerances could join the two sides of a thin part).
-std::optional<Mesh> weld_rounding_noise(const Mesh& mesh);
+/// `mesh` with the defects rounding makes mended, as when a mesh is rotated: near-coincident
+/// vertices land on one point or swap sides, and a face whose corner lay a few ulps from its
+/// longest edge folds over. Within the smallest of 1, 4, 16, 64, 256 and 4096 rounding units
+/// of its largest coordinate that makes it a usable solid (check_solid), vertices that close are
+/// welded (weld_close_vertices, the faces between them removed) and, unless the mesh is usable
+/// as it is, faces that thin are flipped away (flip_thin_faces). nullopt when nothing is that
+/// close, or nothing needs a flip, or no tolerance makes it usable (larger ones could join the
+/// two sides of a thin part).
+std::optional<Mesh> mend_rounding_noise(const Mesh& mesh);
 
 /// What makes the mesh unusable, with counts and what to do about it ("not a closed
 /// 2-manifold: 12 boundary edges; close the holes or remesh"); empty when usable().

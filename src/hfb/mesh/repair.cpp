@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cstdint>
 #include <map>
 #include <numeric>
+#include <unordered_map>
 
 #include "hfb/mesh/check.hpp"
 #include "hfb/mesh/topology.hpp"
@@ -164,6 +166,54 @@ int snap_close_coordinates(std::vector<Mesh>& meshes, double tolerance) {
     }
   }
   return changed;
+}
+
+int flip_thin_faces(Mesh& mesh, const std::function<bool(const Mesh&, const Triangle&)>& thin,
+                    const std::function<void(int, int)>& flipped) {
+  std::unordered_map<std::uint64_t, int> face_of;  // directed edge (from, to) -> face
+  const auto directed = [](int from, int to) {
+    return (static_cast<std::uint64_t>(from) << 32) | static_cast<std::uint32_t>(to);
+  };
+  const auto index_face = [&](int f) {
+    for (int k = 0; k < 3; ++k) face_of[directed(mesh.faces[f][k], mesh.faces[f][(k + 1) % 3])] = f;
+  };
+  const auto unindex_face = [&](int f) {
+    for (int k = 0; k < 3; ++k)
+      face_of.erase(directed(mesh.faces[f][k], mesh.faces[f][(k + 1) % 3]));
+  };
+  const auto length = [&](const Triangle& t, int k) {
+    return (mesh.vertices[t[k]] - mesh.vertices[t[(k + 1) % 3]]).squaredNorm();
+  };
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) index_face(f);
+  int flips = 0;
+  for (bool progress = true; progress;) {
+    progress = false;
+    for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+      const Triangle t = mesh.faces[f];
+      if (!thin(mesh, t)) continue;
+      int k = 0;  // the longest edge, A-B
+      for (int q = 1; q < 3; ++q) k = length(t, q) > length(t, k) ? q : k;
+      const int a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3];
+      const auto across = face_of.find(directed(b, a));
+      if (across == face_of.end()) continue;
+      const int g = across->second;
+      const Triangle& n = mesh.faces[g];
+      const int d = n[0] != a && n[0] != b ? n[0] : (n[1] != a && n[1] != b ? n[1] : n[2]);
+      if (d == c || face_of.contains(directed(c, d)) || face_of.contains(directed(d, c))) continue;
+      const Triangle first = {a, d, c}, second = {d, b, c};
+      if (thin(mesh, first) || thin(mesh, second)) continue;
+      unindex_face(f);
+      unindex_face(g);
+      mesh.faces[f] = first;
+      mesh.faces[g] = second;
+      index_face(f);
+      index_face(g);
+      if (flipped) flipped(f, g);
+      ++flips;
+      progress = true;
+    }
+  }
+  return flips;
 }
 
 int snap_close_coordinates(Mesh& mesh, double tolerance) {

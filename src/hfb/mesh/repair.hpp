@@ -2,6 +2,7 @@
 // how much it did. Whatever they cannot fix is left for check_solid to report.
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "hfb/mesh/mesh.hpp"
@@ -56,6 +57,15 @@ int snap_close_coordinates(Mesh& mesh, double tolerance);
 /// The same across several meshes: coordinates of all of them form the runs, so that faces of
 /// different meshes a few ulps off a common plane end on it together.
 int snap_close_coordinates(std::vector<Mesh>& meshes, double tolerance);
+
+/// Replaces each face that `thin` selects, A-B-C with A-B its longest edge (so that C projects
+/// inside it), by flipping A-B with the face across it, B-A-D: the two become A-D-C and D-B-C,
+/// which cover what B-A-D covered when C lies on A-B, as on a face rounding made collinear or
+/// folded over. A flip is skipped when C-D is an edge already or `thin` selects a new face;
+/// flips repeat until none applies (each removes a thin face). `flipped(f, g)`, when given,
+/// hears of each pair of faces rewritten. Returns the number of flips.
+int flip_thin_faces(Mesh& mesh, const std::function<bool(const Mesh&, const Triangle&)>& thin,
+                    const std::function<void(int, int)>& flipped = {});
 
 /// Removes faces with a repeated vertex (their edges cancel) and sets of zero-area faces whose
 /// edges cancel each other (exact test), so that no edge loses a face it was paired with:

@@ -187,7 +187,7 @@ std::optional<ExactMesh> clipped(const ExactMesh& mesh, const Box& own, const Bo
 // when neither is corefinable.
 std::optional<Mesh> measurable(const Mesh& given) {
   if (corefinable(given)) return given;
-  return weld_rounding_noise(given);
+  return mend_rounding_noise(given);
 }
 
 // The two blocks of a pair as they are bounded and measured: both snapped when both snapped
