@@ -299,6 +299,41 @@ TEST(Conflicts, TheCachedGraphIsTheGraphOfThePairwiseTestsAsBoxesChange) {
   EXPECT_GT(edges, 0);
 }
 
+TEST(Conflicts, ReplacingANodeGivesTheGraphOfTheNewBoxes) {
+  const Mesh solid = shapes::sphere();
+  const Box bb = bounding_box(solid);
+  const MaterialProbe material(solid);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const auto random_box = [&] {
+    Vec3 a, b;
+    for (int axis = 0; axis < 3; ++axis) {
+      a[axis] = unit(rng);
+      b[axis] = unit(rng);
+    }
+    return PlacedBox{part(bb, a.cwiseMin(b), a.cwiseMax(b)),
+                     all_directions[static_cast<std::size_t>(rng() % 6)]};
+  };
+  std::vector<PlacedBox> boxes(25);
+  for (PlacedBox& b : boxes) b = random_box();
+  ConflictCache cache(material);
+  Digraph graph = conflict_graph(boxes, cache);
+  int edges = 0;
+  for (int split = 0; split < 12; ++split) {
+    // As a split leaves them: one box erased (the first, the last or one between), pieces
+    // appended.
+    const int removed = static_cast<int>(split % 3 == 0 ? 0 : rng() % boxes.size());
+    boxes.erase(boxes.begin() + removed);
+    for (int k = 0, pieces = 1 + static_cast<int>(rng() % 4); k < pieces; ++k)
+      boxes.push_back(random_box());
+    replace_conflict_node(graph, removed, boxes, cache);
+    ConflictCache fresh(material);
+    EXPECT_EQ(graph, conflict_graph(boxes, fresh)) << "split " << split;
+    for (const auto& out : graph) edges += static_cast<int>(out.size());
+  }
+  EXPECT_GT(edges, 0);
+}
+
 TEST(Resolve, OrderTakesTheSmallestAvailableBlockFirst) {  // Fig. 9
   const Mesh solid = shapes::box({.size_x = 4, .size_y = 1, .size_z = 1});
   const Box bb = bounding_box(solid);

@@ -1,5 +1,8 @@
 #include "hfb/resolve/conflict.hpp"
 
+#include <algorithm>
+#include <cassert>
+
 #include <tbb/parallel_for.h>
 
 namespace hfb {
@@ -89,6 +92,37 @@ std::vector<std::vector<int>> conflict_graph(const std::vector<PlacedBox>& boxes
     if (edges[p]) graph[indices[p].first].push_back(indices[p].second);
   }
   return graph;
+}
+
+void replace_conflict_node(std::vector<std::vector<int>>& graph, int removed,
+                           const std::vector<PlacedBox>& boxes, ConflictCache& conflicts) {
+  assert(removed >= 0 && removed < static_cast<int>(graph.size()));
+  graph.erase(graph.begin() + removed);
+  for (std::vector<int>& out : graph) {
+    std::erase(out, removed);
+    for (int& v : out) v -= v > removed ? 1 : 0;  // the order is kept
+  }
+  const int kept = static_cast<int>(graph.size()), n = static_cast<int>(boxes.size());
+  graph.resize(n);
+  std::vector<std::pair<int, int>> indices;
+  std::vector<std::pair<PlacedBox, PlacedBox>> overlapping;
+  const auto add_pair = [&](int i, int j) {
+    indices.emplace_back(i, j);
+    overlapping.emplace_back(boxes[i], boxes[j]);
+  };
+  for (int i = kept; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      if (i == j || !boxes[i].box.overlaps_interior(boxes[j].box)) continue;
+      add_pair(i, j);
+      if (j < kept) add_pair(j, i);
+    }
+  }
+  const std::vector<char> edges = conflicts.of_pairs(overlapping);
+  // Appended boxes come last, so appending keeps every list sorted: a kept box's list gets
+  // them in order, an appended box's list is filled in order of j.
+  for (std::size_t p = 0; p < indices.size(); ++p) {
+    if (edges[p]) graph[indices[p].first].push_back(indices[p].second);
+  }
 }
 
 }  // namespace hfb

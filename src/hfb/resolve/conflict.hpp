@@ -46,4 +46,11 @@ class ConflictCache {
 std::vector<std::vector<int>> conflict_graph(const std::vector<PlacedBox>& boxes,
                                              ConflictCache& conflicts);
 
+/// `graph`, the conflict graph of some boxes, made the graph of `boxes`: those boxes with the
+/// one at `removed` erased and boxes appended (from index graph.size() - 1 on), as a split
+/// leaves them. Only the pairs with an appended box are tested, so that a split costs as many
+/// tests as there are boxes rather than their square; the result is conflict_graph(boxes).
+void replace_conflict_node(std::vector<std::vector<int>>& graph, int removed,
+                           const std::vector<PlacedBox>& boxes, ConflictCache& conflicts);
+
 }  // namespace hfb

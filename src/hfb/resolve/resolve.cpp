@@ -72,12 +72,19 @@ SplitChoice best_split(const std::vector<WorkingBox>& boxes, int b1, int b2,
 }
 
 // Splits one box on a cycle: of every edge on a cycle and every way to cut, the one that makes
-// the fewest blocks, then the largest smallest block.
-void break_one_cycle(std::vector<WorkingBox>& boxes, const std::vector<std::pair<int, int>>& edges,
-                     const MaterialVolume& volume, const MaterialProbe& material, bool cut_across) {
+// the fewest blocks, then the largest smallest block. Returns the index the split box had (the
+// pieces are appended). A way to cut depends only on the two boxes and b2's direction, and the
+// cycles offer most pairs again after each split: `known` keeps what each pair gave.
+int break_one_cycle(std::vector<WorkingBox>& boxes, const std::vector<std::pair<int, int>>& edges,
+                    const MaterialVolume& volume, const MaterialProbe& material, bool cut_across,
+                    BoxSetMemo<SplitChoice>& known) {
   SplitChoice best;
   for (const auto& [b1, b2] : edges) {
-    SplitChoice choice = best_split(boxes, b1, b2, volume, material, cut_across);
+    const PlacedBox& outer = boxes[b2].placed;
+    SplitChoice choice = remembered(
+        known, box_set_key({static_cast<int>(outer.direction)}, outer.box, {boxes[b1].placed.box}),
+        [&] { return best_split(boxes, b1, b2, volume, material, cut_across); });
+    choice.victim = b2;
     if (choice.better_than(best)) best = std::move(choice);
   }
   const WorkingBox victim = boxes[best.victim];
@@ -85,6 +92,7 @@ void break_one_cycle(std::vector<WorkingBox>& boxes, const std::vector<std::pair
   for (const Box& piece : best.pieces) {
     boxes.push_back({{piece, victim.placed.direction}, victim.source});
   }
+  return best.victim;
 }
 
 // Paper 4.4 after the order is found (improve.hpp).
@@ -122,6 +130,7 @@ ResolveResult resolve_overlaps(const std::vector<PlacedBox>& input, const Materi
   for (int i = 0; i < static_cast<int>(placed.size()); ++i) boxes.push_back({placed[i], i});
 
   ConflictCache conflicts(material);
+  BoxSetMemo<SplitChoice> known_splits;
   Digraph graph = conflict_graph(placed_boxes(boxes), conflicts);
   for (const auto& out : graph) result.stats.conflict_edges += static_cast<int>(out.size());
   const auto cycles = elementary_cycles(graph, options.max_reported_cycles);
@@ -133,9 +142,10 @@ ResolveResult resolve_overlaps(const std::vector<PlacedBox>& input, const Materi
       throw SolverError("overlap resolution: " + std::to_string(options.max_splits) +
                         " splits did not remove every cycle of the conflict graph; this is a bug");
     }
-    break_one_cycle(boxes, edges, volume, material, options.cut_across);
+    const int split =
+        break_one_cycle(boxes, edges, volume, material, options.cut_across, known_splits);
     ++result.stats.splits;
-    graph = conflict_graph(placed_boxes(boxes), conflicts);
+    replace_conflict_node(graph, split, placed_boxes(boxes), conflicts);
   }
 
   // Kahn's order; "smallest" is the material the box would get after the boxes before it.
