@@ -384,6 +384,21 @@ TEST(Cavities, ATurnedHollowSphereCutsWithoutCrashing) {
   EXPECT_GT(d.blocks.blocks.size(), 100U);
 }
 
+// A thin hollow sphere turned (cavity case 12 of the bench) whose cut blocks include one that
+// rounding left with crossing faces: merging tried to corefine it with a neighbour, which
+// looped for more than 10 minutes; such a block is left alone now and the merges finish.
+TEST(Cavities, MergingLeavesACutBlockWithCrossingFacesAlone) {
+  const Mesh turned =
+      apply_rotation(shapes::hollow_sphere({1.0, 0.811, 1}), parse_rotation("325,306,105"));
+  DecomposeOptions options;
+  options.candidate_sets = 1;
+  options.grow.random_seed = 13;
+  options.snap_distances = {1.0};
+  const Decomposition d = decompose(turned, options);
+  ASSERT_TRUE(d.validation);
+  EXPECT_GT(d.blocks.stats.merged, 100);
+}
+
 // A model with walls along the axes, turned in floating point: the orientation turns it back
 // and snaps its walls flat, so it decomposes strictly (before, rounding tilted them so that
 // no axis saw some faces, and the run stopped with exit 3).

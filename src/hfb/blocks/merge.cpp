@@ -274,9 +274,10 @@ std::optional<Merged> sound_union_of(const Block& a, const Block& b, const Regio
     std::optional<Mesh> mesh = clipped_union(*solid, a, b);
     if (mesh) return Merged{std::move(*mesh), a.direction, true};
   }
-  // A block cut from a box whose clip has a pinched vertex is no block (the validator rejects
-  // its candidate set); corefinement must not see it.
-  if (!is_closed_manifold(a.mesh) || !is_closed_manifold(b.mesh)) return std::nullopt;
+  // A block cut from a box whose clip has a pinched vertex or crossing faces is no block (the
+  // validator rejects its candidate set); corefinement must not see it: it can loop forever on
+  // either (a cut block of a turned, thin hollow sphere kept it busy for over 10 minutes).
+  if (!check_solid(a.mesh).usable() || !check_solid(b.mesh).usable()) return std::nullopt;
   std::optional<Mesh> mesh = exact_union(a.mesh, b.mesh);
   if (!mesh) return std::nullopt;
   if (!sound_union(*mesh, volume)) {
