@@ -263,21 +263,24 @@ TEST(Conflicts, CrossingBoxesConflictBothWaysAndResolutionSplitsOne) {  // Fig. 
   }
 }
 
+// A box inside `bounds` with random corners and a random direction.
+PlacedBox random_placed_box(std::mt19937_64& rng, const Box& bounds) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  Vec3 a, b;
+  for (int axis = 0; axis < 3; ++axis) {
+    a[axis] = unit(rng);
+    b[axis] = unit(rng);
+  }
+  return PlacedBox{part(bounds, a.cwiseMin(b), a.cwiseMax(b)),
+                   all_directions[static_cast<std::size_t>(rng() % 6)]};
+}
+
 TEST(Conflicts, TheCachedGraphIsTheGraphOfThePairwiseTestsAsBoxesChange) {
   const Mesh solid = shapes::sphere();
   const Box bb = bounding_box(solid);
   const MaterialProbe material(solid);
   std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  const auto random_box = [&] {
-    Vec3 a, b;
-    for (int axis = 0; axis < 3; ++axis) {
-      a[axis] = unit(rng);
-      b[axis] = unit(rng);
-    }
-    return PlacedBox{part(bb, a.cwiseMin(b), a.cwiseMax(b)),
-                     all_directions[static_cast<std::size_t>(rng() % 6)]};
-  };
+  const auto random_box = [&] { return random_placed_box(rng, bb); };
   std::vector<PlacedBox> boxes(30);
   for (PlacedBox& b : boxes) b = random_box();
   ConflictCache cache(material);
@@ -304,16 +307,7 @@ TEST(Conflicts, ReplacingANodeGivesTheGraphOfTheNewBoxes) {
   const Box bb = bounding_box(solid);
   const MaterialProbe material(solid);
   std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  const auto random_box = [&] {
-    Vec3 a, b;
-    for (int axis = 0; axis < 3; ++axis) {
-      a[axis] = unit(rng);
-      b[axis] = unit(rng);
-    }
-    return PlacedBox{part(bb, a.cwiseMin(b), a.cwiseMax(b)),
-                     all_directions[static_cast<std::size_t>(rng() % 6)]};
-  };
+  const auto random_box = [&] { return random_placed_box(rng, bb); };
   std::vector<PlacedBox> boxes(25);
   for (PlacedBox& b : boxes) b = random_box();
   ConflictCache cache(material);

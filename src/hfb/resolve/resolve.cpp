@@ -79,7 +79,8 @@ int break_one_cycle(std::vector<WorkingBox>& boxes, const std::vector<std::pair<
                     const MaterialVolume& volume, const MaterialProbe& material, bool cut_across,
                     BoxSetMemo<SplitChoice>& known) {
   SplitChoice best;
-  for (const auto& [b1, b2] : edges) {
+  for (const auto& edge : edges) {
+    const int b1 = edge.first, b2 = edge.second;  // a lambda below uses them
     const PlacedBox& outer = boxes[b2].placed;
     SplitChoice choice = remembered(
         known, box_set_key({static_cast<int>(outer.direction)}, outer.box, {boxes[b1].placed.box}),
