@@ -4,8 +4,11 @@
 #include "hfb/decompose.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -369,17 +372,24 @@ TEST(Cavities, ASphereAroundASphericalCavityIsValid) {
   EXPECT_TRUE(d.validation->valid) << to_text(*d.validation);
 }
 
+// A hollow sphere turned as in the bench's cavity sweep, decomposed from one candidate set
+// (seed order `seed`) resolved at the snap distances given.
+Decomposition decompose_turned_hollow_sphere(
+    const shapes::HollowSphereOptions& shape, const std::string& rotation, std::uint64_t seed,
+    std::vector<double> snap_distances = DecomposeOptions{}.snap_distances) {
+  DecomposeOptions options;
+  options.candidate_sets = 1;
+  options.grow.random_seed = seed;
+  options.snap_distances = std::move(snap_distances);
+  return decompose(apply_rotation(shapes::hollow_sphere(shape), parse_rotation(rotation)), options);
+}
+
 // A turned hollow sphere (case 80 of the bench's cavity sweep): a triangle piece repeating a
 // vertex where a cut passed through it gave a cap a constraint from a vertex to itself, which
 // crashes CGAL's constrained triangulation (a segfault, its check being off in Release).
 // Zero-length edges are left out of the caps now; this seed order was the one that crashed.
 TEST(Cavities, ATurnedHollowSphereCutsWithoutCrashing) {
-  const Mesh turned =
-      apply_rotation(shapes::hollow_sphere({1.0, 0.757, 2}), parse_rotation("163,61,144"));
-  DecomposeOptions options;
-  options.candidate_sets = 1;
-  options.grow.random_seed = 11;
-  const Decomposition d = decompose(turned, options);
+  const Decomposition d = decompose_turned_hollow_sphere({1.0, 0.757, 2}, "163,61,144", 11);
   ASSERT_TRUE(d.validation);
   EXPECT_GT(d.blocks.blocks.size(), 100U);
 }
@@ -388,13 +398,7 @@ TEST(Cavities, ATurnedHollowSphereCutsWithoutCrashing) {
 // rounding left with crossing faces: merging tried to corefine it with a neighbour, which
 // looped for more than 10 minutes; such a block is left alone now and the merges finish.
 TEST(Cavities, MergingLeavesACutBlockWithCrossingFacesAlone) {
-  const Mesh turned =
-      apply_rotation(shapes::hollow_sphere({1.0, 0.811, 1}), parse_rotation("325,306,105"));
-  DecomposeOptions options;
-  options.candidate_sets = 1;
-  options.grow.random_seed = 13;
-  options.snap_distances = {1.0};
-  const Decomposition d = decompose(turned, options);
+  const Decomposition d = decompose_turned_hollow_sphere({1.0, 0.811, 1}, "325,306,105", 13, {1.0});
   ASSERT_TRUE(d.validation);
   EXPECT_GT(d.blocks.stats.merged, 100);
 }

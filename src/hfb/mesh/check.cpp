@@ -380,13 +380,17 @@ std::optional<Mesh> mend_rounding_noise(const Mesh& mesh) {
     remove_degenerate_faces(mended);
     remove_unreferenced_vertices(mended);
     if (welds > 0 && check_solid(mended).usable()) return mended;
-    const int flips = flip_thin_faces(mended, [tolerance](const Mesh& m, const Triangle& t) {
+    if (usable_as_is == true) continue;  // thin faces that fold nothing stay
+    const auto thin = [tolerance](const Mesh& m, const Triangle& t) {
       return height_over_longest_edge(m, t) <= tolerance;
-    });
-    if (flips == 0) continue;
+    };
+    if (std::none_of(mended.faces.begin(), mended.faces.end(),
+                     [&](const Triangle& t) { return thin(mended, t); })) {
+      continue;
+    }
     if (!usable_as_is) usable_as_is = check_solid(mesh).usable();
-    if (*usable_as_is) continue;  // thin faces that fold nothing stay
-    if (check_solid(mended).usable()) return mended;
+    if (*usable_as_is) continue;
+    if (flip_thin_faces(mended, thin) > 0 && check_solid(mended).usable()) return mended;
   }
   return std::nullopt;
 }
