@@ -380,7 +380,7 @@ std::optional<Mesh> mend_rounding_noise(const Mesh& mesh) {
     remove_degenerate_faces(mended);
     remove_unreferenced_vertices(mended);
     if (welds > 0 && check_solid(mended).usable()) return mended;
-    if (usable_as_is == true) continue;  // thin faces that fold nothing stay
+    if (usable_as_is.value_or(false)) continue;  // thin faces that fold nothing stay
     const auto thin = [tolerance](const Mesh& m, const Triangle& t) {
       return height_over_longest_edge(m, t) <= tolerance;
     };

@@ -73,24 +73,44 @@ std::vector<char> ConflictCache::of_pairs(
   return edges;
 }
 
+namespace {
+
+// The pairs (i, j) of boxes whose interiors overlap, to be tested as edges i -> j.
+class OverlappingPairs {
+ public:
+  explicit OverlappingPairs(const std::vector<PlacedBox>& boxes) : boxes_(boxes) {}
+
+  void add_if_overlapping(int i, int j) {
+    if (i == j || !boxes_[i].box.overlaps_interior(boxes_[j].box)) return;
+    indices_.emplace_back(i, j);
+    pairs_.emplace_back(boxes_[i], boxes_[j]);
+  }
+
+  // Appends the pairs that conflict to `graph`, in the order they were added.
+  void append_edges(std::vector<std::vector<int>>& graph, ConflictCache& conflicts) const {
+    const std::vector<char> edges = conflicts.of_pairs(pairs_);
+    for (std::size_t p = 0; p < indices_.size(); ++p) {
+      if (edges[p]) graph[indices_[p].first].push_back(indices_[p].second);
+    }
+  }
+
+ private:
+  const std::vector<PlacedBox>& boxes_;
+  std::vector<std::pair<int, int>> indices_;
+  std::vector<std::pair<PlacedBox, PlacedBox>> pairs_;
+};
+
+}  // namespace
+
 std::vector<std::vector<int>> conflict_graph(const std::vector<PlacedBox>& boxes,
                                              ConflictCache& conflicts) {
   const int n = static_cast<int>(boxes.size());
-  std::vector<std::pair<int, int>> indices;
-  std::vector<std::pair<PlacedBox, PlacedBox>> overlapping;
+  OverlappingPairs pairs(boxes);
   for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) {
-      if (i != j && boxes[i].box.overlaps_interior(boxes[j].box)) {
-        indices.emplace_back(i, j);
-        overlapping.emplace_back(boxes[i], boxes[j]);
-      }
-    }
+    for (int j = 0; j < n; ++j) pairs.add_if_overlapping(i, j);
   }
-  const std::vector<char> edges = conflicts.of_pairs(overlapping);
   std::vector<std::vector<int>> graph(n);  // sorted: pairs listed by i, then j
-  for (std::size_t p = 0; p < indices.size(); ++p) {
-    if (edges[p]) graph[indices[p].first].push_back(indices[p].second);
-  }
+  pairs.append_edges(graph, conflicts);
   return graph;
 }
 
@@ -104,25 +124,16 @@ void replace_conflict_node(std::vector<std::vector<int>>& graph, int removed,
   }
   const int kept = static_cast<int>(graph.size()), n = static_cast<int>(boxes.size());
   graph.resize(n);
-  std::vector<std::pair<int, int>> indices;
-  std::vector<std::pair<PlacedBox, PlacedBox>> overlapping;
-  const auto add_pair = [&](int i, int j) {
-    indices.emplace_back(i, j);
-    overlapping.emplace_back(boxes[i], boxes[j]);
-  };
+  OverlappingPairs pairs(boxes);
   for (int i = kept; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
-      if (i == j || !boxes[i].box.overlaps_interior(boxes[j].box)) continue;
-      add_pair(i, j);
-      if (j < kept) add_pair(j, i);
+      pairs.add_if_overlapping(i, j);
+      if (j < kept) pairs.add_if_overlapping(j, i);
     }
   }
-  const std::vector<char> edges = conflicts.of_pairs(overlapping);
   // Appended boxes come last, so appending keeps every list sorted: a kept box's list gets
   // them in order, an appended box's list is filled in order of j.
-  for (std::size_t p = 0; p < indices.size(); ++p) {
-    if (edges[p]) graph[indices[p].first].push_back(indices[p].second);
-  }
+  pairs.append_edges(graph, conflicts);
 }
 
 }  // namespace hfb
