@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <optional>
 
 #include "hfb/core/error.hpp"
 #include "hfb/resolve/graph.hpp"
@@ -96,6 +97,30 @@ int break_one_cycle(std::vector<WorkingBox>& boxes, const std::vector<std::pair<
   return best.victim;
 }
 
+// Kahn's order of the acyclic graph; "smallest" is the material a box would get after the
+// boxes before it. That changes only when a box overlapping it joins the order, so a box is
+// measured again only then: Kahn's asks about every available box at every step.
+std::vector<int> processing_order(const std::vector<WorkingBox>& boxes, const Digraph& graph,
+                                  const MaterialVolume& volume) {
+  std::vector<std::optional<double>> known(boxes.size());
+  std::vector<std::size_t> seen(boxes.size(), 0);  // how many boxes before it `known` took in
+  const auto remaining_volume = [&](int v, const std::vector<int>& before) {
+    const Box& box = boxes[v].placed.box;
+    const auto overlapping = [&](int u) { return boxes[u].placed.box.overlaps_interior(box); };
+    if (!known[v] || std::any_of(before.begin() + static_cast<std::ptrdiff_t>(seen[v]),
+                                 before.end(), overlapping)) {
+      std::vector<Box> removed;
+      for (int u : before) {
+        if (overlapping(u)) removed.push_back(boxes[u].placed.box);
+      }
+      known[v] = measure_region(box, removed, volume).volume;
+    }
+    seen[v] = before.size();
+    return *known[v];
+  };
+  return reverse_topological_order(graph, remaining_volume);
+}
+
 // Paper 4.4 after the order is found (improve.hpp).
 void improve(ResolveResult& result, ConflictCache& conflicts, const MaterialVolume& volume,
              const ResolveOptions& options, const SnapContext* snap) {
@@ -149,14 +174,7 @@ ResolveResult resolve_overlaps(const std::vector<PlacedBox>& input, const Materi
     replace_conflict_node(graph, split, placed_boxes(boxes), conflicts);
   }
 
-  // Kahn's order; "smallest" is the material the box would get after the boxes before it.
-  const auto remaining_volume = [&](int v, const std::vector<int>& before) {
-    std::vector<Box> removed;
-    removed.reserve(before.size());
-    for (int u : before) removed.push_back(boxes[u].placed.box);
-    return measure_region(boxes[v].placed.box, removed, volume).volume;
-  };
-  for (int v : reverse_topological_order(graph, remaining_volume)) {
+  for (int v : processing_order(boxes, graph, volume)) {
     result.order.push_back({boxes[v].placed.box, boxes[v].placed.direction, boxes[v].source});
   }
   improve(result, conflicts, volume, options, snap);
