@@ -60,21 +60,26 @@ class OrderMemo {
 
   [[nodiscard]] const ImproveContext& context() const { return context_; }
 
+  /// The measure of b's block after the boxes `earlier` (those overlapping it, at least).
+  const RegionMeasure& measure(const ResolvedBox& b, const std::vector<Box>& earlier) {
+    return remembered(measures_, box_set_key({}, b.box, earlier),
+                      [&] { return measure_region(b.box, earlier, context_.volume); });
+  }
   const RegionMeasure& measure_at(const std::vector<ResolvedBox>& order, int p) {
-    const std::vector<Box> earlier = earlier_overlapping(order, p);
-    return remembered(measures_, box_set_key({}, order[p].box, earlier),
-                      [&] { return measure_region(order[p].box, earlier, context_.volume); });
+    return measure(order[p], earlier_overlapping(order, p));
   }
 
   bool conflicts(const ResolvedBox& b1, const ResolvedBox& b2) {
     return context_.conflicts(placed(b1), placed(b2));
   }
 
+  /// box_valid_after, remembered.
+  bool box_valid(const ResolvedBox& b, const std::vector<Box>& earlier) {
+    return remembered(valid_, box_set_key({static_cast<int>(b.direction)}, b.box, earlier),
+                      [&] { return box_valid_after(b, earlier, *context_.checks); });
+  }
   bool box_valid_at(const std::vector<ResolvedBox>& order, int p) {
-    const std::vector<Box> earlier = earlier_overlapping(order, p);
-    return remembered(valid_,
-                      box_set_key({static_cast<int>(order[p].direction)}, order[p].box, earlier),
-                      [&] { return box_valid_after(order[p], earlier, *context_.checks); });
+    return box_valid(order[p], earlier_overlapping(order, p));
   }
 
  private:
@@ -101,41 +106,45 @@ struct Tally {
   }
 };
 
-// measure_at for the positions of one order, and how many of its boxes cover each face, each
+// For the positions of one order, the earlier positions overlapping each and its measure, each
 // computed when first asked for: the merge search asks them of the same order around every
 // pair of boxes it tries.
 class OrderMeasures {
  public:
   OrderMeasures(const std::vector<ResolvedBox>& order, OrderMemo& memo)
-      : order_(order), memo_(memo), measures_(order.size(), nullptr) {}
+      : order_(order), memo_(memo), earlier_(order.size()), measures_(order.size(), nullptr) {}
 
   [[nodiscard]] const std::vector<ResolvedBox>& order() const { return order_; }
-  const RegionMeasure& at(int p) {
-    if (measures_[p] == nullptr) measures_[p] = &memo_.measure_at(order_, p);
-    return *measures_[p];
-  }
-  const std::vector<int>& covering(const SnapContext& checks) {
-    if (!covering_known_) {
-      covering_.assign(checks.mesh.faces.size(), 0);
-      for (const ResolvedBox& b : order_) {
-        for (int f : checks.coverage.covered_faces(b.box)) ++covering_[f];
+  [[nodiscard]] OrderMemo& memo() const { return memo_; }
+  /// The positions before p whose boxes overlap its box, in order.
+  const std::vector<int>& earlier(int p) {
+    if (!earlier_[p]) {
+      std::vector<int>& found = earlier_[p].emplace();
+      for (int k = 0; k < p; ++k) {
+        if (order_[k].box.overlaps_interior(order_[p].box)) found.push_back(k);
       }
-      covering_known_ = true;
     }
-    return covering_;
+    return *earlier_[p];
+  }
+  const RegionMeasure& at(int p) {
+    if (measures_[p] == nullptr) {
+      std::vector<Box> boxes;
+      for (int k : earlier(p)) boxes.push_back(order_[k].box);
+      measures_[p] = &memo_.measure(order_[p], boxes);
+    }
+    return *measures_[p];
   }
   /// After the order changed.
   void forget() {
+    earlier_.assign(order_.size(), std::nullopt);
     measures_.assign(order_.size(), nullptr);
-    covering_known_ = false;
   }
 
  private:
   const std::vector<ResolvedBox>& order_;
   OrderMemo& memo_;
+  std::vector<std::optional<std::vector<int>>> earlier_;
   std::vector<const RegionMeasure*> measures_;
-  std::vector<int> covering_;  // an optional<vector> here trips GCC 12's -Wmaybe-uninitialized
-  bool covering_known_ = false;
 };
 
 // Over the positions from `first` on whose boxes overlap `near` (the others keep their block).
@@ -149,33 +158,23 @@ Tally tally_near(OrderMeasures& measures, int first, const Box& near,
   return t;
 }
 
+// The same for boxes i < j and the positions `near` (ascending, all of those from i on whose
+// boxes overlap the region).
+Tally tally_near(OrderMeasures& measures, int i, int j, const std::vector<int>& near) {
+  const QualityThresholds& thresholds = measures.memo().context().thresholds;
+  Tally t;
+  for (int k : {i, j}) t.add(measures.at(k), thresholds);
+  for (auto k = std::upper_bound(near.begin(), near.end(), i); k != near.end(); ++k) {
+    t.add(measures.at(*k), thresholds);
+  }
+  return t;
+}
+
 // The same for an order measured once.
 Tally tally_near(const std::vector<ResolvedBox>& order, int first, const Box& near,
                  OrderMemo& memo) {
   OrderMeasures measures(order, memo);
   return tally_near(measures, first, near, memo.context().thresholds);
-}
-
-// Whether the order stays valid after the box at p changed or moved and the boxes `gone` left
-// the earlier boxes of some from `first` on: no earlier box conflicts with the box at p, it
-// conflicts with no later box, and (with checks) it and every box from `first` on that
-// overlaps a box gone is still valid where it stands. The others can only have gained earlier
-// boxes, which swallow more obstacles, never fewer.
-bool valid_after_change(const std::vector<ResolvedBox>& order, int p, int first,
-                        const std::vector<Box>& gone, OrderMemo& memo) {
-  for (int k = 0; k < static_cast<int>(order.size()); ++k) {
-    if (k < p && memo.conflicts(order[k], order[p])) return false;
-    if (k > p && memo.conflicts(order[p], order[k])) return false;
-  }
-  if (memo.context().checks == nullptr) return true;
-  const auto affected = [&](int k) {
-    return k == p || std::any_of(gone.begin(), gone.end(),
-                                 [&](const Box& g) { return g.overlaps_interior(order[k].box); });
-  };
-  for (int k = first; k < static_cast<int>(order.size()); ++k) {
-    if (affected(k) && !memo.box_valid_at(order, k)) return false;
-  }
-  return true;
 }
 
 // The tallies, before and after a change, of the positions the change affects.
@@ -285,11 +284,100 @@ struct MergeTry : Gain {
   bool at_j = false;  ///< placed where j was (j - 1 once j is gone), else where i was
 };
 
+// An order with its boxes i < j replaced by `merged`, standing where i or j stood, seen through
+// the positions of the order instead of copied: a try changes the blocks of the boxes near the
+// pair alone, and the search makes hundreds of thousands of tries.
+class MergedOrder {
+ public:
+  MergedOrder(OrderMeasures& measures, int i, int j, const std::vector<int>& near)
+      : measures_(measures), order_(measures.order()), i_(i), j_(j), near_(near) {}
+
+  /// Places `merged` at position `slot` (i or j) of the order.
+  void place(const Box& merged, int slot) {
+    merged_ = {merged, order_[i_].direction, order_[i_].source};
+    slot_ = slot;
+  }
+
+  // Paper 4.4: the order stays valid. No box before the merged one conflicts with it, it
+  // conflicts with no box after it, and it and every box from i on that
+  // overlaps i or j is still valid where it stands; the others can only have gained earlier
+  // boxes, which swallow more obstacles, never fewer. A box that may conflict with the merged
+  // one overlaps it, so it is near.
+  bool valid(OrderMemo& memo) {
+    for (int k : near_) {
+      if (k < slot_ ? memo.conflicts(order_[k], merged_) : memo.conflicts(merged_, order_[k])) {
+        return false;
+      }
+    }
+    if (!memo.box_valid(merged_, earlier(slot_))) return false;
+    const Box& a = order_[i_].box;
+    const Box& b = order_[j_].box;
+    return std::all_of(near_.begin(), near_.end(), [&](int k) {
+      return k < i_ ||
+             !(a.overlaps_interior(order_[k].box) || b.overlaps_interior(order_[k].box)) ||
+             memo.box_valid(order_[k], earlier(k));
+    });
+  }
+
+  /// The blocks from position i on whose boxes overlap the pair's bounding box (the others
+  /// keep theirs).
+  Tally tally(OrderMemo& memo) {
+    Tally t;
+    t.add(memo.measure(merged_, earlier(slot_)), memo.context().thresholds);
+    for (auto k = std::upper_bound(near_.begin(), near_.end(), i_); k != near_.end(); ++k) {
+      t.add(memo.measure(order_[*k], earlier(*k)), memo.context().thresholds);
+    }
+    return t;
+  }
+
+ private:
+  // The boxes before position k (the merged box's, or one of `near`) overlapping its box, in
+  // the order they stand.
+  std::vector<Box> earlier(int k) {
+    std::vector<Box> boxes;
+    if (k == slot_) {
+      for (int e : near_) {
+        if (e < slot_ && order_[e].box.overlaps_interior(merged_.box))
+          boxes.push_back(order_[e].box);
+      }
+      return boxes;
+    }
+    bool merged_pending = slot_ < k && merged_.box.overlaps_interior(order_[k].box);
+    for (int e : measures_.earlier(k)) {
+      if (merged_pending && e > slot_) {
+        boxes.push_back(merged_.box);
+        merged_pending = false;
+      }
+      if (e != i_ && e != j_) boxes.push_back(order_[e].box);
+    }
+    if (merged_pending) boxes.push_back(merged_.box);
+    return boxes;
+  }
+
+  OrderMeasures& measures_;
+  const std::vector<ResolvedBox>& order_;
+  int i_, j_;
+  const std::vector<int>& near_;  ///< positions other than i and j whose boxes overlap the hull
+  ResolvedBox merged_;
+  int slot_ = -1;
+};
+
+// The positions other than i and j whose boxes overlap `region`, in order.
+std::vector<int> positions_overlapping(const std::vector<ResolvedBox>& order, const Box& region,
+                                       int i, int j) {
+  std::vector<int> near;
+  for (int k = 0; k < static_cast<int>(order.size()); ++k) {
+    if (k != i && k != j && order[k].box.overlaps_interior(region)) near.push_back(k);
+  }
+  return near;
+}
+
 // Boxes i < j replaced, at i's place or at j's, by their bounding box (the higher base lowered)
 // or by that box with the lower base raised (paper 4.4, post-processing). `measures` holds
-// those of `order`.
+// those of `order`, `covering` how many of its boxes cover each face.
 std::optional<MergeTry> best_merge_of(const std::vector<ResolvedBox>& order, int i, int j,
-                                      OrderMemo& memo, OrderMeasures& measures) {
+                                      OrderMeasures& measures, const std::vector<int>& covering) {
+  OrderMemo& memo = measures.memo();
   const ImproveContext& context = memo.context();
   const Box lowered = hull(order[i].box, order[j].box);
   const Box raised = raised_hull(order[i].box, order[j].box, order[i].direction);
@@ -297,16 +385,18 @@ std::optional<MergeTry> best_merge_of(const std::vector<ResolvedBox>& order, int
   std::optional<MergeTry> best;
   std::vector<Box> shapes = {lowered};
   if (raised != lowered && (raised.extent().array() > 0.0).all() &&
-      keeps_coverage(order, i, j, raised, *context.checks, measures.covering(*context.checks))) {
+      keeps_coverage(order, i, j, raised, *context.checks, covering)) {
     shapes.push_back(raised);
   }
+  const std::vector<int> near = positions_overlapping(order, lowered, i, j);
+  MergedOrder candidate(measures, i, j, near);
   for (const Box& merged : shapes) {
-    for (int at : {i, j - 1}) {
-      const std::vector<ResolvedBox> candidate = merged_order(order, i, j, merged, at);
-      if (!valid_after_change(candidate, at, i, {order[i].box, order[j].box}, memo)) continue;
-      if (!before) before = tally_near(measures, i, lowered, context.thresholds);
-      const Tally after = tally_near(candidate, i, lowered, memo);
-      MergeTry c{{*before, after}, merged, at != i};
+    for (int slot : {i, j}) {
+      candidate.place(merged, slot);
+      if (!candidate.valid(memo)) continue;
+      if (!before) before = tally_near(measures, i, j, near);
+      const Tally after = candidate.tally(memo);
+      MergeTry c{{*before, after}, merged, slot != i};
       if (after.improves_on(*before) && (!best || c.better_than(*best))) best = c;
     }
   }
@@ -319,7 +409,16 @@ std::optional<MergeTry> best_merge_of(const std::vector<ResolvedBox>& order, int
 // it are made again; the others are as they would be now.
 class MergeTries {
  public:
-  explicit MergeTries(std::size_t boxes) : ids_(boxes) { std::iota(ids_.begin(), ids_.end(), 0); }
+  MergeTries(const std::vector<ResolvedBox>& order, const SnapContext& checks)
+      : checks_(checks), ids_(order.size()), position_(order.size()) {
+    std::iota(ids_.begin(), ids_.end(), 0);
+    std::iota(position_.begin(), position_.end(), 0);
+    covering_.assign(checks.mesh.faces.size(), 0);
+    for (int p = 0; p < static_cast<int>(order.size()); ++p) {
+      count_covering(order[p].box, 1);
+      for (int q = p + 1; q < static_cast<int>(order.size()); ++q) add_pair(order, p, q);
+    }
+  }
 
   // The best merge of `order` (whose boxes these are), each pair tried at most once until
   // something near it changes; ties go to the first pair in the order, as when all are tried.
@@ -330,18 +429,14 @@ class MergeTries {
   std::optional<Best> best(const std::vector<ResolvedBox>& order, OrderMemo& memo) {
     std::optional<Best> best;
     OrderMeasures measures(order, memo);
-    for (int i = 0; i < static_cast<int>(order.size()); ++i) {
-      for (int j = i + 1; j < static_cast<int>(order.size()); ++j) {
-        if (order[i].direction != order[j].direction || !touch(order[i].box, order[j].box)) {
-          continue;
-        }
-        const auto key = std::pair{ids_[i], ids_[j]};
-        auto it = tried_.find(key);
-        if (it == tried_.end()) {
-          it = tried_.emplace(key, best_merge_of(order, i, j, memo, measures)).first;
-        }
-        const std::optional<MergeTry>& c = it->second;
-        if (c && (!best || c->better_than(best->merge))) best = Best{*c, i, j};
+    for (auto& [ids, pair] : pairs_) {
+      const int i = position_[ids.first], j = position_[ids.second];
+      if (!pair.tried) pair = {true, best_merge_of(order, i, j, measures, covering_)};
+      const std::optional<MergeTry>& c = pair.merge;
+      if (!c) continue;
+      if (!best || c->better_than(best->merge) ||
+          (!best->merge.better_than(*c) && std::pair{i, j} < std::pair{best->i, best->j})) {
+        best = Best{*c, i, j};
       }
     }
     return best;
@@ -350,36 +445,66 @@ class MergeTries {
   // Applies `merge` to `order`; forgets the tries it may change.
   void apply(std::vector<ResolvedBox>& order, const Best& merge) {
     const int at = merge.merge.at_j ? merge.j - 1 : merge.i;
-    const std::vector<Box> changed = {order[merge.i].box, order[merge.j].box, merge.merge.merged};
+    // Near the change: the boxes gone and the merged one, and every box whose earlier boxes
+    // they were or are (a block, and whether a box is valid where it stands, depend on the
+    // boxes before it alone).
+    std::vector<Box> near = {order[merge.i].box, order[merge.j].box, merge.merge.merged};
+    const auto later_overlapping = [&near, &order](int p) {
+      for (int k = p + 1; k < static_cast<int>(order.size()); ++k) {
+        if (order[p].box.overlaps_interior(order[k].box)) near.push_back(order[k].box);
+      }
+    };
+    later_overlapping(merge.i);
+    later_overlapping(merge.j);
+    count_covering(order[merge.i].box, -1);
+    count_covering(order[merge.j].box, -1);
+    count_covering(merge.merge.merged, 1);
     const int gone_i = ids_[merge.i], gone_j = ids_[merge.j];
     order = merged_order(order, merge.i, merge.j, merge.merge.merged, at);
+    later_overlapping(at);
     ids_.erase(ids_.begin() + merge.j);
     ids_[merge.i] = next_id_++;
     std::rotate(ids_.begin() + merge.i, ids_.begin() + merge.i + 1, ids_.begin() + at + 1);
-    // Near the change: the boxes gone and the merged one, and every box whose earlier boxes
-    // they were or are.
-    std::vector<Box> near = changed;
-    for (const ResolvedBox& b : order) {
-      if (std::any_of(changed.begin(), changed.end(),
-                      [&](const Box& c) { return c.overlaps_interior(b.box); })) {
-        near.push_back(b.box);
+    position_.resize(next_id_);
+    for (int k = 0; k < static_cast<int>(ids_.size()); ++k) position_[ids_[k]] = k;
+    std::erase_if(pairs_, [&](const auto& entry) {
+      const auto [a, b] = entry.first;
+      return a == gone_i || a == gone_j || b == gone_i || b == gone_j;
+    });
+    for (auto& [ids, pair] : pairs_) {
+      const Box region = hull(order[position_[ids.first]].box, order[position_[ids.second]].box);
+      if (std::any_of(near.begin(), near.end(),
+                      [&](const Box& n) { return n.intersects(region); })) {
+        pair.tried = false;
       }
     }
-    std::vector<int> position(next_id_, -1);
-    for (int k = 0; k < static_cast<int>(ids_.size()); ++k) position[ids_[k]] = k;
-    std::erase_if(tried_, [&](const auto& entry) {
-      const auto [a, b] = entry.first;
-      if (a == gone_i || a == gone_j || b == gone_i || b == gone_j) return true;
-      const Box pair = hull(order[position[a]].box, order[position[b]].box);
-      return std::any_of(near.begin(), near.end(),
-                         [&](const Box& n) { return n.intersects(pair); });
-    });
+    for (int k = 0; k < static_cast<int>(order.size()); ++k) {
+      if (k != at) add_pair(order, std::min(k, at), std::max(k, at));
+    }
   }
 
  private:
-  std::vector<int> ids_;  ///< per position of the order, the identity of its box
+  // Pairs worth trying: two boxes with the same direction sharing a patch of boundary.
+  void add_pair(const std::vector<ResolvedBox>& order, int p, int q) {
+    if (order[p].direction == order[q].direction && touch(order[p].box, order[q].box)) {
+      pairs_.emplace(std::pair{ids_[p], ids_[q]}, PairTry{});
+    }
+  }
+  void count_covering(const Box& box, int change) {
+    for (int f : checks_.coverage.covered_faces(box)) covering_[f] += change;
+  }
+
+  const SnapContext& checks_;
+  std::vector<int> ids_;       ///< per position of the order, the identity of its box
+  std::vector<int> position_;  ///< per identity, the position of its box (if still there)
   int next_id_ = static_cast<int>(ids_.size());
-  std::map<std::pair<int, int>, std::optional<MergeTry>> tried_;
+  struct PairTry {
+    bool tried = false;
+    std::optional<MergeTry> merge;  ///< once tried: the best kept merge, if any
+  };
+  /// The pairs worth trying, as (earlier identity, later one).
+  std::map<std::pair<int, int>, PairTry> pairs_;
+  std::vector<int> covering_;  ///< per face, how many boxes of the order cover it
 };
 
 int count_poor_blocks(const std::vector<ResolvedBox>& order, OrderMemo& memo) {
@@ -410,7 +535,7 @@ int raise_poor_blocks(std::vector<ResolvedBox>& order, OrderMemo& memo) {
 
 int merge_same_direction(std::vector<ResolvedBox>& order, OrderMemo& memo) {
   int merges = 0;
-  MergeTries tries(order.size());
+  MergeTries tries(order, *memo.context().checks);
   while (const std::optional<MergeTries::Best> best = tries.best(order, memo)) {
     tries.apply(order, *best);
     ++merges;
