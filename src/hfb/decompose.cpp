@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <exception>
+#include <functional>
 #include <numeric>
 #include <sstream>
 
@@ -21,6 +22,10 @@
 namespace hfb {
 namespace {
 
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 // Runs one stage: tells `progress` it starts and ends, and records its wall-clock time.
 class Stages {
  public:
@@ -29,14 +34,20 @@ class Stages {
 
   [[nodiscard]] WorkCounter* counter() const { return counter_; }
 
-  template <class Run>
-  void run(const std::string& name, Run&& stage) {
+  /// Shows that a stage starts.
+  void start(const std::string& name) {
     if (counter_) counter_->reset();
     if (progress_) progress_(name, "", 0.0);
-    const auto start = std::chrono::steady_clock::now();
+  }
+  template <class Run>
+  void run(const std::string& name, Run&& stage) {
+    start(name);
+    const auto began = std::chrono::steady_clock::now();
     const std::string summary = stage();
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    report(name, seconds_since(began), summary);
+  }
+  /// A stage run elsewhere, which took `seconds`.
+  void report(const std::string& name, double seconds, const std::string& summary) {
     result_.timings.push_back({name, seconds});
     if (progress_) progress_(name, summary, seconds);
   }
@@ -441,10 +452,10 @@ std::vector<double> snap_distances_of(const DecomposeOptions& options, double sp
   return distances;
 }
 
-// Stages grow, cover and resolve of candidate set `k` of `sets`: seed order
-// options.grow.random_seed + k; each covering gets an equal share of the covering's time limit.
-CandidateSet grow_to_resolve(const GrowthInputs& in, const DecomposeOptions& options, int k,
-                             int sets, Stages& stages) {
+// Stages grow and cover of candidate set `k` of `sets`: seed order options.grow.random_seed + k;
+// each covering gets an equal share of the covering's time limit.
+CandidateSet grow_and_cover(const GrowthInputs& in, const DecomposeOptions& options, int k,
+                            int sets, Stages& stages) {
   CandidateSet set;
   set.seed = options.grow.random_seed + static_cast<std::uint64_t>(k);
   GrowOptions grow = growth_options(options, in.spacing);
@@ -471,43 +482,64 @@ CandidateSet grow_to_resolve(const GrowthInputs& in, const DecomposeOptions& opt
     return concat(set.cover.chosen.size(), " boxes (", to_string(set.cover.status),
                   ", lower bound ", set.cover.lower_bound, ")");
   });
-
-  stages.run("resolve", [&] {
-    std::vector<PlacedBox> placed;
-    for (int i : set.cover.chosen)
-      placed.push_back({set.candidates.boxes[i].box, set.candidates.boxes[i].direction});
-    const Mesh& mesh = in.surface->mesh;  // = set.candidates.mesh, as its obstacles
-    if (!in.material) in.material.emplace(mesh);
-    const MaterialVolume volume{[&](const Vec3& p) { return in.material_grid.cells_below(p); },
-                                in.material_grid.cell_volume()};
-    const SizeLimits limits{bounding_box(mesh), grow.chamber};
-    const SnapContext snap{mesh, in.surface->obstacles, limits, *in.coverage};
-    // One resolution per snap distance, in parallel (each is independent); the one promising
-    // the fewest blocks is kept, the first listed on ties.
-    const std::vector<double> distances = snap_distances_of(options, in.spacing);
-    std::vector<ResolveResult> resolutions(distances.size());
-    tbb::parallel_for(0, static_cast<int>(distances.size()), [&](int i) {
-      ResolveOptions resolve = options.resolve.with_grid_defaults(in.spacing);
-      resolve.snap.distance = distances[i];
-      resolutions[i] = resolve_overlaps(placed, *in.material, volume, resolve, &snap);
-    });
-    std::size_t kept = 0;
-    for (std::size_t i = 1; i < resolutions.size(); ++i) {
-      if (promised_blocks(resolutions[i]) < promised_blocks(resolutions[kept])) kept = i;
-    }
-    set.resolve = std::move(resolutions[kept]);
-    set.snap_distance = distances[kept];
-    const ResolveStats& r = set.resolve.stats;
-    return concat(r.snap.snapped, " faces snapped (at ", set.snap_distance, "), ", r.snap.shrunk,
-                  " overlaps shrunk away, ", r.conflict_edges, " conflicts, ", r.cycles,
-                  " cycles, ", r.splits, " splits, ", r.reordered, " moved ahead, ", r.merged,
-                  " merged, ", r.poor_blocks, " poor blocks left");
-  });
-  // Later stages need only the boxes of a set; its per-box face lists and its copy of the
-  // shared obstacles would make the memory grow with the number of sets.
+  // Later stages need only the chosen boxes of a set; its per-box face lists and its copy of
+  // the shared obstacles would make the memory grow with the number of sets.
   set.candidates.covered_faces = {};
   set.candidates.obstacles = {};
   return set;
+}
+
+// Stage resolve of every candidate set: one resolution per set and snap distance (each is
+// independent), all in one parallel pass so that both cores stay busy whatever the number of
+// snap distances; each set keeps the one promising the fewest blocks, the first listed on ties.
+// A set's line shows its share of the pass's time, in proportion to its resolutions' own.
+void resolve_sets(std::vector<CandidateSet>& runs, const GrowthInputs& in,
+                  const DecomposeOptions& options, const std::function<Stages(int)>& set_stages) {
+  const Mesh& mesh = in.surface->mesh;  // = each set's candidates.mesh, as its obstacles
+  if (!in.material) in.material.emplace(mesh);
+  const MaterialVolume volume{[&](const Vec3& p) { return in.material_grid.cells_below(p); },
+                              in.material_grid.cell_volume()};
+  const SizeLimits limits{bounding_box(mesh), growth_options(options, in.spacing).chamber};
+  const SnapContext snap{mesh, in.surface->obstacles, limits, *in.coverage};
+  const std::vector<double> distances = snap_distances_of(options, in.spacing);
+  const int per_set = static_cast<int>(distances.size());
+  std::vector<ResolveResult> resolutions(runs.size() * distances.size());
+  std::vector<double> seconds(resolutions.size(), 0.0);
+  set_stages(0).start("resolve");
+  const auto start = std::chrono::steady_clock::now();
+  tbb::parallel_for(0, static_cast<int>(resolutions.size()), [&](int r) {
+    const auto resolution_start = std::chrono::steady_clock::now();
+    const CandidateSet& set = runs[r / per_set];
+    std::vector<PlacedBox> placed;
+    for (int i : set.cover.chosen)
+      placed.push_back({set.candidates.boxes[i].box, set.candidates.boxes[i].direction});
+    ResolveOptions resolve = options.resolve.with_grid_defaults(in.spacing);
+    resolve.snap.distance = distances[r % per_set];
+    resolutions[r] = resolve_overlaps(placed, *in.material, volume, resolve, &snap);
+    seconds[r] = seconds_since(resolution_start);
+  });
+  const double pass = seconds_since(start);
+  const double busy = std::max(std::accumulate(seconds.begin(), seconds.end(), 0.0), 1e-12);
+  for (int k = 0; k < static_cast<int>(runs.size()); ++k) {
+    CandidateSet& set = runs[k];
+    int kept = k * per_set;
+    for (int r = kept + 1; r < (k + 1) * per_set; ++r) {
+      if (promised_blocks(resolutions[r]) < promised_blocks(resolutions[kept])) kept = r;
+    }
+    set.resolve = std::move(resolutions[kept]);
+    set.snap_distance = distances[kept % per_set];
+    const double share =
+        pass *
+        std::accumulate(seconds.begin() + k * per_set, seconds.begin() + (k + 1) * per_set, 0.0) /
+        busy;
+    const ResolveStats& r = set.resolve.stats;
+    set_stages(k).report(
+        "resolve", share,
+        concat(r.snap.snapped, " faces snapped (at ", set.snap_distance, "), ", r.snap.shrunk,
+               " overlaps shrunk away, ", r.conflict_edges, " conflicts, ", r.cycles, " cycles, ",
+               r.splits, " splits, ", r.reordered, " moved ahead, ", r.merged, " merged, ",
+               r.poor_blocks, " poor blocks left"));
+  }
 }
 
 // The blocks stage (the cut, not merged) of a resolved candidate set.
@@ -720,12 +752,13 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
   std::vector<CandidateSet> runs;
   for (int k = 0; k < sets; ++k) {
     Stages stages_of_set = set_stages(k);
-    runs.push_back(grow_to_resolve(inputs, options, k, sets, stages_of_set));
+    runs.push_back(grow_and_cover(inputs, options, k, sets, stages_of_set));
     if (options.stop_after_boxes) {
       d.candidates = std::move(runs.back().candidates);
       return d;
     }
   }
+  resolve_sets(runs, inputs, options, set_stages);
   // The cut costs more than growth, cover and resolution together on most models: only the
   // cut_sets sets that promise the fewest blocks are cut, then the merged_sets of them cut into
   // the fewest blocks are merged (docs/grow.md).
@@ -796,10 +829,6 @@ bool better(const OrientationTrial& a, const OrientationTrial& b) {
   if (!a.valid) return false;
   if (a.blocks != b.blocks) return a.blocks < b.blocks;
   return a.smallest_block_relative > b.smallest_block_relative;
-}
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 // Adds each stage's time to the stage of the same name in `total` (appended when new).
