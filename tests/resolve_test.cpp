@@ -734,6 +734,7 @@ TEST(Merge, ALowerBaseIsRaisedWhenWhatItGivesUpCarriesNoUncoveredSurface) {
 #include "hfb/cover/cover.hpp"
 #include "hfb/field/grid.hpp"
 #include "hfb/orient/rotation.hpp"
+#include "hfb/resolve/improve.hpp"
 
 namespace hfb {
 namespace {
@@ -756,38 +757,85 @@ bool cut_away_before(const Corners& obstacle, const std::vector<ResolvedBox>& or
   return false;
 }
 
+// A candidate set grown and covered on a shape, with what resolving it needs.
+struct GrownSet {
+  explicit GrownSet(const Mesh& shape)
+      : grid(make_grid(shape, {})),
+        candidates(grow_candidates(shape, growth(grid))),
+        cells(candidates.mesh, grid),
+        volume{[this](const Vec3& p) { return cells.cells_below(p); }, cells.cell_volume()},
+        material(candidates.mesh),
+        coverage(candidates.mesh),
+        limits{bounding_box(candidates.mesh), std::nullopt},
+        snap{candidates.mesh, candidates.obstacles, limits, coverage} {
+    for (int i : cover_candidates(candidates).chosen)
+      placed.push_back({candidates.boxes[i].box, candidates.boxes[i].direction});
+  }
+  GrownSet(const GrownSet&) = delete;  // its members refer to each other
+  GrownSet& operator=(const GrownSet&) = delete;
+  static GrowOptions growth(const Grid& grid) {
+    GrowOptions grow;
+    grow.exact.min_step = grid.spacing();
+    return grow;
+  }
+  [[nodiscard]] ResolveResult resolve(ResolveOptions options = {}) const {
+    return resolve_overlaps(placed, material, volume, options.with_grid_defaults(grid.spacing()),
+                            &snap);
+  }
+
+  Grid grid;
+  Candidates candidates;
+  MaterialGrid cells;
+  MaterialVolume volume;
+  MaterialProbe material;
+  CoverageIndex coverage;
+  SizeLimits limits;
+  SnapContext snap;
+  std::vector<PlacedBox> placed;
+};
+
+std::vector<Mesh> shapes_with_merges() {
+  return {apply_rotation(shapes::torus({1.0, 0.216, 62, 7}), parse_rotation("61,84,241")),
+          shapes::blob({.resolution = 16, .seed = 7}), shapes::mushroom({.dome_height = 0.3})};
+}
+
 // The merges check again only the boxes a merge can have made invalid (those overlapping the
 // two boxes merged); every box of the final order is checked here, on grown candidate sets.
 TEST(Merge, EveryBoxOfTheImprovedOrderHoldsOnlyObstaclesEarlierBoxesCutAway) {
-  const std::vector<Mesh> shapes = {
-      apply_rotation(shapes::torus({1.0, 0.216, 62, 7}), parse_rotation("61,84,241")),
-      shapes::blob({.resolution = 16, .seed = 7}), shapes::mushroom({.dome_height = 0.3})};
   int merges = 0;
-  for (const Mesh& shape : shapes) {
-    const Grid grid = make_grid(shape, {});
-    GrowOptions grow;
-    grow.exact.min_step = grid.spacing();
-    const Candidates c = grow_candidates(shape, grow);
-    std::vector<PlacedBox> placed;
-    for (int i : cover_candidates(c).chosen)
-      placed.push_back({c.boxes[i].box, c.boxes[i].direction});
-    const MaterialGrid cells(c.mesh, grid);
-    const MaterialVolume volume{[&](const Vec3& p) { return cells.cells_below(p); },
-                                cells.cell_volume()};
-    const MaterialProbe material(c.mesh);
-    const CoverageIndex coverage(c.mesh);
-    const SizeLimits limits{bounding_box(c.mesh), std::nullopt};
-    const SnapContext snap{c.mesh, c.obstacles, limits, coverage};
-    const ResolveResult r = resolve_overlaps(
-        placed, material, volume, ResolveOptions{}.with_grid_defaults(grid.spacing()), &snap);
+  for (const Mesh& shape : shapes_with_merges()) {
+    const GrownSet set(shape);
+    const ResolveResult r = set.resolve();
     merges += r.stats.merged;
-    expect_valid_order(r.order, material);
+    expect_valid_order(r.order, set.material);
     for (int p = 0; p < static_cast<int>(r.order.size()); ++p) {
       const auto excused = [&](const Corners& o) { return cut_away_before(o, r.order, p); };
-      EXPECT_FALSE(c.obstacles[static_cast<int>(r.order[p].direction)].meets_open_box(
+      EXPECT_FALSE(set.candidates.obstacles[static_cast<int>(r.order[p].direction)].meets_open_box(
           r.order[p].box, excused))
           << "box " << p << " of " << r.order.size();
     }
+  }
+  EXPECT_GT(merges, 0);
+}
+
+// The merge search keeps each pair's try until a merge changes a box near it: when it stops,
+// a search that tries every pair afresh must find no merge either (a try kept too long would
+// hide one).
+TEST(Merge, ASearchFromScratchFindsNoMergeTheKeptTriesMissed) {
+  int merges = 0;
+  for (const Mesh& shape : shapes_with_merges()) {
+    const GrownSet set(shape);
+    ResolveOptions merge_only;
+    merge_only.reorder = false;
+    const ResolveResult r = set.resolve(merge_only);
+    merges += r.stats.merged;
+    ConflictCache conflicts(set.material);
+    const ResolveOptions filled = merge_only.with_grid_defaults(set.grid.spacing());
+    const ImproveContext context{
+        conflicts, set.volume, {filled.tiny_volume, filled.narrow_width}, &set.snap};
+    std::vector<ResolvedBox> again = r.order;
+    EXPECT_EQ(improve_order(again, context, {false, true}).merged, 0);
+    EXPECT_EQ(again.size(), r.order.size());
   }
   EXPECT_GT(merges, 0);
 }
