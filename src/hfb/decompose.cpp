@@ -489,6 +489,15 @@ CandidateSet grow_and_cover(const GrowthInputs& in, const DecomposeOptions& opti
   return set;
 }
 
+// What the resolution a set kept did.
+std::string resolve_summary(const CandidateSet& set) {
+  const ResolveStats& r = set.resolve.stats;
+  return concat(r.snap.snapped, " faces snapped (at ", set.snap_distance, "), ", r.snap.shrunk,
+                " overlaps shrunk away, ", r.conflict_edges, " conflicts, ", r.cycles, " cycles, ",
+                r.splits, " splits, ", r.reordered, " moved ahead, ", r.merged, " merged, ",
+                r.poor_blocks, " poor blocks left");
+}
+
 // Stage resolve of every candidate set: one resolution per set and snap distance (each is
 // independent), all in one parallel pass so that both cores stay busy whatever the number of
 // snap distances; each set keeps the one promising the fewest blocks, the first listed on ties.
@@ -521,24 +530,15 @@ void resolve_sets(std::vector<CandidateSet>& runs, const GrowthInputs& in,
   const double pass = seconds_since(start);
   const double busy = std::max(std::accumulate(seconds.begin(), seconds.end(), 0.0), 1e-12);
   for (int k = 0; k < static_cast<int>(runs.size()); ++k) {
-    CandidateSet& set = runs[k];
-    int kept = k * per_set;
-    for (int r = kept + 1; r < (k + 1) * per_set; ++r) {
-      if (promised_blocks(resolutions[r]) < promised_blocks(resolutions[kept])) kept = r;
-    }
-    set.resolve = std::move(resolutions[kept]);
-    set.snap_distance = distances[kept % per_set];
-    const double share =
-        pass *
-        std::accumulate(seconds.begin() + k * per_set, seconds.begin() + (k + 1) * per_set, 0.0) /
-        busy;
-    const ResolveStats& r = set.resolve.stats;
-    set_stages(k).report(
-        "resolve", share,
-        concat(r.snap.snapped, " faces snapped (at ", set.snap_distance, "), ", r.snap.shrunk,
-               " overlaps shrunk away, ", r.conflict_edges, " conflicts, ", r.cycles, " cycles, ",
-               r.splits, " splits, ", r.reordered, " moved ahead, ", r.merged, " merged, ",
-               r.poor_blocks, " poor blocks left"));
+    const auto first = resolutions.begin() + k * per_set;
+    const auto kept = std::min_element(first, first + per_set, [](const auto& a, const auto& b) {
+      return promised_blocks(a) < promised_blocks(b);
+    });
+    runs[k].resolve = std::move(*kept);
+    runs[k].snap_distance = distances[kept - first];
+    const auto own = seconds.begin() + k * per_set;
+    const double share = pass * std::accumulate(own, own + per_set, 0.0) / busy;
+    set_stages(k).report("resolve", share, resolve_summary(runs[k]));
   }
 }
 
