@@ -148,8 +148,8 @@ class OrderMeasures {
 };
 
 // Over the positions from `first` on whose boxes overlap `near` (the others keep their block).
-Tally tally_near(OrderMeasures& measures, int first, const Box& near,
-                 const QualityThresholds& thresholds) {
+Tally tally_near(OrderMeasures& measures, int first, const Box& near) {
+  const QualityThresholds& thresholds = measures.memo().context().thresholds;
   Tally t;
   const std::vector<ResolvedBox>& order = measures.order();
   for (int k = first; k < static_cast<int>(order.size()); ++k) {
@@ -158,9 +158,9 @@ Tally tally_near(OrderMeasures& measures, int first, const Box& near,
   return t;
 }
 
-// The same for boxes i < j and the positions `near` (ascending, all of those from i on whose
-// boxes overlap the region).
-Tally tally_near(OrderMeasures& measures, int i, int j, const std::vector<int>& near) {
+// The same over the boxes i < j of a pair and the positions `near` (ascending: all of those
+// from i on whose boxes overlap the pair's bounding box, and perhaps earlier ones).
+Tally tally_of_pair(OrderMeasures& measures, int i, int j, const std::vector<int>& near) {
   const QualityThresholds& thresholds = measures.memo().context().thresholds;
   Tally t;
   for (int k : {i, j}) t.add(measures.at(k), thresholds);
@@ -174,7 +174,7 @@ Tally tally_near(OrderMeasures& measures, int i, int j, const std::vector<int>& 
 Tally tally_near(const std::vector<ResolvedBox>& order, int first, const Box& near,
                  OrderMemo& memo) {
   OrderMeasures measures(order, memo);
-  return tally_near(measures, first, near, memo.context().thresholds);
+  return tally_near(measures, first, near);
 }
 
 // The tallies, before and after a change, of the positions the change affects.
@@ -214,7 +214,7 @@ std::optional<Candidate> best_raise(const std::vector<ResolvedBox>& order, int p
     std::rotate(moved.begin() + q, moved.begin() + p, moved.begin() + p + 1);
     // v now has fewer boxes before it; the others only more.
     if (context.checks != nullptr && !memo.box_valid_at(moved, q)) continue;
-    const Tally before = tally_near(measures, q, v.box, context.thresholds);
+    const Tally before = tally_near(measures, q, v.box);
     const Tally after = tally_near(moved, q, v.box, memo);
     Candidate c{{before, after}, std::move(moved)};
     if (after.improves_on(before) && (!best || c.better_than(*best))) best = std::move(c);
@@ -394,7 +394,7 @@ std::optional<MergeTry> best_merge_of(const std::vector<ResolvedBox>& order, int
     for (int slot : {i, j}) {
       candidate.place(merged, slot);
       if (!candidate.valid(memo)) continue;
-      if (!before) before = tally_near(measures, i, j, near);
+      if (!before) before = tally_of_pair(measures, i, j, near);
       const Tally after = candidate.tally(memo);
       MergeTry c{{*before, after}, merged, slot != i};
       if (after.improves_on(*before) && (!best || c.better_than(*best))) best = c;
