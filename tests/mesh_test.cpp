@@ -543,6 +543,37 @@ TEST(CheckSolid, ClosedManifoldIsTheTopologyPartOfTheCheck) {
   EXPECT_FALSE(is_closed_manifold(edge));
 }
 
+// The counts the blocks stage and the validator take for defective meshes: each kind alone,
+// and the same figures as check_solid's.
+TEST(CheckSolid, ManifoldDefectsCountEachKindAsTheCheckDoes) {
+  const auto expect_counts = [](const Mesh& mesh, ManifoldDefects expected) {
+    const ManifoldDefects counted = count_manifold_defects(mesh);
+    EXPECT_EQ(counted.boundary_edges, expected.boundary_edges);
+    EXPECT_EQ(counted.non_manifold_edges, expected.non_manifold_edges);
+    EXPECT_EQ(counted.misoriented_edges, expected.misoriented_edges);
+    EXPECT_EQ(counted.non_manifold_vertices, expected.non_manifold_vertices);
+    const SolidCheck check = check_solid(mesh);
+    EXPECT_EQ(check.boundary_edges, counted.boundary_edges);
+    EXPECT_EQ(check.non_manifold_edges, counted.non_manifold_edges);
+    EXPECT_EQ(check.misoriented_edges, counted.misoriented_edges);
+    EXPECT_EQ(check.non_manifold_vertices, counted.non_manifold_vertices);
+    EXPECT_EQ(counted.none(), is_closed_manifold(mesh));
+  };
+  expect_counts(torus(), {});
+  Mesh hole = cube();
+  hole.faces.pop_back();
+  expect_counts(hole, {.boundary_edges = 3});
+  Mesh flipped = cube();
+  std::swap(flipped.faces[0][1], flipped.faces[0][2]);
+  expect_counts(flipped, {.misoriented_edges = 3});
+  Mesh corner = combined(cube(), cube(Vec3(1, 1, 1)));
+  merge_duplicate_vertices(corner);
+  expect_counts(corner, {.non_manifold_vertices = 1});
+  // Four faces on the shared edge; its two ends are each two fans.
+  Mesh edge = combined(cube(), cube(Vec3(1, 1, 0)));
+  merge_duplicate_vertices(edge);
+  expect_counts(edge, {.non_manifold_edges = 1, .non_manifold_vertices = 2});
+}
 TEST(CheckSolid, InterpenetratingCubesIntersect) {
   const SolidCheck check = check_solid(combined(cube(), cube(Vec3(0.5, 0.5, 0.5))));
   EXPECT_TRUE(check.closed_manifold());

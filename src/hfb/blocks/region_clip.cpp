@@ -801,50 +801,10 @@ class Clip {
 
 // Edge and vertex manifoldness of an indexed triangle mesh.
 void count_topology_defects(const Mesh& mesh, ClipDefects& defects) {
-  struct DirectedEdge {
-    int lo, hi, corner_lo, corner_hi;
-    bool forward;
-  };
-  std::vector<DirectedEdge> edges;
-  edges.reserve(3 * mesh.faces.size());
-  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
-    for (int k = 0; k < 3; ++k) {
-      const int a = mesh.faces[f][k], b = mesh.faces[f][(k + 1) % 3];
-      const int ca = 3 * f + k, cb = 3 * f + (k + 1) % 3;
-      edges.push_back(a < b ? DirectedEdge{a, b, ca, cb, true} : DirectedEdge{b, a, cb, ca, false});
-    }
-  }
-  std::sort(edges.begin(), edges.end(), [](const DirectedEdge& x, const DirectedEdge& y) {
-    return std::tie(x.lo, x.hi, x.corner_lo) < std::tie(y.lo, y.hi, y.corner_lo);
-  });
-  DisjointSets fans(3 * mesh.faces.size());
-  for (std::size_t begin = 0; begin < edges.size();) {
-    std::size_t end = begin + 1;
-    while (end < edges.size() && edges[end].lo == edges[begin].lo &&
-           edges[end].hi == edges[begin].hi)
-      ++end;
-    if (end - begin == 1) {
-      ++defects.boundary_edges;
-    } else if (end - begin > 2 || edges[begin].forward == edges[begin + 1].forward) {
-      ++defects.non_manifold_edges;
-    } else {
-      fans.unite(edges[begin].corner_lo, edges[begin + 1].corner_lo);
-      fans.unite(edges[begin].corner_hi, edges[begin + 1].corner_hi);
-    }
-    begin = end;
-  }
-  std::vector<int> fan_of(mesh.vertices.size(), -1);
-  std::vector<char> counted(mesh.vertices.size(), 0);
-  for (int corner = 0; corner < static_cast<int>(3 * mesh.faces.size()); ++corner) {
-    const int x = mesh.faces[corner / 3][corner % 3];
-    const int fan = fans.find(corner);
-    if (fan_of[x] < 0) {
-      fan_of[x] = fan;
-    } else if (fan_of[x] != fan && !counted[x]) {
-      counted[x] = 1;
-      ++defects.non_manifold_vertices;
-    }
-  }
+  const ManifoldDefects counted = count_manifold_defects(mesh);
+  defects.boundary_edges = counted.boundary_edges;
+  defects.non_manifold_edges = counted.non_manifold_edges + counted.misoriented_edges;
+  defects.non_manifold_vertices = counted.non_manifold_vertices;
 }
 
 cgal::Epick::Point_3 point_of(const Mesh& mesh, int v) {

@@ -63,21 +63,31 @@ std::vector<bool> non_manifold_vertices(const Mesh& mesh, const EdgeTable& edges
   return non_manifold;
 }
 
-void count_edges(const EdgeTable& edges, const topology::Components& components, SolidCheck& check,
-                 std::vector<bool>& component_closed) {
+ManifoldDefects defects_of(const EdgeTable& edges, const std::vector<bool>& pinched) {
+  ManifoldDefects defects;
   for (int e = 0; e < edges.edge_count(); ++e) {
+    if (edges.is_manifold_edge(e)) continue;
     const int size = edges.group_size(e);
+    if (size == 1) {
+      ++defects.boundary_edges;
+    } else if (size > 2) {
+      ++defects.non_manifold_edges;
+    } else {
+      ++defects.misoriented_edges;
+    }
+  }
+  defects.non_manifold_vertices =
+      static_cast<int>(std::count(pinched.begin(), pinched.end(), true));
+  return defects;
+}
+
+// Each component's edges, and whether they all are manifold.
+void count_component_edges(const EdgeTable& edges, const topology::Components& components,
+                           SolidCheck& check, std::vector<bool>& component_closed) {
+  for (int e = 0; e < edges.edge_count(); ++e) {
     const int component = components.of_face[edges.uses[edges.group_starts[e]].face];
     ++check.components[component].edges;
-    if (edges.is_manifold_edge(e)) continue;
-    component_closed[component] = false;
-    if (size == 1) {
-      ++check.boundary_edges;
-    } else if (size > 2) {
-      ++check.non_manifold_edges;
-    } else {
-      ++check.misoriented_edges;
-    }
+    if (!edges.is_manifold_edge(e)) component_closed[component] = false;
   }
 }
 
@@ -246,13 +256,13 @@ bool SolidCheck::usable() const {
          intersections_tested && intersecting_face_pairs == 0;
 }
 
-bool is_closed_manifold(const Mesh& mesh) {
+ManifoldDefects count_manifold_defects(const Mesh& mesh) {
   const EdgeTable edges = topology::build_edge_table(mesh);
-  for (int e = 0; e < edges.edge_count(); ++e) {
-    if (!edges.is_manifold_edge(e)) return false;
-  }
-  const std::vector<bool> pinched = non_manifold_vertices(mesh, edges);
-  return std::none_of(pinched.begin(), pinched.end(), [](bool p) { return p; });
+  return defects_of(edges, non_manifold_vertices(mesh, edges));
+}
+
+bool is_closed_manifold(const Mesh& mesh) {
+  return count_manifold_defects(mesh).none();
 }
 
 SolidCheck check_solid(const Mesh& mesh) {
@@ -270,9 +280,13 @@ SolidCheck check_solid(const Mesh& mesh) {
   const topology::Components components = topology::face_components(mesh, edges);
   check.components.resize(components.count);
   std::vector<bool> component_closed(components.count, true);
-  count_edges(edges, components, check, component_closed);
+  count_component_edges(edges, components, check, component_closed);
   const std::vector<bool> pinched = non_manifold_vertices(mesh, edges);
-  check.non_manifold_vertices = static_cast<int>(std::count(pinched.begin(), pinched.end(), true));
+  const ManifoldDefects defects = defects_of(edges, pinched);
+  check.boundary_edges = defects.boundary_edges;
+  check.non_manifold_edges = defects.non_manifold_edges;
+  check.misoriented_edges = defects.misoriented_edges;
+  check.non_manifold_vertices = defects.non_manifold_vertices;
   for (int f = 0; f < check.faces; ++f) {
     const int c = components.of_face[f];
     if (c >= 0 &&

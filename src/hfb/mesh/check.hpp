@@ -84,6 +84,24 @@ std::vector<int> nesting_depths(const Mesh& mesh, const topology::Components& co
                                 const std::vector<bool>& closed,
                                 std::vector<std::pair<int, int>>* nested = nullptr);
 
+/// The edges and vertices that keep the faces of a mesh from forming a closed, consistently
+/// oriented 2-manifold. Faces with a repeated vertex take no part.
+struct ManifoldDefects {
+  int boundary_edges = 0;         ///< edges with a single face: holes
+  int non_manifold_edges = 0;     ///< edges with more than two faces
+  int misoriented_edges = 0;      ///< edges whose two faces run the same way along them
+  int non_manifold_vertices = 0;  ///< vertices whose faces form several fans
+
+  [[nodiscard]] bool none() const {
+    return boundary_edges == 0 && non_manifold_edges == 0 && misoriented_edges == 0 &&
+           non_manifold_vertices == 0;
+  }
+};
+
+/// Counts them, on the indices alone (no coordinate is read): the same counts as check_solid
+/// gives, for the meshes that the blocks stage and the validator measure rather than refuse.
+ManifoldDefects count_manifold_defects(const Mesh& mesh);
+
 /// The faces form a closed, consistently oriented 2-manifold: every edge has two faces running
 /// opposite ways along it and every vertex's faces form one fan (topology only, no
 /// intersection test; SolidCheck::closed_manifold without the rest of check_solid). CGAL's

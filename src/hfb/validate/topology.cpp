@@ -2,7 +2,6 @@
 // self-intersection. Counted directly on the indexed faces so that defective meshes, which
 // a halfedge structure cannot hold, are measured rather than rejected.
 #include <algorithm>
-#include <numeric>
 #include <optional>
 #include <unordered_map>
 
@@ -10,6 +9,7 @@
 
 #include "hfb/core/disjoint_sets.hpp"
 #include "hfb/mesh/cgal_mesh.hpp"
+#include "hfb/mesh/check.hpp"
 #include "hfb/validate/checks.hpp"
 
 namespace hfb {
@@ -26,93 +26,20 @@ struct PointEqual {
   bool operator()(const Vec3& a, const Vec3& b) const { return a == b; }
 };
 
-bool has_repeated_vertex(const Triangle& t) {
-  return t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
-}
-
-/// A directed edge of a face: from -> to, in face `face`.
-struct FaceEdge {
-  int lo, hi;    ///< the undirected edge
-  bool forward;  ///< true when the face runs lo -> hi
-  int face;
-  int corner_lo, corner_hi;  ///< the face corners (face * 3 + k) at lo and at hi
-};
-
-std::vector<FaceEdge> sorted_face_edges(const Mesh& mesh) {
-  std::vector<FaceEdge> edges;
-  edges.reserve(3 * mesh.faces.size());
-  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
-    const Triangle& t = mesh.faces[f];
-    if (has_repeated_vertex(t)) continue;
-    for (int k = 0; k < 3; ++k) {
-      const int from = t[k];
-      const int to = t[(k + 1) % 3];
-      const int corner_from = 3 * f + k;
-      const int corner_to = 3 * f + (k + 1) % 3;
-      if (from < to) {
-        edges.push_back({from, to, true, f, corner_from, corner_to});
-      } else {
-        edges.push_back({to, from, false, f, corner_to, corner_from});
-      }
-    }
-  }
-  std::sort(edges.begin(), edges.end(), [](const FaceEdge& a, const FaceEdge& b) {
-    return std::tie(a.lo, a.hi, a.face) < std::tie(b.lo, b.hi, b.face);
-  });
-  return edges;
-}
-
-/// Counts boundary, non-manifold and misoriented edges, and non-manifold vertices: a vertex
-/// is manifold when its face corners, joined across its two-face edges, form one fan.
+/// Counts boundary, non-manifold and misoriented edges, and non-manifold vertices.
 void count_edges_and_vertices(const Mesh& mesh, TopologyReport& report) {
-  const std::vector<FaceEdge> edges = sorted_face_edges(mesh);
-  DisjointSets fans(3 * mesh.faces.size());
-  for (std::size_t begin = 0; begin < edges.size();) {
-    std::size_t end = begin + 1;
-    while (end < edges.size() && edges[end].lo == edges[begin].lo &&
-           edges[end].hi == edges[begin].hi)
-      ++end;
-    const std::size_t count = end - begin;
-    if (count == 1) ++report.boundary_edges;
-    if (count > 2) ++report.non_manifold_edges;
-    if (count == 2) {
-      const FaceEdge& a = edges[begin];
-      const FaceEdge& b = edges[begin + 1];
-      if (a.forward == b.forward) ++report.misoriented_edges;
-      fans.unite(a.corner_lo, b.corner_lo);
-      fans.unite(a.corner_hi, b.corner_hi);
-    }
-    begin = end;
-  }
-  std::vector<int> first_fan(mesh.vertices.size(), -1);
-  std::vector<bool> non_manifold(mesh.vertices.size(), false);
-  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
-    if (has_repeated_vertex(mesh.faces[f])) continue;
-    for (int k = 0; k < 3; ++k) {
-      const int v = mesh.faces[f][k];
-      const int fan = fans.find(3 * f + k);
-      if (first_fan[v] < 0) {
-        first_fan[v] = fan;
-      } else if (first_fan[v] != fan && !non_manifold[v]) {
-        non_manifold[v] = true;
-        ++report.non_manifold_vertices;
-      }
-    }
-  }
+  const ManifoldDefects defects = count_manifold_defects(mesh);
+  report.boundary_edges = defects.boundary_edges;
+  report.non_manifold_edges = defects.non_manifold_edges;
+  report.misoriented_edges = defects.misoriented_edges;
+  report.non_manifold_vertices = defects.non_manifold_vertices;
 }
 
+/// Faces with a repeated vertex or exactly collinear corners.
 int count_degenerate_faces(const Mesh& mesh) {
   int count = 0;
-  for (const Triangle& t : mesh.faces) {
-    if (has_repeated_vertex(t)) {
-      ++count;
-      continue;
-    }
-    const auto point = [&](int v) {
-      const Vec3& p = mesh.vertices[v];
-      return cgal::Epick::Point_3(p.x(), p.y(), p.z());
-    };
-    if (CGAL::collinear(point(t[0]), point(t[1]), point(t[2]))) ++count;
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+    if (topology::has_repeated_index(mesh.faces[f]) || topology::is_zero_area(mesh, f)) ++count;
   }
   return count;
 }
@@ -172,9 +99,7 @@ Mesh sub_mesh(const Mesh& mesh, const std::vector<int>& faces) {
 }
 
 bool is_closed(const Mesh& mesh) {
-  TopologyReport report;
-  count_edges_and_vertices(mesh, report);
-  return report.closed();
+  return count_manifold_defects(mesh).boundary_edges == 0;
 }
 
 }  // namespace
@@ -234,7 +159,7 @@ TopologyReport check_topology(const Mesh& input) {
   // Faces with a repeated vertex take no part in the edges counted above; they are left out
   // of the self-intersection test too (they are reported as degenerate).
   Mesh proper = mesh;
-  std::erase_if(proper.faces, has_repeated_vertex);
+  std::erase_if(proper.faces, topology::has_repeated_index);
   if (report.closed() && report.manifold() && report.consistently_oriented() &&
       !proper.faces.empty()) {
     const std::optional<int> pairs = count_self_intersecting_pairs(proper);
