@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -29,20 +28,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using hfb::bench::models_dir;
 using hfb::bench::read_model;
-
-std::optional<fs::path> models_dir(const char* argument) {
-  fs::path dir;
-  if (argument != nullptr) {
-    dir = argument;
-  } else if (const char* env = std::getenv("HFB_MODELS_DIR")) {
-    dir = env;
-  } else {
-    dir = fs::path(__FILE__).parent_path().parent_path().parent_path() / "shared" / "models";
-  }
-  if (fs::is_directory(dir)) return dir;
-  return std::nullopt;
-}
 
 struct ModelRow {
   std::string name;

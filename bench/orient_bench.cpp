@@ -5,9 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <numbers>
@@ -19,6 +17,7 @@
 #include "hfb/mesh/load.hpp"
 #include "hfb/orient/orient.hpp"
 #include "hfb/orient/rotation.hpp"
+#include "hfb/shapes/shapes.hpp"
 
 #include "bench_support.hpp"
 
@@ -26,46 +25,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using hfb::bench::models_dir;
 using hfb::bench::read_model;
-
-// Latitude-longitude sphere with about 2 * rings * segments faces.
-hfb::Mesh uv_sphere(int rings, int segments) {
-  hfb::Mesh mesh;
-  mesh.vertices.emplace_back(0, 0, -1);
-  for (int i = 1; i < rings; ++i) {
-    const double polar = std::numbers::pi * i / rings;
-    for (int j = 0; j < segments; ++j) {
-      const double azimuth = 2.0 * std::numbers::pi * j / segments;
-      mesh.vertices.emplace_back(std::sin(polar) * std::cos(azimuth),
-                                 std::sin(polar) * std::sin(azimuth), -std::cos(polar));
-    }
-  }
-  mesh.vertices.emplace_back(0, 0, 1);
-  const int top = static_cast<int>(mesh.vertices.size()) - 1;
-  const auto ring = [&](int i, int j) { return 1 + (i - 1) * segments + (j % segments); };
-  for (int j = 0; j < segments; ++j) {
-    mesh.faces.push_back({0, ring(1, j + 1), ring(1, j)});
-    mesh.faces.push_back({top, ring(rings - 1, j), ring(rings - 1, j + 1)});
-    for (int i = 1; i + 1 < rings; ++i) {
-      mesh.faces.push_back({ring(i, j), ring(i, j + 1), ring(i + 1, j + 1)});
-      mesh.faces.push_back({ring(i, j), ring(i + 1, j + 1), ring(i + 1, j)});
-    }
-  }
-  return mesh;
-}
-
-std::optional<fs::path> models_dir(int argc, char** argv) {
-  fs::path dir;
-  if (argc > 1) {
-    dir = argv[1];
-  } else if (const char* env = std::getenv("HFB_MODELS_DIR")) {
-    dir = env;
-  } else {
-    dir = fs::path(__FILE__).parent_path().parent_path().parent_path() / "shared" / "models";
-  }
-  if (fs::is_directory(dir)) return dir;
-  return std::nullopt;
-}
 
 // One table row: median wall and CPU time of three runs, the result of the last.
 void measure(const std::string& name, const hfb::Mesh& mesh) {
@@ -103,8 +64,8 @@ int main(int argc, char** argv) {
       "| model | faces | objective before | after | relative gain | angle (deg) | other "
       "candidates | evaluations binned / exact | wall (s) | CPU, all threads (s) |\n"
       "|---|---|---|---|---|---|---|---|---|---|\n");
-  measure("generated sphere", uv_sphere(150, 180));
-  const std::optional<fs::path> dir = models_dir(argc, argv);
+  measure("generated sphere", hfb::shapes::sphere({.subdivisions = 6}));
+  const std::optional<fs::path> dir = models_dir(argc > 1 ? argv[1] : nullptr);
   if (!dir) {
     std::printf("\nshared models folder not found: skipped (give it as the first argument)\n");
     return 0;

@@ -29,6 +29,8 @@
 #include "hfb/mesh/load.hpp"
 #include "hfb/validate/validate.hpp"
 
+#include "bench_support.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -44,10 +46,7 @@ struct Case {
 
 fs::path model_path() {
   if (const char* model = std::getenv("HFB_BENCH_MODEL")) return model;
-  const char* models = std::getenv("HFB_MODELS_DIR");
-  return (models ? fs::path(models)
-                 : fs::path(HFB_SOURCE_DIR).parent_path() / "shared" / "models") /
-         "moai.obj";
+  return hfb::bench::models_dir(nullptr).value_or(fs::path()) / "moai.obj";
 }
 
 Epeck::Iso_cuboid_3 cuboid(const hfb::Vec3& lo, const hfb::Vec3& hi) {

@@ -22,6 +22,7 @@
 #include "hfb/export/threemf.hpp"
 #include "hfb/shapes/shapes.hpp"
 
+#include "support/meshes.hpp"
 #include "support/support.hpp"
 #include "support/zip_reader.hpp"
 
@@ -35,14 +36,6 @@ Mesh box_mesh(const Vec3& lo, const Vec3& hi) {
   const Vec3 size = hi - lo;
   Mesh mesh = shapes::box({size.x(), size.y(), size.z(), 2});
   for (Vec3& v : mesh.vertices) v += lo;
-  return mesh;
-}
-
-Mesh joined(const Mesh& a, const Mesh& b) {
-  Mesh mesh = a;
-  const int offset = static_cast<int>(a.vertices.size());
-  mesh.vertices.insert(mesh.vertices.end(), b.vertices.begin(), b.vertices.end());
-  for (Triangle f : b.faces) mesh.faces.push_back({f[0] + offset, f[1] + offset, f[2] + offset});
   return mesh;
 }
 
@@ -381,11 +374,11 @@ TEST(AssemblyPlan, ReordersStackedSlabsProcessedOutOfOrder) {
 TEST(AssemblyPlan, ReportsABlockLockedBetweenOthers) {
   // A U milled along +z and, milled along +x, a block in its channel with a second part under
   // the U's bar: whichever goes first, the other is in its way both down and up its axis.
-  const Mesh bar_and_left =
-      joined(box_mesh(Vec3(0, 0, 0), Vec3(3, 1, 1)), box_mesh(Vec3(0, 0, 1), Vec3(1, 1, 2)));
-  const Mesh u = joined(bar_and_left, box_mesh(Vec3(2, 0, 1), Vec3(3, 1, 2)));
-  const Mesh inside_and_under =
-      joined(box_mesh(Vec3(1, 0, 1), Vec3(2, 1, 2)), box_mesh(Vec3(1, 0, -1), Vec3(2, 1, 0)));
+  const Mesh bar_and_left = test::combined(box_mesh(Vec3(0, 0, 0), Vec3(3, 1, 1)),
+                                           box_mesh(Vec3(0, 0, 1), Vec3(1, 1, 2)));
+  const Mesh u = test::combined(bar_and_left, box_mesh(Vec3(2, 0, 1), Vec3(3, 1, 2)));
+  const Mesh inside_and_under = test::combined(box_mesh(Vec3(1, 0, 1), Vec3(2, 1, 2)),
+                                               box_mesh(Vec3(1, 0, -1), Vec3(2, 1, 0)));
   const std::vector<Block> blocks = {block(u, Direction::pos_z, 1),
                                      block(inside_and_under, Direction::pos_x, 0)};
   const AssemblyPlan plan = plan_assembly(blocks, 1e-9);

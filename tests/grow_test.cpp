@@ -178,21 +178,12 @@ TEST(Obstacles, SetQueriesMatchBruteForce) {
 #include "hfb/mesh/load.hpp"
 
 #include "support/box_union.hpp"
+#include "support/meshes.hpp"
 
 namespace hfb {
 namespace {
 
-// An axis-aligned box as 12 outward triangles.
-Mesh box_mesh(const Vec3& lo, const Vec3& hi) {
-  Mesh m;
-  for (int i = 0; i < 8; ++i) {
-    m.vertices.emplace_back(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(),
-                            i & 4 ? hi.z() : lo.z());
-  }
-  m.faces = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
-             {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
-  return m;
-}
+using test::box_mesh;
 
 // Every edge is used exactly twice, once in each orientation.
 bool is_closed_and_oriented(const Mesh& m) {

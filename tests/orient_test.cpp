@@ -15,6 +15,8 @@
 #include "hfb/orient/rotation.hpp"
 #include "hfb/orient/search.hpp"
 
+#include "support/meshes.hpp"
+
 namespace hfb {
 namespace {
 
@@ -78,13 +80,6 @@ Mesh uv_sphere(int rings, int segments) {
     }
   }
   return mesh;
-}
-
-Mesh merged(Mesh a, const Mesh& b) {
-  const int offset = static_cast<int>(a.vertices.size());
-  a.vertices.insert(a.vertices.end(), b.vertices.begin(), b.vertices.end());
-  for (Triangle t : b.faces) a.faces.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
-  return a;
 }
 
 bool is_cube_rotation(const Eigen::Matrix3d& m, double tolerance) {
@@ -229,7 +224,7 @@ TEST(Orient, WeighsNormalsByArea) {
   const Mesh big = box_surface(Vec3(0, 0, 0), Vec3(10, 10, 10), 1);
   const Eigen::Matrix3d turn = parse_rotation("0,0,30");
   const Mesh tiny = apply_rotation(box_surface(Vec3(20, 0, 0), Vec3(21, 1, 1), 20), turn);
-  const Mesh model = merged(big, tiny);
+  const Mesh model = test::combined(big, tiny);
   // Counting faces instead of area would prefer aligning the tiny box.
   const auto face_count_objective = [&](const Eigen::Matrix3d& r) {
     double sum = 0.0;
@@ -254,7 +249,8 @@ TEST(Orient, ReturnsDistinctRankedCandidates) {
   const Eigen::Matrix3d tilt = parse_rotation("10,20,-35");
   OrientOptions options;
   options.candidate_count = 3;
-  const OrientationResult result = orient(apply_rotation(merged(first, second), tilt), options);
+  const OrientationResult result =
+      orient(apply_rotation(test::combined(first, second), tilt), options);
   ASSERT_GE(result.candidates.size(), 2u);
   ASSERT_LE(result.candidates.size(), 3u);
   EXPECT_EQ(result.candidates[0].rotation, result.rotation);
@@ -266,8 +262,9 @@ TEST(Orient, ReturnsDistinctRankedCandidates) {
   for (std::size_t a = 0; a < result.candidates.size(); ++a) {
     const Orientation& c = result.candidates[a];
     EXPECT_LT(rotation_deviation(c.rotation), 1e-14);
-    EXPECT_DOUBLE_EQ(c.objective,
-                     alignment_objective(apply_rotation(merged(first, second), tilt), c.rotation));
+    EXPECT_DOUBLE_EQ(
+        c.objective,
+        alignment_objective(apply_rotation(test::combined(first, second), tilt), c.rotation));
     EXPECT_NEAR(rotation_angle(c.rotation), smallest_equivalent_angle(c.rotation), 1e-12);
     if (a > 0) {
       EXPECT_LE(result.candidates[a - 1].objective, c.objective);

@@ -8,19 +8,12 @@
 #include "hfb/core/error.hpp"
 #include "hfb/export/direction_colours.hpp"
 
+#include "support/meshes.hpp"
+
 namespace hfb {
 namespace {
 
-Mesh cube(const Vec3& lo, double size) {
-  Mesh m;
-  for (int corner = 0; corner < 8; ++corner) {
-    m.vertices.push_back(lo + size * Vec3(corner & 1, (corner >> 1) & 1, (corner >> 2) & 1));
-  }
-  // Two counter-clockwise (seen from outside) triangles per side.
-  m.faces = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
-             {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
-  return m;
-}
+using test::cube;
 
 std::vector<Block> two_blocks() {
   Block lower;

@@ -1,4 +1,4 @@
-// Small hand-built meshes shared by the mesh tests.
+// Small hand-built meshes shared by the tests.
 #pragma once
 
 #include <utility>
@@ -7,14 +7,22 @@
 
 namespace hfb::test {
 
-/// Axis-aligned cube [lo, lo + size]^3, outward, 8 vertices and 12 triangles.
-inline Mesh cube(const Vec3& lo = Vec3::Zero(), double size = 1.0) {
+/// The axis-aligned box [lo, hi], outward, 8 vertices and 12 triangles (vertex i has the
+/// high coordinate on axis k where bit k of i is set).
+inline Mesh box_mesh(const Vec3& lo, const Vec3& hi) {
   Mesh m;
-  for (int i = 0; i < 8; ++i)
-    m.vertices.push_back(lo + size * Vec3(i & 1, (i >> 1) & 1, (i >> 2) & 1));
+  for (int i = 0; i < 8; ++i) {
+    m.vertices.emplace_back(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(),
+                            i & 4 ? hi.z() : lo.z());
+  }
   m.faces = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
              {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
   return m;
+}
+
+/// Axis-aligned cube [lo, lo + size]^3, as box_mesh.
+inline Mesh cube(const Vec3& lo = Vec3::Zero(), double size = 1.0) {
+  return box_mesh(lo, lo + Vec3::Constant(size));
 }
 
 /// Both meshes in one (b's vertex indices shifted).
