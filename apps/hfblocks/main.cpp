@@ -1,11 +1,16 @@
 // hfblocks: decompose a closed triangle mesh into axis-aligned height-field blocks.
+#include <cstdio>
 #include <exception>
 #include <iostream>
 
-#include "commands.hpp"
 #include "hfb/core/error.hpp"
 
-int main(int argc, char** argv) {
+#include "commands.hpp"
+
+namespace {
+
+// Parse, run the command, map its errors to exit codes.
+int run(int argc, char** argv) {
   CLI::App app{
       "hfblocks: decompose a closed triangle mesh into non-overlapping, axis-aligned "
       "height-field blocks for 3-axis milling or support-free printing.\n"
@@ -30,4 +35,18 @@ int main(int argc, char** argv) {
     return static_cast<int>(hfb::ExitCode::internal_error);
   }
   return exit_status;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // What run() cannot report itself (it failed to set up, or to write its message).
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hfblocks: internal error: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "hfblocks: internal error: unknown exception\n");
+  }
+  return static_cast<int>(hfb::ExitCode::internal_error);
 }

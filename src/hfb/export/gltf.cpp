@@ -55,7 +55,9 @@ void pad(std::string& data, char fill) {
   while (data.size() % 4 != 0) data.push_back(fill);
 }
 
-struct Document {
+// json's destructor frees nested values through a std::vector it grows, which clang-tidy counts as
+// a destructor that may throw (only on allocation failure).
+struct Document {  // NOLINT(bugprone-exception-escape)
   json gltf;
   std::string bin;
 };

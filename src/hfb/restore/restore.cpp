@@ -303,6 +303,7 @@ std::vector<std::pair<int, int>> intersecting_faces(const Mesh& faces, const std
   std::vector<std::pair<cgal::InexactMesh::Face_index, cgal::InexactMesh::Face_index>> found;
   CGAL::Polygon_mesh_processing::self_intersections(sm, std::back_inserter(found));
   std::vector<std::pair<int, int>> pairs;
+  pairs.reserve(found.size());
   for (const auto& [a, b] : found) {
     pairs.emplace_back(static_cast<int>(a.idx()), static_cast<int>(b.idx()));
   }
