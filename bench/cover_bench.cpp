@@ -1,13 +1,14 @@
 // Minimal covering on random, spatially coherent instances of realistic size: points on a
 // lumpy closed surface (the triangles), random boxes seeded at points (the candidate blocks).
 // Prints one table row per instance and configuration: reduction time and sizes, greedy size,
-// CBC's size, status, lower bound, gap and times.
+// the local search's size, CBC's size, status, lower bound, gap and times.
 //
 // Usage: cover_bench [--seconds S] [--seeds N] [--elements E] [--sets B] [--log L] [--compare]
 //   --log sets CBC's log level (default 0).
 //        [--model FILE.obj]... [--no-pruning]
-//   --compare also runs, for each instance: without tie-break (the fewest sets only), the same
-//   with CbcModel::branchAndBound alone, and without the reductions (the raw program).
+//   --compare also runs, for each instance: CBC from the greedy cover (no local search), without
+//   tie-break (the fewest sets only), the same with CbcModel::branchAndBound alone, and without
+//   the reductions (the raw program).
 //   --model grows the candidate boxes of a model (default growth options, no height limit, as
 //   oriented in the file) and covers those instead of the random instances; --no-pruning
 //   grows them without the pruning heuristic (every face seeds, up to three directions).
@@ -160,9 +161,10 @@ struct Configuration {
 };
 
 void print_header() {
-  std::printf("%-19s %-4s %-14s %6s %5s %8s %8s %11s %6s %6s %4s %5s %-13s %6s %6s %6s %7s\n",
+  std::printf("%-19s %-4s %-15s %6s %5s %8s %8s %11s %6s %6s %5s %4s %5s %-13s %6s %6s %6s %7s\n",
               "instance", "seed", "configuration", "elems", "sets", "nnz", "reduce_s", "reduced",
-              "forced", "greedy", "cbc", "lower", "status", "gap%", "cbc_s", "tie_s", "total_s");
+              "forced", "greedy", "start", "cbc", "lower", "status", "gap%", "cbc_s", "tie_s",
+              "total_s");
 }
 
 void print_row(const char* instance, int seed, const char* configuration,
@@ -170,9 +172,10 @@ void print_row(const char* instance, int seed, const char* configuration,
   const hfb::ReductionStats& s = r.reduction;
   const std::string reduced = std::to_string(s.rows) + "x" + std::to_string(s.columns);
   std::printf(
-      "%-19s %-4d %-14s %6d %5d %8lld %8.3f %11s %6d %6d %4zu %5d %-13s %6.1f %6.2f %6.2f %7.2f\n",
+      "%-19s %-4d %-15s %6d %5d %8lld %8.3f %11s %6d %6d %5d %4zu %5d %-13s %6.1f %6.2f %6.2f "
+      "%7.2f\n",
       instance, seed, configuration, s.elements, s.sets, s.nonzeros, s.seconds, reduced.c_str(),
-      s.forced_columns, r.greedy_size, r.chosen.size(), r.lower_bound,
+      s.forced_columns, r.greedy_size, r.start_size, r.chosen.size(), r.lower_bound,
       hfb::to_string(r.status).c_str(), 100 * r.gap, r.solver_seconds, r.tie_break_seconds,
       r.total_seconds);
   std::fflush(stdout);
@@ -265,11 +268,13 @@ int main(int argc, char** argv) {
   standard.solver_log_level = a.log_level;
   std::vector<Configuration> configurations = {{"standard", standard}};
   if (a.compare) {
-    hfb::CoverOptions count_only = standard, bare = standard, raw = standard;
+    hfb::CoverOptions count_only = standard, bare = standard, raw = standard, greedy = standard;
     count_only.tie_break = false;
     bare.tie_break = false;
     bare.driver = hfb::CbcDriver::branch_and_bound;
     raw.reduce = false;
+    greedy.local_search_work = 0;
+    configurations.push_back({"no_local_search", greedy});
     configurations.push_back({"no_tie_break", count_only});
     configurations.push_back({"branch_bound", bare});
     configurations.push_back({"no_reduction", raw});

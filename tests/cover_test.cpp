@@ -3,12 +3,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <numeric>
 #include <random>
 
 #include <gtest/gtest.h>
 
 #include "hfb/core/error.hpp"
 #include "hfb/cover/greedy.hpp"
+#include "hfb/cover/local_search.hpp"
 #include "hfb/cover/reduce.hpp"
 #include "hfb/cover/set_cover.hpp"
 
@@ -305,6 +307,62 @@ TEST(CoverGreedy, SwapsImproveTheTieBreak) {
     EXPECT_EQ(cover.size(), size);
     EXPECT_GE(quality_sum(problem, cover, 1000), before);
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Local search from the greedy cover.
+
+// The classic trap of the greedy: two rows of 2 + 4 + ... + 2^k columns, the rows are the
+// optimum (sets 0 and 1), and the blocks of 2, 4, ..., 2^k columns across both rows are each
+// larger than what is left of a row when the greedy takes them, largest first: k sets.
+SetCoverProblem greedy_trap(int k) {
+  const int columns = (1 << (k + 1)) - 2;
+  SetCoverProblem problem;
+  problem.element_count = 2 * columns;
+  problem.sets.resize(2);
+  for (int c = 0; c < columns; ++c) {
+    problem.sets[0].push_back(c);
+    problem.sets[1].push_back(columns + c);
+  }
+  for (int first = 0, width = 2; first < columns; first += width, width *= 2) {
+    std::vector<int> block;
+    for (int c = first; c < first + width; ++c) block.push_back(c);
+    for (int c = first; c < first + width; ++c) block.push_back(columns + c);
+    problem.sets.push_back(block);
+  }
+  return problem;
+}
+
+TEST(CoverLocalSearch, ShrinksTheGreedyCoverOutOfTheClassicTrap) {
+  const SetCoverProblem problem = greedy_trap(5);
+  const std::vector<int> quality(problem.sets.size(), 0);
+  const std::vector<int> greedy = greedy_cover(problem.sets, problem.element_count, quality);
+  ASSERT_EQ(greedy.size(), 5U);  // the trap works: the search has something to do
+  const auto rows = transpose(problem.sets, problem.element_count);
+  const std::vector<int> shrunk = shrink_cover(greedy, problem.sets, rows);
+  EXPECT_EQ(shrunk, (std::vector<int>{0, 1}));
+  // Counted work, not time: the same answer every time; none at all leaves the start.
+  EXPECT_EQ(shrink_cover(greedy, problem.sets, rows), shrunk);
+  EXPECT_EQ(shrink_cover(greedy, problem.sets, rows, {.work = 0}), greedy);
+}
+
+TEST(CoverLocalSearch, FindsTheOptimumOfSmallInstancesAndStopsAtTheBound) {
+  int improved = 0;  // instances where the greedy cover is not optimal
+  for (std::uint64_t seed = 1; seed <= 60; ++seed) {
+    const SetCoverProblem problem = random_problem(24, 18, 0.1 + 0.02 * (seed % 10), seed);
+    const std::vector<int> greedy =
+        greedy_cover(problem.sets, problem.element_count, std::vector<int>(18, 0));
+    const auto rows = transpose(problem.sets, problem.element_count);
+    const int optimum = brute_force(make_problem(24, problem.sets), 1).count;
+    const std::vector<int> shrunk = shrink_cover(greedy, problem.sets, rows, {.work = 200'000});
+    ASSERT_TRUE(is_cover(problem, shrunk)) << "seed " << seed;
+    EXPECT_EQ(static_cast<int>(shrunk.size()), optimum) << "seed " << seed;
+    improved += static_cast<int>(greedy.size()) > optimum ? 1 : 0;
+    // A bound no smaller than the start ends the search before its first step.
+    const LocalSearchOptions bounded{.lower_bound = static_cast<int>(greedy.size())};
+    EXPECT_EQ(shrink_cover(greedy, problem.sets, rows, bounded), greedy) << "seed " << seed;
+  }
+  EXPECT_GE(improved, 10);
 }
 
 TEST(CoverGreedy, DisjointRowsBound) {

@@ -250,8 +250,9 @@ void add_decompose_command(CLI::App& root, int& exit_status) {
       ->default_str("3");
   command
       ->add_option("--cover-time-limit", args->options.cover.time_limit_seconds,
-                   "Seconds the minimal covering (CBC) may take, > 0")
-      ->default_str("30");
+                   "Seconds the minimal covering (CBC) may take, shared equally by the candidate "
+                   "sets, > 0")
+      ->default_str("10");
   command
       ->add_option("--stop-after", args->stop_after,
                    "boxes: stop after growing the candidate boxes and write OUTDIR/boxes.json "

@@ -10,6 +10,7 @@
 #include "hfb/core/error.hpp"
 #include "hfb/cover/cbc_solve.hpp"
 #include "hfb/cover/greedy.hpp"
+#include "hfb/cover/local_search.hpp"
 #include "hfb/cover/reduce.hpp"
 
 namespace hfb {
@@ -27,6 +28,7 @@ void check_problem(const SetCoverProblem& problem, const CoverOptions& options) 
   assert(options.time_limit_seconds > 0.0);
   assert(options.tie_break_seconds > 0.0);
   assert(options.preference_steps >= 1 && options.preference_steps <= 1000000);
+  assert(options.local_search_work >= 0);
   for (const std::vector<int>& set : problem.sets) {
     assert(std::adjacent_find(set.begin(), set.end(), [](int a, int b) { return a >= b; }) ==
            set.end());
@@ -183,9 +185,13 @@ void solve_reduced(const SetCoverProblem& problem, const CoverOptions& options,
   program.start = greedy_cover(program.column_rows, program.row_count, column_quality);
   program.cost.assign(column_count, 1.0);
   const int packing_bound = disjoint_rows_bound(reduced.rows, column_count);
+  result.greedy_size = static_cast<int>(reduced.forced.size() + program.start.size());
+  program.start = shrink_cover(
+      program.start, program.column_rows, reduced.rows,
+      {options.local_search_work, static_cast<std::uint32_t>(options.random_seed), packing_bound});
+  result.start_size = static_cast<int>(reduced.forced.size() + program.start.size());
   result.greedy_seconds = seconds_since(greedy_start);
   const int forced = static_cast<int>(reduced.forced.size());
-  result.greedy_size = forced + static_cast<int>(program.start.size());
 
   const auto solver_start = Clock::now();
   const CountPhase phase = fewest_columns(program, packing_bound, options, budget);
@@ -243,6 +249,7 @@ CoverResult choose_cover(const SetCoverProblem& problem, const CoverOptions& opt
   if (reduced.rows.empty()) {
     result.chosen = reduced.forced;
     result.greedy_size = static_cast<int>(result.chosen.size());
+    result.start_size = result.greedy_size;
     result.lower_bound = result.greedy_size;
     result.status = CoverStatus::optimal;
   } else {

@@ -4,6 +4,7 @@
 // candidate boxes is in cover.hpp.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -27,10 +28,10 @@ enum class CbcDriver {
 };
 
 struct CoverOptions {
-  /// Wall-clock budget of the whole call, seconds (> 0; default 30). The reductions and the
-  /// greedy start run first; CBC gets what is left and stops at the limit with its best cover
-  /// and the best bound so far (then the answer may depend on machine load).
-  double time_limit_seconds = 30.0;
+  /// Wall-clock budget of the whole call, seconds (> 0; default 10). The reductions, the
+  /// greedy start and the local search run first; CBC gets what is left and stops at the limit
+  /// with its best cover and the best bound so far (then the answer may depend on machine load).
+  double time_limit_seconds = 10.0;
   /// CBC's log level on standard output (0 = silent, default; 1 = progress; up to 3 = details).
   int solver_log_level = 0;
   /// Seed of CBC's and CLP's pseudo-random choices (1..2147483647; default 1). The same input,
@@ -50,6 +51,10 @@ struct CoverOptions {
   int preference_steps = 1000;
   /// See CbcDriver (default standard: measured fastest, see docs/cover.md).
   CbcDriver driver = CbcDriver::standard;
+  /// Work of the local search that shrinks the greedy cover before CBC starts from it, in
+  /// row-column entries visited (>= 0; default 5e6, about 0.015 s; 0 = none). Counted, not
+  /// timed: the cover does not depend on the machine's load (LocalSearchOptions::work).
+  std::int64_t local_search_work = 5'000'000;
 };
 
 /// What the exact reductions did (counts of rows = distinct constraints, columns = sets).
@@ -87,11 +92,12 @@ struct CoverResult {
   int lower_bound = 0;          ///< proven lower bound on the number of sets of any cover
   double gap = 0.0;             ///< (chosen.size() - lower_bound) / chosen.size(), 0 if optimal
   double preference_sum = 0.0;  ///< sum of the chosen sets' preferences (0 without them)
-  int greedy_size = 0;          ///< size of the greedy cover CBC started from
+  int greedy_size = 0;          ///< size of the greedy cover
+  int start_size = 0;           ///< size of the cover CBC started from (the local search's)
   bool solver_ran = false;      ///< false when the reductions or the disjoint-rows bound decided
   std::string solver_message;   ///< why the greedy cover was used, for greedy_fallback
   ReductionStats reduction;
-  double greedy_seconds = 0.0;     ///< wall-clock time of the greedy start
+  double greedy_seconds = 0.0;     ///< wall-clock time of the greedy start and local search
   double solver_seconds = 0.0;     ///< wall-clock time of CBC, both phases
   double tie_break_seconds = 0.0;  ///< of which the tie-break phase
   double total_seconds = 0.0;      ///< wall-clock time of the whole call
