@@ -52,8 +52,9 @@ struct CoverOptions {
   /// See CbcDriver (default standard: measured fastest, see docs/cover.md).
   CbcDriver driver = CbcDriver::standard;
   /// Work of the local search that shrinks the greedy cover before CBC starts from it, in
-  /// row-column entries visited (>= 0; default 5e6, about 0.015 s; 0 = none). Counted, not
-  /// timed: the cover does not depend on the machine's load (LocalSearchOptions::work).
+  /// row-column entries visited (>= 0; default 5e6, about 0.015 s; 0 = none), and at most 1000
+  /// per entry of the reduced program. Counted, not timed: the cover does not depend on the
+  /// machine's load (LocalSearchOptions::work).
   std::int64_t local_search_work = 5'000'000;
 };
 
