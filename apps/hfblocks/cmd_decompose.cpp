@@ -249,9 +249,10 @@ void add_decompose_command(CLI::App& root, int& exit_status) {
       ->check(CLI::Range(0, 1000))
       ->default_str("3");
   command
-      ->add_option("--cover-time-limit", args->options.cover.time_limit_seconds,
-                   "Seconds the minimal covering (CBC) may take, shared equally by the candidate "
-                   "sets, > 0")
+      ->add_option(
+          "--cover-time-limit", args->options.cover.time_limit_seconds,
+          "Seconds the minimal covering (CBC) may take, shared by the candidate sets (each "
+          "may take an equal part of what the sets before it left), > 0")
       ->default_str("10");
   command
       ->add_option("--stop-after", args->stop_after,

@@ -452,10 +452,10 @@ std::vector<double> snap_distances_of(const DecomposeOptions& options, double sp
   return distances;
 }
 
-// Stages grow and cover of candidate set `k` of `sets`: seed order options.grow.random_seed + k;
-// each covering gets an equal share of the covering's time limit.
+// Stages grow and cover of candidate set `k`: seed order options.grow.random_seed + k; the
+// covering may take `cover_seconds`.
 CandidateSet grow_and_cover(const GrowthInputs& in, const DecomposeOptions& options, int k,
-                            int sets, Stages& stages) {
+                            double cover_seconds, Stages& stages) {
   CandidateSet set;
   set.seed = options.grow.random_seed + static_cast<std::uint64_t>(k);
   GrowOptions grow = growth_options(options, in.spacing);
@@ -476,7 +476,7 @@ CandidateSet grow_and_cover(const GrowthInputs& in, const DecomposeOptions& opti
 
   stages.run("cover", [&] {
     CoverOptions cover = options.cover;
-    cover.time_limit_seconds /= sets;
+    cover.time_limit_seconds = cover_seconds;
     cover.tie_break_seconds = std::min(cover.tie_break_seconds, cover.time_limit_seconds);
     set.cover = cover_candidates(set.candidates, cover);
     return concat(set.cover.chosen.size(), " boxes (", to_string(set.cover.status),
@@ -750,9 +750,14 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
     return Stages(d, prefixed_progress(progress, "candidate set", k, sets), counter);
   };
   std::vector<CandidateSet> runs;
+  // The covering's time limit is shared: each set may take an equal part of what the sets
+  // before it left, so that the time the easy coverings do not need goes to the hard ones.
+  double cover_seconds_left = options.cover.time_limit_seconds;
   for (int k = 0; k < sets; ++k) {
     Stages stages_of_set = set_stages(k);
-    runs.push_back(grow_and_cover(inputs, options, k, sets, stages_of_set));
+    const double share = std::max(cover_seconds_left, 0.0) / (sets - k);
+    runs.push_back(grow_and_cover(inputs, options, k, std::max(share, 0.01), stages_of_set));
+    cover_seconds_left -= runs.back().cover.total_seconds;
     if (options.stop_after_boxes) {
       d.candidates = std::move(runs.back().candidates);
       return d;

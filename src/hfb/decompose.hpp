@@ -50,8 +50,9 @@ struct DecomposeOptions {
   /// with stop_after_boxes only the best orientation is grown.
   int orientations = 1;
   /// N, the candidate sets tried per orientation (beyond the paper): stages grow, cover and
-  /// resolve run for the seed orders grow.random_seed, +1, ..., +N-1 (each covering with 1/N
-  /// of cover.time_limit_seconds); the cut_sets sets whose resolution promises the fewest
+  /// resolve run for the seed orders grow.random_seed, +1, ..., +N-1 (each covering with an
+  /// equal part of what the coverings before it left of cover.time_limit_seconds, the first
+  /// with 1/N of it); the cut_sets sets whose resolution promises the fewest
   /// blocks (boxes after resolution plus blocks estimated tiny or narrow) are cut, the
   /// merged_sets of those cut into the fewest blocks are merged (merge_blocks), and the cut set
   /// with the fewest blocks, then the largest smallest block, is validated and kept; when its
