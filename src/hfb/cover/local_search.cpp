@@ -38,8 +38,8 @@ class RowWeightedSearch {
     std::vector<int> best = start;
     std::mt19937 random(options.random_seed);
     int last_added = -1;
-    for (std::int64_t step = 1; work_ < options.work; ++step) {
-      step_ = step;
+    while (work_ < options.work) {
+      ++step_;
       if (uncovered_.empty()) {
         best = members_;
         if (static_cast<int>(best.size()) <= options.lower_bound || members_.size() == 1) break;

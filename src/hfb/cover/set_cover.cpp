@@ -185,16 +185,16 @@ void solve_reduced(const SetCoverProblem& problem, const CoverOptions& options,
   program.start = greedy_cover(program.column_rows, program.row_count, column_quality);
   program.cost.assign(column_count, 1.0);
   const int packing_bound = disjoint_rows_bound(reduced.rows, column_count);
-  result.greedy_size = static_cast<int>(reduced.forced.size() + program.start.size());
+  const int forced = static_cast<int>(reduced.forced.size());
+  result.greedy_size = forced + static_cast<int>(program.start.size());
   // Small programs need few steps: the search visits at most a thousand entries per entry.
   const std::int64_t work =
       std::min<std::int64_t>(options.local_search_work, 1000 * reduced.stats.reduced_nonzeros);
   program.start =
       shrink_cover(program.start, program.column_rows, reduced.rows,
                    {work, static_cast<std::uint32_t>(options.random_seed), packing_bound});
-  result.start_size = static_cast<int>(reduced.forced.size() + program.start.size());
+  result.start_size = forced + static_cast<int>(program.start.size());
   result.greedy_seconds = seconds_since(greedy_start);
-  const int forced = static_cast<int>(reduced.forced.size());
 
   const auto solver_start = Clock::now();
   const CountPhase phase = fewest_columns(program, packing_bound, options, budget);
