@@ -241,11 +241,6 @@ std::optional<int> ComponentCheck::genus() const {
   return (2 - (vertices - edges + faces)) / 2;
 }
 
-bool SolidCheck::closed_manifold() const {
-  return boundary_edges == 0 && non_manifold_edges == 0 && misoriented_edges == 0 &&
-         non_manifold_vertices == 0;
-}
-
 int SolidCheck::misoriented_components() const {
   return static_cast<int>(std::count_if(components.begin(), components.end(),
                                         [](const ComponentCheck& c) { return c.misoriented(); }));
@@ -282,11 +277,7 @@ SolidCheck check_solid(const Mesh& mesh) {
   std::vector<bool> component_closed(components.count, true);
   count_component_edges(edges, components, check, component_closed);
   const std::vector<bool> pinched = non_manifold_vertices(mesh, edges);
-  const ManifoldDefects defects = defects_of(edges, pinched);
-  check.boundary_edges = defects.boundary_edges;
-  check.non_manifold_edges = defects.non_manifold_edges;
-  check.misoriented_edges = defects.misoriented_edges;
-  check.non_manifold_vertices = defects.non_manifold_vertices;
+  static_cast<ManifoldDefects&>(check) = defects_of(edges, pinched);
   for (int f = 0; f < check.faces; ++f) {
     const int c = components.of_face[f];
     if (c >= 0 &&

@@ -40,15 +40,25 @@ struct ComponentCheck {
   [[nodiscard]] bool misoriented() const { return closed_manifold && inward() != cavity_wall(); }
 };
 
-/// Everything that can keep a triangle mesh from bounding a solid.
-struct SolidCheck {
-  int faces = 0;
-  int vertices = 0;               ///< vertices used by faces
-  int degenerate_faces = 0;       ///< faces with a repeated vertex or zero area (exact test)
+/// The edges and vertices that keep the faces of a mesh from forming a closed, consistently
+/// oriented 2-manifold. Faces with a repeated vertex take no part.
+struct ManifoldDefects {
   int boundary_edges = 0;         ///< edges with a single face: holes
   int non_manifold_edges = 0;     ///< edges with more than two faces
   int misoriented_edges = 0;      ///< edges whose two faces run the same way along them
   int non_manifold_vertices = 0;  ///< vertices whose faces form several fans
+
+  [[nodiscard]] bool none() const {
+    return boundary_edges == 0 && non_manifold_edges == 0 && misoriented_edges == 0 &&
+           non_manifold_vertices == 0;
+  }
+};
+
+/// Everything that can keep a triangle mesh from bounding a solid.
+struct SolidCheck : ManifoldDefects {
+  int faces = 0;
+  int vertices = 0;          ///< vertices used by faces
+  int degenerate_faces = 0;  ///< faces with a repeated vertex or zero area (exact test)
   /// Ordered by their first face; faces with a repeated vertex belong to none.
   std::vector<ComponentCheck> components;
   /// Intersections and nesting are tested on closed 2-manifolds only (they are meaningless
@@ -64,7 +74,7 @@ struct SolidCheck {
   std::vector<std::pair<int, int>> nested_components;
 
   /// No boundary, non-manifold or misoriented edge and no non-manifold vertex.
-  [[nodiscard]] bool closed_manifold() const;
+  [[nodiscard]] bool closed_manifold() const { return none(); }
   [[nodiscard]] int misoriented_components() const;
   /// The mesh bounds a solid every later stage can work on.
   [[nodiscard]] bool usable() const;
@@ -83,20 +93,6 @@ SolidCheck check_solid(const Mesh& mesh);
 std::vector<int> nesting_depths(const Mesh& mesh, const topology::Components& components,
                                 const std::vector<bool>& closed,
                                 std::vector<std::pair<int, int>>* nested = nullptr);
-
-/// The edges and vertices that keep the faces of a mesh from forming a closed, consistently
-/// oriented 2-manifold. Faces with a repeated vertex take no part.
-struct ManifoldDefects {
-  int boundary_edges = 0;         ///< edges with a single face: holes
-  int non_manifold_edges = 0;     ///< edges with more than two faces
-  int misoriented_edges = 0;      ///< edges whose two faces run the same way along them
-  int non_manifold_vertices = 0;  ///< vertices whose faces form several fans
-
-  [[nodiscard]] bool none() const {
-    return boundary_edges == 0 && non_manifold_edges == 0 && misoriented_edges == 0 &&
-           non_manifold_vertices == 0;
-  }
-};
 
 /// Counts them, on the indices alone (no coordinate is read): the same counts as check_solid
 /// gives, for the meshes that the blocks stage and the validator measure rather than refuse.

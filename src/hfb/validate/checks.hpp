@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "hfb/core/geometry.hpp"
+#include "hfb/mesh/check.hpp"
 #include "hfb/mesh/mesh.hpp"
 
 namespace hfb {
@@ -29,14 +30,12 @@ Mesh merge_coincident_vertices(const Mesh& mesh);
 /// an edge are then one component, reported as non-manifold there.
 std::vector<Mesh> split_components(const Mesh& mesh);
 
-struct TopologyReport {
+/// ManifoldDefects: boundary edges (the mesh is open), non-manifold edges and vertices,
+/// misoriented edges.
+struct TopologyReport : ManifoldDefects {
   int vertices = 0;  ///< after merging coincident vertices
   int faces = 0;
-  int boundary_edges = 0;         ///< edges with one face: the mesh is open
-  int non_manifold_edges = 0;     ///< edges with more than two faces
-  int non_manifold_vertices = 0;  ///< vertices whose faces form more than one fan
-  int misoriented_edges = 0;      ///< edges whose two faces run through it the same way
-  int degenerate_faces = 0;       ///< faces with a repeated vertex or collinear vertices (exact)
+  int degenerate_faces = 0;  ///< faces with a repeated vertex or collinear vertices (exact)
   /// Self-intersection needs a closed, consistently oriented manifold; otherwise unchecked.
   bool self_intersection_checked = false;
   int self_intersecting_pairs =

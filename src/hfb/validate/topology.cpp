@@ -26,15 +26,6 @@ struct PointEqual {
   bool operator()(const Vec3& a, const Vec3& b) const { return a == b; }
 };
 
-/// Counts boundary, non-manifold and misoriented edges, and non-manifold vertices.
-void count_edges_and_vertices(const Mesh& mesh, TopologyReport& report) {
-  const ManifoldDefects defects = count_manifold_defects(mesh);
-  report.boundary_edges = defects.boundary_edges;
-  report.non_manifold_edges = defects.non_manifold_edges;
-  report.misoriented_edges = defects.misoriented_edges;
-  report.non_manifold_vertices = defects.non_manifold_vertices;
-}
-
 /// Faces with a repeated vertex or exactly collinear corners.
 int count_degenerate_faces(const Mesh& mesh) {
   int count = 0;
@@ -153,7 +144,7 @@ TopologyReport check_topology(const Mesh& input) {
   TopologyReport report;
   report.vertices = static_cast<int>(mesh.vertices.size());
   report.faces = static_cast<int>(mesh.faces.size());
-  count_edges_and_vertices(mesh, report);
+  static_cast<ManifoldDefects&>(report) = count_manifold_defects(mesh);
   report.degenerate_faces = count_degenerate_faces(mesh);
   report.volume = signed_volume(mesh);
   // Faces with a repeated vertex take no part in the edges counted above; they are left out
