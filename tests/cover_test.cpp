@@ -470,6 +470,7 @@ TEST(CoverSolve, GreedyMeetingTheBoundNeedsNoSearch) {
   EXPECT_EQ(preferred.chosen, (std::vector<int>{0, 1, 2}));
   EXPECT_EQ(preferred.status, CoverStatus::optimal);
   EXPECT_TRUE(preferred.solver_ran);
+  EXPECT_FALSE(preferred.time_limited);
 }
 
 TEST(CoverSolve, UncoveredElementIsReported) {
@@ -495,6 +496,7 @@ TEST(CoverSolve, TimeLimitIsRespectedOnAHardInstance) {
   EXPECT_LT(elapsed, 2.0);
   EXPECT_TRUE(is_cover(problem, result.chosen));
   EXPECT_EQ(result.status, CoverStatus::feasible);
+  EXPECT_TRUE(result.time_limited);
   EXPECT_GT(result.gap, 0.0);
   EXPECT_LT(result.lower_bound, static_cast<int>(result.chosen.size()));
   EXPECT_GT(result.lower_bound, 0);
@@ -511,6 +513,7 @@ TEST(CoverSolve, SameInputSameOutput) {
     const CoverResult second = choose_cover(problem, options);
     ASSERT_EQ(first.status, CoverStatus::optimal) << "the limit stopped it: not deterministic";
     ASSERT_TRUE(first.solver_ran);
+    EXPECT_FALSE(first.time_limited);
     EXPECT_EQ(first.chosen, second.chosen);
     EXPECT_EQ(first.lower_bound, second.lower_bound);
     EXPECT_EQ(first.greedy_size, second.greedy_size);

@@ -196,6 +196,13 @@ TEST(CandidateSets, OnlyTheSetsPromisingTheFewestBlocksAreCut) {
   EXPECT_EQ(json["candidate_sets"][d.chosen_candidate_set]["cut"], true);
   EXPECT_EQ(json["candidate_sets"][0]["promised_blocks"],
             d.candidate_set_trials[0].promised_blocks);
+  // The blob's coverings are small enough to finish: every set's cover is proven, and the
+  // same on any machine.
+  for (std::size_t k = 0; k < d.candidate_set_trials.size(); ++k) {
+    EXPECT_EQ(json["candidate_sets"][k]["cover_status"], "optimal") << k;
+    EXPECT_EQ(json["candidate_sets"][k]["cover_time_limited"], false) << k;
+  }
+  EXPECT_EQ(json["figures"]["cover_time_limited"], false);
 }
 
 // Seed orders converge on simple shapes; a set resolved as an earlier one was would cut into

@@ -480,7 +480,8 @@ CandidateSet grow_and_cover(const GrowthInputs& in, const DecomposeOptions& opti
     cover.tie_break_seconds = std::min(cover.tie_break_seconds, cover.time_limit_seconds);
     set.cover = cover_candidates(set.candidates, cover);
     return concat(set.cover.chosen.size(), " boxes (", to_string(set.cover.status),
-                  ", lower bound ", set.cover.lower_bound, ")");
+                  ", lower bound ", set.cover.lower_bound,
+                  set.cover.time_limited ? ", stopped by the time limit)" : ")");
   });
   // Later stages need only the chosen boxes of a set; its per-box face lists and its copy of
   // the shared obstacles would make the memory grow with the number of sets.
@@ -636,6 +637,8 @@ CandidateSetTrial summarise(const CandidateSet& set, const Mesh& solid) {
   trial.seed = set.seed;
   trial.candidate_boxes = static_cast<int>(set.candidates.boxes.size());
   trial.chosen_boxes = static_cast<int>(set.cover.chosen.size());
+  trial.cover_status = set.cover.status;
+  trial.cover_time_limited = set.cover.time_limited;
   trial.promised_blocks = promised_blocks(set.resolve);
   trial.snap_distance = set.snap_distance;
   trial.cut = set.cut;

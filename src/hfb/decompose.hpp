@@ -126,9 +126,11 @@ struct OrientationTrial {
 
 /// One candidate set the pipeline ran for (DecomposeOptions::candidate_sets).
 struct CandidateSetTrial {
-  std::uint64_t seed = 0;                ///< GrowOptions::random_seed it was grown with
-  int candidate_boxes = 0;               ///< boxes grown
-  int chosen_boxes = 0;                  ///< boxes the covering chose
+  std::uint64_t seed = 0;                           ///< GrowOptions::random_seed it was grown with
+  int candidate_boxes = 0;                          ///< boxes grown
+  int chosen_boxes = 0;                             ///< boxes the covering chose
+  CoverStatus cover_status = CoverStatus::optimal;  ///< of its covering
+  bool cover_time_limited = false;       ///< its covering stopped at the time limit (CoverResult)
   int promised_blocks = 0;               ///< boxes after resolution + poor blocks (cut_sets)
   double snap_distance = 0.0;            ///< of the resolution kept, model units
   bool cut = false;                      ///< its blocks were cut

@@ -53,6 +53,7 @@ CbcOutcome read_outcome(CbcModel& model, int column_count) {
   CbcOutcome outcome;
   outcome.best_bound = model.getBestPossibleObjValue();
   outcome.proven_optimal = model.isProvenOptimal();
+  outcome.stopped_by_time = model.isSecondsLimitReached();
   const double* x = model.bestSolution();
   if (x == nullptr || model.getNumCols() != column_count) {
     // The program is feasible (the start covers it); CBC says otherwise when the time limit
@@ -91,7 +92,7 @@ CbcOutcome run_standard(const OsiClpSolverInterface& solver, const CoveringProgr
   for (int c = 0; c < column_count; ++c) start.emplace_back(model.solver()->getColName(c), x[c]);
   model.setMIPStart(start);
   // Elapsed rather than CPU time: the limit is the user's wait. One thread (deterministic).
-  const std::vector<std::pair<std::string, std::string>> parameters = {
+  std::vector<std::pair<std::string, std::string>> parameters = {
       {"-log", std::to_string(settings.log_level)},
       {"-timeMode", "elapsed"},
       {"-seconds", number(settings.seconds)},
@@ -99,6 +100,7 @@ CbcOutcome run_standard(const OsiClpSolverInterface& solver, const CoveringProgr
       {"-randomSeed", std::to_string(settings.random_seed)},
       {"-randomCbcSeed", std::to_string(settings.random_seed)},
       {"-increment", "0.5"}};  // objectives are integers: look only for better ones
+  if (!settings.cuts) parameters.emplace_back("-cuts", "off");
   std::vector<const char*> argv = {"hfblocks"};
   for (const auto& [name, value] : parameters) {
     argv.push_back(name.c_str());

@@ -20,6 +20,7 @@ struct CoveringProgram {
 
 struct CbcSettings {
   double seconds = 30.0;  ///< wall-clock limit, > 0
+  bool cuts = true;       ///< the standard driver's cut generators (off: branching alone)
   int log_level = 0;
   int random_seed = 1;
   CbcDriver driver = CbcDriver::standard;
@@ -30,8 +31,9 @@ struct CbcOutcome {
   std::vector<int> chosen;  ///< column indices, increasing (when has_solution)
   double best_bound = 0.0;  ///< proven lower bound on the objective
   bool proven_optimal = false;
-  bool timed_out = false;  ///< the LP relaxation alone took the whole limit: no answer
-  std::string message;     ///< what went wrong, when there is no solution
+  bool timed_out = false;        ///< the LP relaxation alone took the whole limit: no answer
+  bool stopped_by_time = false;  ///< the time limit (not the node limit) ended the search
+  std::string message;           ///< what went wrong, when there is no solution
 };
 
 /// Solves the program with CBC. Never throws for solver trouble: reports it in the outcome.

@@ -121,6 +121,7 @@ struct CountPhase {
   int lower_bound = 0;     ///< on the number of columns
   bool proven = false;     ///< cover has the fewest columns
   bool solver_ran = false;
+  bool time_limited = false;
   std::string failure;  ///< why CBC's answer was unusable (then cover is the start)
 };
 
@@ -128,13 +129,14 @@ struct CountPhase {
 // needed when the start already meets the disjoint-rows bound.
 CountPhase fewest_columns(const CoveringProgram& program, int packing_bound,
                           const CoverOptions& options, const Budget& budget) {
-  CountPhase phase{program.start, packing_bound, false, false, {}};
+  CountPhase phase{program.start, packing_bound, false, false, false, {}};
   if (packing_bound >= static_cast<int>(program.start.size())) {
     phase.proven = true;
     return phase;
   }
   const CbcOutcome outcome = solve_with_cbc(program, cbc_settings(options, budget.left()));
   phase.solver_ran = true;
+  phase.time_limited = outcome.timed_out || outcome.stopped_by_time;
   if (outcome.timed_out) return phase;  // the start and the bound, unproven
   if (!usable(outcome, program)) {
     phase.failure = outcome.has_solution ? "CBC returned a selection that does not cover every row"
@@ -151,6 +153,7 @@ CountPhase fewest_columns(const CoveringProgram& program, int packing_bound,
 struct TieBreak {
   bool solver_ran = false;
   bool proven = false;
+  bool time_limited = false;
 };
 
 // Phase 2: among the covers with as many columns as `best`, the largest quality sum:
@@ -159,15 +162,19 @@ TieBreak break_ties(std::vector<int>& best, CoveringProgram program,
                     const std::vector<int>& column_quality, const CoverOptions& options,
                     const Budget& budget) {
   const double seconds = std::min(budget.left(), options.tie_break_seconds);
-  if (seconds <= 0.0) return {};
+  if (seconds <= 0.0) return {false, false, true};
   program.cost.clear();
   for (int q : column_quality) program.cost.push_back(options.preference_steps - q);
   program.max_columns = static_cast<int>(best.size());
   program.start = best;
-  const CbcOutcome outcome = solve_with_cbc(program, cbc_settings(options, seconds));
-  if (!usable(outcome, program)) return {true, false};
+  CbcSettings settings = cbc_settings(options, seconds);
+  // Cuts barely move the bound of the weighted program but take most of the time (docs/cover.md).
+  settings.cuts = false;
+  const CbcOutcome outcome = solve_with_cbc(program, settings);
+  const bool time_limited = outcome.timed_out || outcome.stopped_by_time;
+  if (!usable(outcome, program)) return {true, false, time_limited};
   best = outcome.chosen;
-  return {true, outcome.proven_optimal};
+  return {true, outcome.proven_optimal, time_limited};
 }
 
 // Greedy start, phase 1 (fewest sets), swaps and phase 2 (the tie-break among them). Fills
@@ -199,6 +206,7 @@ void solve_reduced(const SetCoverProblem& problem, const CoverOptions& options,
   const auto solver_start = Clock::now();
   const CountPhase phase = fewest_columns(program, packing_bound, options, budget);
   result.solver_ran = phase.solver_ran;
+  result.time_limited = phase.time_limited;
   result.lower_bound = forced + phase.lower_bound;
   std::vector<int> best = phase.cover;
   const bool ties_matter = std::any_of(column_quality.begin(), column_quality.end(),
@@ -216,6 +224,7 @@ void solve_reduced(const SetCoverProblem& problem, const CoverOptions& options,
     const auto tie_break_start = Clock::now();
     const TieBreak tie_break = break_ties(best, program, column_quality, options, budget);
     result.solver_ran = result.solver_ran || tie_break.solver_ran;
+    result.time_limited = result.time_limited || tie_break.time_limited;
     result.status = tie_break.proven ? CoverStatus::optimal : CoverStatus::optimal_count;
     result.tie_break_seconds = seconds_since(tie_break_start);
   }

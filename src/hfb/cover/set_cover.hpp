@@ -30,7 +30,8 @@ enum class CbcDriver {
 struct CoverOptions {
   /// Wall-clock budget of the whole call, seconds (> 0; default 10). The reductions, the
   /// greedy start and the local search run first; CBC gets what is left and stops at the limit
-  /// with its best cover and the best bound so far (then the answer may depend on machine load).
+  /// with its best cover and the best bound so far (then the answer may depend on machine load:
+  /// CoverResult::time_limited).
   double time_limit_seconds = 10.0;
   /// CBC's log level on standard output (0 = silent, default; 1 = progress; up to 3 = details).
   int solver_log_level = 0;
@@ -96,6 +97,8 @@ struct CoverResult {
   int greedy_size = 0;          ///< size of the greedy cover
   int start_size = 0;           ///< size of the cover CBC started from (the local search's)
   bool solver_ran = false;      ///< false when the reductions or the disjoint-rows bound decided
+  bool time_limited = false;    ///< the time limit cut a search short: the cover may depend on
+                                ///< the machine's load (else it is the same on every run)
   std::string solver_message;   ///< why the greedy cover was used, for greedy_fallback
   ReductionStats reduction;
   double greedy_seconds = 0.0;     ///< wall-clock time of the greedy start and local search
