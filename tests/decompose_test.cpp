@@ -458,6 +458,8 @@ TEST(CandidateSets, ASharpFoldGetsAnOverhangAngleThatHoldsIt) {
   const std::string::size_type at = message.find("with --overhang ");
   ASSERT_NE(at, std::string::npos) << message;
   EXPECT_NE(message.find("--smooth"), std::string::npos) << message;
+  EXPECT_NE(message.find("centred at ("), std::string::npos) << message;
+  EXPECT_NE(message.find(") (milling frame)"), std::string::npos) << message;
   const double angle = std::stod(message.substr(at + 16));
   EXPECT_GT(angle, 0.0);
   options.field.overhang_degrees = angle;

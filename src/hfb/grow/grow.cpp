@@ -122,12 +122,17 @@ std::string describe_unseedable(const Mesh& mesh, const std::vector<int>& faces,
   out << faces.size()
       << " triangle(s) cannot be covered by any valid box, and splitting them does not help"
       << " (a sharp edge between a face and one that overhangs it, with no milling axis that"
-      << " sees both); first near";
-  for (std::size_t i = 0; i < std::min<std::size_t>(faces.size(), 3); ++i) {
+      << " sees both); the first " << (faces.size() > 1 ? "ones are" : "is") << " centred at";
+  const std::size_t shown = std::min<std::size_t>(faces.size(), 3);
+  for (std::size_t i = 0; i < shown; ++i) {
     const Vec3 c = face_box(mesh, faces[i]).center();
-    out << " (" << c.x() << ", " << c.y() << ", " << c.z() << ")";
+    out << (i == 0           ? " "
+            : i + 1 == shown ? " and "
+                             : ", ")
+        << "(" << c.x() << ", " << c.y() << ", " << c.z() << ")";
   }
-  out << "; smooth the model (--smooth ITER decomposes a smoothed copy and puts the details "
+  out << " (milling frame); smooth the model (--smooth ITER decomposes a smoothed copy and puts "
+         "the details "
          "back where the blocks allow), blunt the edge, or allow an overhang angle";
   if (seeding_overhang) {
     out << " (with --overhang " << *seeding_overhang
