@@ -155,6 +155,7 @@ CbcOutcome solve_with_cbc(const CoveringProgram& program, const CbcSettings& set
     if (!solve_relaxation(solver, settings.seconds)) {
       CbcOutcome outcome;
       outcome.timed_out = true;
+      outcome.stopped_by_time = true;
       outcome.message = "the time limit ran out while solving the LP relaxation";
       return outcome;
     }

@@ -32,7 +32,7 @@ struct CbcOutcome {
   double best_bound = 0.0;  ///< proven lower bound on the objective
   bool proven_optimal = false;
   bool timed_out = false;        ///< the LP relaxation alone took the whole limit: no answer
-  bool stopped_by_time = false;  ///< the time limit (not the node limit) ended the search
+  bool stopped_by_time = false;  ///< the time limit ended the solve (timed_out included)
   std::string message;           ///< what went wrong, when there is no solution
 };
 

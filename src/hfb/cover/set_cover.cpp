@@ -136,7 +136,7 @@ CountPhase fewest_columns(const CoveringProgram& program, int packing_bound,
   }
   const CbcOutcome outcome = solve_with_cbc(program, cbc_settings(options, budget.left()));
   phase.solver_ran = true;
-  phase.time_limited = outcome.timed_out || outcome.stopped_by_time;
+  phase.time_limited = outcome.stopped_by_time;
   if (outcome.timed_out) return phase;  // the start and the bound, unproven
   if (!usable(outcome, program)) {
     phase.failure = outcome.has_solution ? "CBC returned a selection that does not cover every row"
@@ -171,10 +171,9 @@ TieBreak break_ties(std::vector<int>& best, CoveringProgram program,
   // Cuts barely move the bound of the weighted program but take most of the time (docs/cover.md).
   settings.cuts = false;
   const CbcOutcome outcome = solve_with_cbc(program, settings);
-  const bool time_limited = outcome.timed_out || outcome.stopped_by_time;
-  if (!usable(outcome, program)) return {true, false, time_limited};
+  if (!usable(outcome, program)) return {true, false, outcome.stopped_by_time};
   best = outcome.chosen;
-  return {true, outcome.proven_optimal, time_limited};
+  return {true, outcome.proven_optimal, outcome.stopped_by_time};
 }
 
 // Greedy start, phase 1 (fewest sets), swaps and phase 2 (the tie-break among them). Fills

@@ -132,8 +132,7 @@ std::string describe_unseedable(const Mesh& mesh, const std::vector<int>& faces,
         << "(" << c.x() << ", " << c.y() << ", " << c.z() << ")";
   }
   out << " (milling frame); smooth the model (--smooth ITER decomposes a smoothed copy and puts "
-         "the details "
-         "back where the blocks allow), blunt the edge, or allow an overhang angle";
+         "the details back where the blocks allow), blunt the edge, or allow an overhang angle";
   if (seeding_overhang) {
     out << " (with --overhang " << *seeding_overhang
         << " every one of them has a valid box: faces may then overhang by up to "
