@@ -487,20 +487,24 @@ TEST(CoverSolve, UncoveredElementIsReported) {
 TEST(CoverSolve, TimeLimitIsRespectedOnAHardInstance) {
   // 300 elements, 150 overlapping random sets: far from provable within a second.
   const SetCoverProblem problem = random_problem(300, 150, 0.05, 7);
-  CoverOptions options;
-  options.time_limit_seconds = 1.0;
-  const auto start = std::chrono::steady_clock::now();
-  const CoverResult result = choose_cover(problem, options);
-  const double elapsed =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_LT(elapsed, 2.0);
-  EXPECT_TRUE(is_cover(problem, result.chosen));
-  EXPECT_EQ(result.status, CoverStatus::feasible);
-  EXPECT_TRUE(result.time_limited);
-  EXPECT_GT(result.gap, 0.0);
-  EXPECT_LT(result.lower_bound, static_cast<int>(result.chosen.size()));
-  EXPECT_GT(result.lower_bound, 0);
-  EXPECT_LE(static_cast<int>(result.chosen.size()), result.greedy_size);
+  for (const CbcDriver driver : {CbcDriver::standard, CbcDriver::branch_and_bound}) {
+    CoverOptions options;
+    options.time_limit_seconds = 1.0;
+    options.driver = driver;
+    const auto start = std::chrono::steady_clock::now();
+    const CoverResult result = choose_cover(problem, options);
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const int driver_number = static_cast<int>(driver);
+    EXPECT_LT(elapsed, 2.0) << driver_number;
+    EXPECT_TRUE(is_cover(problem, result.chosen)) << driver_number;
+    EXPECT_EQ(result.status, CoverStatus::feasible) << driver_number;
+    EXPECT_TRUE(result.time_limited) << driver_number;
+    EXPECT_GT(result.gap, 0.0) << driver_number;
+    EXPECT_LT(result.lower_bound, static_cast<int>(result.chosen.size())) << driver_number;
+    EXPECT_GT(result.lower_bound, 0) << driver_number;
+    EXPECT_LE(static_cast<int>(result.chosen.size()), result.greedy_size) << driver_number;
+  }
 }
 
 TEST(CoverSolve, SameInputSameOutput) {
