@@ -16,6 +16,7 @@
 #include <png.h>
 
 #include "hfb/export/assembly.hpp"
+#include "hfb/export/decompose_file.hpp"
 #include "hfb/export/fabrication_pose.hpp"
 #include "hfb/export/gltf.hpp"
 #include "hfb/export/heightmap.hpp"
@@ -449,6 +450,22 @@ TEST(FabricationFiles, ReportABlockThinnerThanAMillimetre) {
   nlohmann::json cm_manifest;
   EXPECT_TRUE(
       write_fabrication(d, cm, test::scratch_dir("fabrication-thin-cm"), cm_manifest).empty());
+}
+
+// The CLI prints it after the run: the blocks of a covering the time limit stopped may differ
+// from run to run.
+TEST(DecomposeFile, WarnsWhenTheTimeLimitStoppedACovering) {
+  Decomposition d;
+  DecomposeOptions options;
+  options.cover.time_limit_seconds = 2.5;
+  d.candidate_set_trials.resize(3);
+  EXPECT_EQ(covering_time_warning(d, options), "");
+  d.candidate_set_trials[0].cover_time_limited = true;
+  d.candidate_set_trials[2].cover_time_limited = true;
+  const std::string warning = covering_time_warning(d, options);
+  EXPECT_EQ(warning.rfind("2 of 3 candidate sets' coverings stopped at the time limit", 0), 0u)
+      << warning;
+  EXPECT_NE(warning.find("--cover-time-limit 2.5 s"), std::string::npos) << warning;
 }
 
 }  // namespace

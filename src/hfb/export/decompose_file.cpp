@@ -1,6 +1,9 @@
 #include "hfb/export/decompose_file.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <sstream>
+#include <utility>
 
 #include "hfb/core/error.hpp"
 #include "hfb/export/decomposition_writer.hpp"
@@ -24,6 +27,9 @@ Decomposition decompose_and_write(const Mesh& mesh, const std::string& input_lab
     const auto start = std::chrono::steady_clock::now();
     if (progress) progress("export", "", 0.0);
     d.warnings = write_decomposition(d, options, input_label, outdir, protected_inputs);
+    if (std::string warning = covering_time_warning(d, options); !warning.empty()) {
+      d.warnings.push_back(std::move(warning));
+    }
     const std::chrono::duration<double> seconds = std::chrono::steady_clock::now() - start;
     if (progress) {
       progress("export",
@@ -36,6 +42,20 @@ Decomposition decompose_and_write(const Mesh& mesh, const std::string& input_lab
 }
 
 }  // namespace
+
+std::string covering_time_warning(const Decomposition& d, const DecomposeOptions& options) {
+  const auto limited =
+      std::count_if(d.candidate_set_trials.begin(), d.candidate_set_trials.end(),
+                    [](const CandidateSetTrial& t) { return t.cover_time_limited; });
+  if (limited == 0) return {};
+  std::ostringstream text;
+  text << limited << " of " << d.candidate_set_trials.size()
+       << " candidate sets' coverings stopped at the time limit (--cover-time-limit "
+       << options.cover.time_limit_seconds
+       << " s, shared by the sets): another run, or another machine, may give other blocks; a "
+          "larger limit lets more of them finish (decomposition.json: cover_time_limited)";
+  return text.str();
+}
 
 Decomposition decompose_to_folder(const Mesh& mesh, const std::string& input_label,
                                   const fs::path& outdir, const DecomposeOptions& options,

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 
 #include "hfb/decompose.hpp"
 
@@ -17,6 +18,10 @@ Decomposition decompose_file(const std::filesystem::path& input,
                              const std::filesystem::path& outdir, const DecomposeOptions& options,
                              const Progress& progress = {}, WorkCounter* counter = nullptr,
                              const std::filesystem::path& smooth_mesh = {});
+
+/// A warning when the time limit stopped some candidate set's covering: then the blocks may
+/// differ on another run or machine. Empty otherwise.
+std::string covering_time_warning(const Decomposition& d, const DecomposeOptions& options);
 
 /// The same for a mesh in memory; `input_label` is recorded as the input's name.
 Decomposition decompose_to_folder(const Mesh& mesh, const std::string& input_label,
