@@ -129,7 +129,9 @@ struct CountPhase {
 // needed when the start already meets the disjoint-rows bound.
 CountPhase fewest_columns(const CoveringProgram& program, int packing_bound,
                           const CoverOptions& options, const Budget& budget) {
-  CountPhase phase{program.start, packing_bound, false, false, false, {}};
+  CountPhase phase;
+  phase.cover = program.start;
+  phase.lower_bound = packing_bound;
   if (packing_bound >= static_cast<int>(program.start.size())) {
     phase.proven = true;
     return phase;
@@ -162,7 +164,7 @@ TieBreak break_ties(std::vector<int>& best, CoveringProgram program,
                     const std::vector<int>& column_quality, const CoverOptions& options,
                     const Budget& budget) {
   const double seconds = std::min(budget.left(), options.tie_break_seconds);
-  if (seconds <= 0.0) return {false, false, true};
+  if (seconds <= 0.0) return {.time_limited = true};
   program.cost.clear();
   for (int q : column_quality) program.cost.push_back(options.preference_steps - q);
   program.max_columns = static_cast<int>(best.size());
