@@ -116,8 +116,12 @@ std::optional<double> overhang_that_seeds(const Mesh& mesh, const std::vector<in
   return std::nullopt;
 }
 
-std::string describe_unseedable(const Mesh& mesh, const std::vector<int>& faces,
-                                std::optional<double> seeding_overhang) {
+// The error for `faces`, which no valid box covers: where they are and what to do.
+UnseedableFacesError unseedable_error(const Mesh& mesh, const std::vector<int>& faces,
+                                      std::optional<double> seeding_overhang) {
+  std::vector<Box> boxes;
+  boxes.reserve(faces.size());
+  for (int f : faces) boxes.push_back(face_box(mesh, f));
   std::ostringstream out;
   out << faces.size()
       << " triangle(s) cannot be covered by any valid box, and splitting them does not help"
@@ -125,7 +129,7 @@ std::string describe_unseedable(const Mesh& mesh, const std::vector<int>& faces,
       << " sees both); the first " << (faces.size() > 1 ? "ones are" : "is") << " centred at";
   const std::size_t shown = std::min<std::size_t>(faces.size(), 3);
   for (std::size_t i = 0; i < shown; ++i) {
-    const Vec3 c = face_box(mesh, faces[i]).center();
+    const Vec3 c = boxes[i].center();
     out << (i == 0           ? " "
             : i + 1 == shown ? " and "
                              : ", ")
@@ -148,7 +152,7 @@ std::string describe_unseedable(const Mesh& mesh, const std::vector<int>& faces,
            "model turned in floating point; --overhang 1e-6 accepts overhangs up to 1e-6 "
            "degrees)";
   }
-  return out.str();
+  return {out.str(), std::move(boxes), static_cast<int>(leaning)};
 }
 
 // Splits faces without a valid seed 1-to-4 until every face has one. Refinement helps where a
@@ -160,8 +164,8 @@ void refine_until_seedable(Mesh& mesh, ObstacleSets& obstacles, const GrowOption
                            GrowStats& stats) {
   const double step = options.exact.min_step;
   const auto unseedable = [&](const std::vector<int>& faces) {
-    return InputError(describe_unseedable(
-        mesh, faces, overhang_that_seeds(mesh, faces, options, limits, deep_points)));
+    return unseedable_error(mesh, faces,
+                            overhang_that_seeds(mesh, faces, options, limits, deep_points));
   };
   std::vector<int> missing = faces_without_seed(mesh, {obstacles, limits, step});
   while (!missing.empty()) {

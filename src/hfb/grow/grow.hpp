@@ -5,8 +5,11 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <string>
+#include <utility>
 #include <vector>
 
+#include "hfb/core/error.hpp"
 #include "hfb/core/progress.hpp"
 #include "hfb/grow/contacts.hpp"
 #include "hfb/grow/coverage.hpp"
@@ -98,11 +101,28 @@ struct GrowthSurface {
   GrowStats stats;                             ///< the refinement's figures
 };
 
+/// Some triangles cannot be covered by any valid box, even refined: a sharp fold between a face
+/// and one that overhangs it with no milling axis that sees both, or a wall that rounding
+/// tilted off an axis. Says where they are, so that a caller can blunt the folds.
+class UnseedableFacesError : public InputError {
+ public:
+  UnseedableFacesError(const std::string& message, std::vector<Box> face_boxes, int leaning)
+      : InputError(message), face_boxes_(std::move(face_boxes)), leaning_(leaning) {}
+  /// The triangles' bounding boxes, in the frame of the mesh grown on (model units).
+  [[nodiscard]] const std::vector<Box>& face_boxes() const { return face_boxes_; }
+  /// How many of them lie within rounding of parallel to an axis (tilted walls, not folds).
+  [[nodiscard]] int leaning() const { return leaning_; }
+
+ private:
+  std::vector<Box> face_boxes_;
+  int leaning_ = 0;
+};
+
 /// Subdivides faces of `mesh` whose bounding box is no valid seed (GrowOptions::
 /// max_refinement_rounds) and builds the obstacles for options.overhang_degrees and
 /// `deep_points` (points too deep inside the solid under a height limit: no box may contain
-/// one in its interior). Throws InputError when some triangle cannot be covered by any valid
-/// box even after refinement, naming where.
+/// one in its interior). Throws UnseedableFacesError when some triangle cannot be covered by
+/// any valid box even after refinement, naming where.
 GrowthSurface prepare_growth(const Mesh& mesh, const GrowOptions& options,
                              const std::vector<Vec3>& deep_points = {});
 
