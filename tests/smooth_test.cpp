@@ -3,6 +3,7 @@
 #include "hfb/core/error.hpp"
 #include "hfb/mesh/check.hpp"
 #include "hfb/shapes/shapes.hpp"
+#include "hfb/smooth/blunt.hpp"
 #include "hfb/smooth/laplacian.hpp"
 #include "hfb/smooth/taubin.hpp"
 
@@ -66,6 +67,66 @@ TEST(Taubin, NoIterationsIsTheIdentityAndBadFactorsAreRefused) {
   EXPECT_THROW(taubin_smooth(noisy, {1, 0.0, -0.53}), UsageError);
   EXPECT_THROW(taubin_smooth(noisy, {1, 0.5, -0.4}), UsageError);
   EXPECT_THROW(taubin_smooth(noisy, {-1, 0.5, -0.53}), UsageError);
+}
+
+// A point inside one face only (its centroid, off every other face's bounding box on a
+// sphere) selects that face's three vertices; each ring adds the edge neighbours.
+TEST(Blunt, VerticesNearAPointAreItsFacesVerticesAndTheirRings) {
+  const Mesh mesh = shapes::sphere({1.0, 2});
+  const Triangle& t = mesh.faces[0];
+  const Vec3 centroid = (mesh.vertices[t[0]] + mesh.vertices[t[1]] + mesh.vertices[t[2]]) / 3.0;
+  const std::vector<char> own = vertices_near(mesh, {centroid}, 0.0, 0);
+  ASSERT_EQ(own.size(), mesh.vertices.size());
+  for (int v : t) EXPECT_EQ(own[v], 1);
+  const auto count = [](const std::vector<char>& marks) {
+    return std::count(marks.begin(), marks.end(), 1);
+  };
+  EXPECT_GE(count(own), 3);
+  const std::vector<char> ring = vertices_near(mesh, {centroid}, 0.0, 1);
+  EXPECT_GT(count(ring), count(own));
+  const std::vector<std::vector<int>> neighbours = vertex_neighbours(mesh);
+  for (std::size_t v = 0; v < own.size(); ++v) {
+    if (own[v] == 0) continue;
+    for (int w : neighbours[v]) EXPECT_EQ(ring[w], 1);
+  }
+  EXPECT_EQ(count(vertices_near(mesh, {Vec3(5.0, 5.0, 5.0)}, 0.0, 3)), 0);
+}
+
+// Only the marked vertices move, each towards its neighbours' mean; the faces stay.
+TEST(Blunt, MovesOnlyTheMarkedVerticesTowardsTheirNeighbours) {
+  const Mesh mesh = shapes::noisy_sphere({1.0, 3, 0.2, 1});
+  std::vector<char> moving(mesh.vertices.size(), 0);
+  for (std::size_t v = 0; v < moving.size(); v += 7) moving[v] = 1;
+  const Mesh blunted = blunt(mesh, moving, 1);
+  ASSERT_EQ(blunted.faces, mesh.faces);
+  const std::vector<std::vector<int>> neighbours = vertex_neighbours(mesh);
+  int moved = 0;
+  for (std::size_t v = 0; v < moving.size(); ++v) {
+    if (moving[v] == 0) {
+      EXPECT_EQ(blunted.vertices[v], mesh.vertices[v]);
+      continue;
+    }
+    Vec3 mean = Vec3::Zero();
+    for (int w : neighbours[v]) mean += mesh.vertices[w];
+    mean /= static_cast<double>(neighbours[v].size());
+    EXPECT_NEAR((blunted.vertices[v] - mean).norm(), 0.5 * (mesh.vertices[v] - mean).norm(), 1e-12);
+    moved += blunted.vertices[v] != mesh.vertices[v] ? 1 : 0;
+  }
+  EXPECT_GT(moved, 0);
+  EXPECT_TRUE(check_solid(blunted).usable());
+}
+
+TEST(Blunt, OptionsOutOfRangeAreRefused) {
+  EXPECT_NO_THROW(check_options(BluntOptions{}));
+  BluntOptions rounds;
+  rounds.rounds = -1;
+  EXPECT_THROW(check_options(rounds), UsageError);
+  BluntOptions rings;
+  rings.rings = 11;
+  EXPECT_THROW(check_options(rings), UsageError);
+  BluntOptions steps;
+  steps.steps = 101;
+  EXPECT_THROW(check_options(steps), UsageError);
 }
 
 }  // namespace

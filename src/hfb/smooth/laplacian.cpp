@@ -19,6 +19,18 @@ std::vector<std::vector<int>> vertex_neighbours(const Mesh& mesh) {
   return neighbours;
 }
 
+void umbrella_step(const std::vector<std::vector<int>>& neighbours, double factor,
+                   std::vector<Vec3>& vertices, const std::vector<char>& moving) {
+  const std::vector<Vec3> previous = vertices;
+  for (std::size_t i = 0; i < neighbours.size(); ++i) {
+    if (neighbours[i].empty() || (!moving.empty() && moving[i] == 0)) continue;
+    Vec3 mean = Vec3::Zero();
+    for (int j : neighbours[i]) mean += previous[j];
+    mean /= static_cast<double>(neighbours[i].size());
+    vertices[i] = previous[i] + factor * (mean - previous[i]);
+  }
+}
+
 Eigen::SparseMatrix<double> uniform_laplacian(const std::vector<std::vector<int>>& neighbours) {
   const int n = static_cast<int>(neighbours.size());
   std::vector<Eigen::Triplet<double>> entries;

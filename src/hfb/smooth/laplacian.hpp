@@ -13,6 +13,12 @@ namespace hfb {
 /// For each vertex, its edge neighbours in increasing index order (empty for unused ones).
 std::vector<std::vector<int>> vertex_neighbours(const Mesh& mesh);
 
+/// One Jacobi step v += factor (mean of its neighbours - v) for each vertex `moving` marks (every
+/// vertex when it is empty), from the previous positions only, so that the result does not
+/// depend on the vertex order. Vertices without neighbours stay.
+void umbrella_step(const std::vector<std::vector<int>>& neighbours, double factor,
+                   std::vector<Vec3>& vertices, const std::vector<char>& moving = {});
+
 /// (L v)_i = v_i - mean_j v_j over the neighbours of i; zero rows for vertices without any.
 Eigen::SparseMatrix<double> uniform_laplacian(const std::vector<std::vector<int>>& neighbours);
 

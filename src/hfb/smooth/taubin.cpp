@@ -6,24 +6,6 @@
 #include "hfb/smooth/laplacian.hpp"
 
 namespace hfb {
-namespace {
-
-// One Jacobi step v += factor (mean of neighbours - v), from the previous positions only, so
-// the result does not depend on the vertex order.
-void umbrella_step(const std::vector<std::vector<int>>& neighbours, double factor,
-                   std::vector<Vec3>& vertices) {
-  const std::vector<Vec3> previous = vertices;
-  for (std::size_t i = 0; i < neighbours.size(); ++i) {
-    if (neighbours[i].empty()) continue;
-    Vec3 mean = Vec3::Zero();
-    for (int j : neighbours[i]) mean += previous[j];
-    mean /= static_cast<double>(neighbours[i].size());
-    vertices[i] = previous[i] + factor * (mean - previous[i]);
-  }
-}
-
-}  // namespace
-
 void check_options(const SmoothOptions& options) {
   if (options.iterations < 0 || options.iterations > 10000) {
     throw UsageError("smooth: iterations = " + std::to_string(options.iterations) +

@@ -1,0 +1,39 @@
+// Blunting sharp folds (beyond the paper). At an edge between a face and one that overhangs
+// it, with no milling axis that sees both, no strict block can hold the edge: any axis-aligned
+// cut that keeps the edge inside one block gives that block an overhang. Smoothing the few
+// vertices around such an edge rounds it until an axis sees both sides; the decomposition then
+// runs on that copy and restores the details where the blocks allow, as with smoothing
+// (docs/smooth.md, "Blunting sharp folds").
+#pragma once
+
+#include <vector>
+
+#include "hfb/core/geometry.hpp"
+#include "hfb/mesh/mesh.hpp"
+
+namespace hfb {
+
+struct BluntOptions {
+  /// Rounds of blunting and trying again, each one vertex ring wider; [0, 10], default 4.
+  /// 0: never blunt (a model with such a fold is refused, InputError).
+  int rounds = 4;
+  /// Vertex rings around the fold's faces that move in the first round, besides their own
+  /// vertices; [0, 10], default 0.
+  int rings = 0;
+  /// Umbrella steps v += (mean of its neighbours - v) / 2 per round; [1, 100], default 5.
+  int steps = 5;
+};
+
+/// Throws UsageError naming the first option outside its range.
+void check_options(const BluntOptions& options);
+
+/// The vertices of the faces whose bounding box, widened by `margin` (model units), holds one of
+/// `points`, and `rings` rings of edge neighbours around them.
+std::vector<char> vertices_near(const Mesh& mesh, const std::vector<Vec3>& points, double margin,
+                                int rings);
+
+/// `mesh` with the vertices `moving` marks smoothed by `steps` umbrella steps of factor 1/2,
+/// the others fixed: same faces, same vertex order.
+Mesh blunt(const Mesh& mesh, const std::vector<char>& moving, int steps);
+
+}  // namespace hfb
