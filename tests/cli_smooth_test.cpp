@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hfb/mesh/io.hpp"
+#include "hfb/orient/rotation.hpp"
 #include "hfb/shapes/shapes.hpp"
 
 #include "support/support.hpp"
@@ -89,6 +90,36 @@ TEST(CliSmooth, OptionsThatMakeNoSenseTogetherExitTwo) {
           .exit_code,
       2);
   EXPECT_EQ(run_cli({"decompose", in.noisy.string(), "-o", out, "--smooth", "0"}).exit_code, 2);
+}
+
+// A blob with one sharp fold (bench case "turned 78"): blunted by default, with a warning that
+// says what moved and how far the blocks' surface is from the input; --no-blunt refuses it.
+TEST(CliSmooth, ASharpFoldIsBluntedWithAWarningOrRefusedWithNoBlunt) {
+  const fs::path dir = test::scratch_dir("cli_smooth_blunt");
+  const fs::path input = dir / "folded.obj";
+  write_mesh(apply_rotation(shapes::blob({0.16, 14, 61232}), parse_rotation("221,128,337")), input);
+  const fs::path out = dir / "out";
+  const auto run =
+      run_cli({"decompose", input.string(), "-o", out.string(), "--candidate-sets", "2"});
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_NE(run.err.find("warning: 1 triangle(s) lay on sharp folds"), std::string::npos)
+      << run.err;
+  EXPECT_NE(run.err.find("--no-blunt refuses"), std::string::npos) << run.err;
+  const auto json = nlohmann::json::parse(test::read_file(out / "decomposition.json"));
+  const auto& f = json.at("faithfulness");
+  EXPECT_EQ(f.at("smoothed_mesh"), "blunted");
+  EXPECT_GE(f.at("blunting").at("rounds").get<int>(), 1);
+  EXPECT_EQ(f.at("blunting").at("folded_faces"), 1);
+  EXPECT_GT(f.at("blunting").at("moved_vertices").get<int>(), 0);
+  EXPECT_EQ(json.at("options").at("blunt").at("rounds"), 4);
+  const auto check = run_cli({"validate", (out / "restored.obj").string(), out.string()});
+  EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+
+  const auto refused = run_cli({"decompose", input.string(), "-o", (dir / "refused").string(),
+                                "--candidate-sets", "2", "--no-blunt"});
+  EXPECT_EQ(refused.exit_code, 3) << refused.out << refused.err;
+  EXPECT_NE(refused.err.find("cannot be covered by any valid box"), std::string::npos)
+      << refused.err;
 }
 
 }  // namespace

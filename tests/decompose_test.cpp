@@ -448,6 +448,7 @@ TEST(CandidateSets, ASharpFoldGetsAnOverhangAngleThatHoldsIt) {
   const Mesh turned = apply_rotation(shapes::blob({0.16, 12, 7130}), parse_rotation("237,324,119"));
   DecomposeOptions options;
   options.candidate_sets = 2;
+  options.blunt.rounds = 0;
   std::string message;
   try {
     decompose(turned, options);
@@ -467,6 +468,80 @@ TEST(CandidateSets, ASharpFoldGetsAnOverhangAngleThatHoldsIt) {
   ASSERT_TRUE(d.validation);
   EXPECT_TRUE(d.validation->valid) << to_text(*d.validation);
   EXPECT_EQ(d.validation->options.angle_tolerance_deg, angle);
+}
+
+// A coarse blob turned at random (bench case "turned 78") with one sharp fold. Refused without
+// blunting; by default the few vertices around the fold are blunted, the blocks are valid for
+// the restored surface, and what moved and the deviation left are reported.
+TEST(Blunting, ASharpFoldIsBluntedAndTheDeviationReported) {
+  const Mesh turned =
+      apply_rotation(shapes::blob({0.16, 14, 61232}), parse_rotation("221,128,337"));
+  DecomposeOptions options;
+  options.candidate_sets = 2;
+  options.blunt.rounds = 0;
+  EXPECT_THROW(decompose(turned, options), UnseedableFacesError);
+
+  options.blunt = BluntOptions{};
+  const Decomposition d = decompose(turned, options);
+  ASSERT_TRUE(d.validation);
+  EXPECT_TRUE(d.validation->valid) << to_text(*d.validation);
+  ASSERT_TRUE(d.faithfulness);
+  EXPECT_EQ(d.faithfulness->source, "blunted");
+  const Blunting& b = d.faithfulness->blunting;
+  EXPECT_GE(b.rounds, 1);
+  EXPECT_LE(b.rounds, options.blunt.rounds);
+  EXPECT_GE(b.folded_faces, 1);
+  // Blunting is local: a few dozen of the blob's vertices, moved by a few hundredths of its
+  // diagonal at most.
+  EXPECT_GT(b.moved_vertices, 0);
+  EXPECT_LT(b.moved_vertices, static_cast<int>(turned.vertices.size()) / 20);
+  const double diagonal = bounding_box_diagonal(turned);
+  EXPECT_GT(b.largest_move, 0.0);
+  EXPECT_LT(b.largest_move, 0.05 * diagonal);
+  EXPECT_LE(d.faithfulness->deviation.max_relative, 0.05);
+  EXPECT_LT(d.faithfulness->deviation.mean_relative, 1e-3);
+}
+
+// Walls that rounding tilted are no fold: blunting cannot straighten them, so it does not
+// run, and the refusal keeps its hint for them.
+TEST(Blunting, TiltedWallsAreNotBlunted) {
+  const Mesh tilted = turned_and_back(shapes::spiky_cube(), "17,-23,41");
+  DecomposeOptions options;
+  options.orientation = OrientationMode::none;
+  try {
+    decompose(tilted, options);
+    ADD_FAILURE() << "expected an UnseedableFacesError";
+  } catch (const UnseedableFacesError& error) {
+    EXPECT_EQ(error.leaning(), static_cast<int>(error.face_boxes().size()));
+    EXPECT_EQ(std::string(error.what()).find("blunting"), std::string::npos) << error.what();
+  }
+}
+
+// A fold blunting cannot round (a thin ear whose triangles are larger than its thickness, bench
+// case "turned 14"): every round runs, then the first refusal is thrown with what was tried.
+TEST(Blunting, AFoldThatStaysIsRefusedSayingWhatBluntingDid) {
+  const Mesh turned = apply_rotation(shapes::blob({0.16, 12, 7130}), parse_rotation("237,324,119"));
+  DecomposeOptions options;
+  options.candidate_sets = 2;
+  options.blunt.rounds = 2;
+  try {
+    decompose(turned, options);
+    ADD_FAILURE() << "expected an UnseedableFacesError";
+  } catch (const UnseedableFacesError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("; blunting the folds (2 round(s), "), std::string::npos) << message;
+    EXPECT_NE(message.find("did not help"), std::string::npos) << message;
+    EXPECT_FALSE(error.face_boxes().empty());
+  }
+}
+
+TEST(Blunting, RejectsOptionsOutOfRange) {
+  DecomposeOptions options;
+  options.blunt.rounds = 11;
+  EXPECT_THROW(decompose(shapes::box(), options), UsageError);
+  options.blunt = BluntOptions{};
+  options.blunt.steps = 0;
+  EXPECT_THROW(decompose(shapes::box(), options), UsageError);
 }
 
 TEST(CandidateSets, RejectsCountsOutOfRange) {

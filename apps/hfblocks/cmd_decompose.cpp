@@ -32,6 +32,7 @@ struct DecomposeArguments {
   std::string growth = "exact";
   bool no_pruning = false;
   bool no_merge = false;
+  bool no_blunt = false;
   std::string stop_after;
   std::string smooth_mesh;
   int threads = 0;
@@ -71,6 +72,7 @@ DecomposeOptions options_from(DecomposeArguments& args) {
   o.grow.method = args.growth == "paper" ? GrowthMethod::paper : GrowthMethod::exact;
   o.grow.pruning = !args.no_pruning;
   o.merge_blocks = !args.no_merge;
+  if (args.no_blunt) o.blunt.rounds = 0;
   o.stop_after_boxes = args.stop_after == "boxes";
   return o;
 }
@@ -131,6 +133,11 @@ void add_smooth_options(CLI::App& command, DecomposeArguments& args) {
                   "Decompose this smoothed copy of INPUT instead (same vertices in the same "
                   "order and same faces, e.g. a *-smooth.obj), then restore the details")
       ->excludes(smooth);
+  command.add_flag("--no-blunt", args.no_blunt,
+                   "Refuse a model with a sharp fold no milling axis sees both sides of (exit 3); "
+                   "by default the vertices around such a fold are blunted and the details "
+                   "restored where the blocks allow, and the deviation from the input this "
+                   "leaves is reported (docs/smooth.md, \"Blunting sharp folds\")");
 }
 
 // A count of candidate sets, 1..64 (DecomposeOptions), its default shown from `count`.

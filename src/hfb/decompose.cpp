@@ -17,6 +17,7 @@
 #include "hfb/mesh/check.hpp"
 #include "hfb/mesh/repair.hpp"
 #include "hfb/orient/rotation.hpp"
+#include "hfb/smooth/blunt.hpp"
 #include "hfb/smooth/laplacian.hpp"
 
 namespace hfb {
@@ -654,6 +655,7 @@ void adopt(const CandidateSet& set, const Mesh& solid, Decomposition& d) {
   if (d.faithfulness) {  // restoration starts afresh for each set
     Faithfulness fresh;
     fresh.source = d.faithfulness->source;
+    fresh.blunting = d.faithfulness->blunting;
     d.faithfulness = std::move(fresh);
   }
   d.candidates = set.candidates;
@@ -681,10 +683,31 @@ Mesh in_milling_frame(const Mesh& input, const Eigen::Matrix3d& rotation) {
   return check_solid(snapped).usable() ? snapped : turned;
 }
 
+// The copy of the input decomposed instead of it, in the input's frame; mesh nullptr: the
+// Taubin-smoothed input when options.smooth asks for it, else the input itself.
+struct SmoothedInput {
+  const Mesh* mesh = nullptr;
+  std::string source;  // Faithfulness::source
+  Blunting blunting;
+};
+
+// What the smooth stage decomposes instead of the input, for its log line.
+std::string smoothing_summary(const SmoothedInput& smoothed, const DecomposeOptions& options) {
+  std::string taubin = concat(options.smooth.iterations, " Taubin iterations");
+  if (smoothed.mesh == nullptr) return taubin;
+  const Blunting& b = smoothed.blunting;
+  std::string blunted = concat("sharp folds blunted (", b.folded_faces, " triangles, ",
+                               b.moved_vertices, " vertices, ", b.rounds, " round(s))");
+  if (smoothed.source == "blunted") return blunted;
+  if (smoothed.source == "taubin+blunted") return concat(taubin, ", ", blunted);
+  if (smoothed.source == "given+blunted") return concat("smoothed mesh given, ", blunted);
+  return "smoothed mesh given";
+}
+
 // The pipeline after the orientation stage, in the milling frame given by `rotation`.
 Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientation,
                                  const DecomposeOptions& options, const Progress& progress,
-                                 WorkCounter* counter, const Mesh* smoothed_input) {
+                                 WorkCounter* counter, const SmoothedInput& smoothed) {
   Decomposition d;
   d.rotation = orientation.rotation;
   d.objective_after = orientation.objective;
@@ -692,19 +715,18 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
   Mesh working = is_identity(d.rotation) ? input : in_milling_frame(input, d.rotation);
 
   // With smoothing, `working` becomes the smoothed copy and `detailed` keeps the details.
-  const bool smoothing = smoothed_input != nullptr || options.smooth.iterations > 0;
+  const bool smoothing = smoothed.mesh != nullptr || options.smooth.iterations > 0;
   Mesh detailed;
   if (smoothing) {
     check_smoothing_options(options);
     stages.run("smooth", [&] {
       d.faithfulness.emplace();
-      d.faithfulness->source = smoothed_input != nullptr ? "given" : "taubin";
+      d.faithfulness->source = smoothed.mesh != nullptr ? smoothed.source : "taubin";
+      d.faithfulness->blunting = smoothed.blunting;
       detailed = std::move(working);
-      working = usable_smoothed_copy(detailed, smoothed_input, options, d.rotation);
-      return concat(smoothed_input != nullptr
-                        ? std::string("smoothed mesh given")
-                        : concat(options.smooth.iterations, " Taubin iterations"),
-                    ", vertices moved by up to ", largest_move(detailed, working), " model units");
+      working = usable_smoothed_copy(detailed, smoothed.mesh, options, d.rotation);
+      return concat(smoothing_summary(smoothed, options), ", vertices moved by up to ",
+                    largest_move(detailed, working), " model units");
     });
   }
 
@@ -819,6 +841,97 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
   return d;
 }
 
+// The centres of `boxes` (milling frame) in the input's frame.
+std::vector<Vec3> centres_in_input_frame(const std::vector<Box>& boxes,
+                                         const Eigen::Matrix3d& rotation) {
+  std::vector<Vec3> centres;
+  centres.reserve(boxes.size());
+  for (const Box& b : boxes) centres.push_back(rotation.transpose() * b.center());
+  return centres;
+}
+
+// What blunting starts from, in the input's frame: the smoothed copy given, the Taubin-smoothed
+// input when smoothing is asked for, else the input.
+Mesh blunting_start(const Mesh& input, const Mesh* smoothed_input,
+                    const DecomposeOptions& options) {
+  if (smoothed_input != nullptr) return *smoothed_input;
+  if (options.smooth.iterations > 0) return taubin_smooth(input, options.smooth);
+  return input;
+}
+
+std::string blunted_source(const Mesh* smoothed_input, const DecomposeOptions& options) {
+  if (smoothed_input != nullptr) return "given+blunted";
+  return options.smooth.iterations > 0 ? "taubin+blunted" : "blunted";
+}
+
+void record_moves(const Mesh& from, const Mesh& to, Blunting& blunting) {
+  blunting.moved_vertices = 0;
+  blunting.largest_move = 0.0;
+  for (std::size_t v = 0; v < from.vertices.size(); ++v) {
+    const double move = (to.vertices[v] - from.vertices[v]).norm();
+    blunting.moved_vertices += move > 0.0 ? 1 : 0;
+    blunting.largest_move = std::max(blunting.largest_move, move);
+  }
+}
+
+// The refusal of a fold, with what blunting tried when it ran.
+UnseedableFacesError refusal(const UnseedableFacesError& first, const Blunting& blunting,
+                             const std::string& why) {
+  if (blunting.rounds == 0 && why.empty()) return first;
+  return {concat(first.what(), "; blunting the folds (", blunting.rounds, " round(s), ",
+                 blunting.moved_vertices, " vertices moved by up to ", blunting.largest_move,
+                 " model units) did not help", why),
+          first.face_boxes(), first.leaning()};
+}
+
+// The pipeline in one frame. No strict block can hold a sharp fold no axis sees both sides of
+// (smooth/blunt.hpp): with options.blunt.rounds > 0 the vertices around the faces no box covers
+// are smoothed, one ring wider each round, and the pipeline runs on that copy, restoring the
+// details where the blocks allow. Blunting stops after options.blunt.rounds rounds, when the
+// blunted surface would cross itself, or at once when all the faces are walls that rounding
+// tilted (an overhang of 1e-6 degrees holds those); the first refusal is then thrown, saying
+// what blunting did.
+Decomposition decompose_blunting_folds(const Mesh& input, const Orientation& orientation,
+                                       const DecomposeOptions& options, const Progress& progress,
+                                       WorkCounter* counter, const Mesh* smoothed_input) {
+  check_options(options.blunt);
+  SmoothedInput smoothed{smoothed_input, "given", {}};
+  std::optional<Mesh> start, blunted;
+  std::optional<UnseedableFacesError> first;
+  for (int round = 0;; ++round) {
+    try {
+      return decompose_in_frame(input, orientation, options, progress, counter, smoothed);
+    } catch (const UnseedableFacesError& error) {
+      const int folded = static_cast<int>(error.face_boxes().size());
+      if (!first) first = error;
+      if (round == options.blunt.rounds || error.leaning() == folded) {
+        throw refusal(*first, smoothed.blunting, "");
+      }
+      if (!start) start = blunting_start(input, smoothed_input, options);
+      const Mesh& from = blunted ? *blunted : *start;
+      const std::vector<char> moving =
+          vertices_near(from, centres_in_input_frame(error.face_boxes(), orientation.rotation),
+                        1e-9 * bounding_box_diagonal(from), options.blunt.rings + round);
+      Mesh next = blunt(from, moving, options.blunt.steps);
+      smoothed.blunting.rounds = round + 1;
+      if (round == 0) smoothed.blunting.folded_faces = folded;
+      record_moves(*start, next, smoothed.blunting);
+      if (!check_solid(next).usable()) {
+        throw refusal(*first, smoothed.blunting, ": it made the surface cross itself");
+      }
+      if (progress) {
+        progress("smooth",
+                 concat(folded, " triangle(s) no valid box covers (sharp folds): ",
+                        std::count(moving.begin(), moving.end(), 1),
+                        " vertices around them blunted, round ", round + 1),
+                 0.0);
+      }
+      blunted = std::move(next);
+      smoothed = {&*blunted, blunted_source(smoothed_input, options), smoothed.blunting};
+    }
+  }
+}
+
 OrientationTrial summarise(const Orientation& orientation, const Decomposition& d, double seconds) {
   OrientationTrial trial;
   trial.rotation = orientation.rotation;
@@ -877,7 +990,7 @@ Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
   for (std::size_t i = 0; i < tried.size(); ++i) {
     const auto start = std::chrono::steady_clock::now();
     try {
-      Decomposition d = decompose_in_frame(
+      Decomposition d = decompose_blunting_folds(
           input, tried[i], options, prefixed_progress(progress, "orientation", i, tried.size()),
           counter, smoothed_input);
       trials.push_back(summarise(tried[i], d, seconds_since(start)));

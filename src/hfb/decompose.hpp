@@ -23,6 +23,7 @@
 #include "hfb/resolve/resolve.hpp"
 #include "hfb/restore/deviation.hpp"
 #include "hfb/restore/restore.hpp"
+#include "hfb/smooth/blunt.hpp"
 #include "hfb/smooth/taubin.hpp"
 #include "hfb/validate/validate.hpp"
 
@@ -76,6 +77,9 @@ struct DecomposeOptions {
   /// Taubin smoothing of the oriented input before the decomposition (paper 4.5); with
   /// smooth.iterations = 0 (default) and no smoothed mesh given, the input is decomposed as is.
   SmoothOptions smooth;
+  /// Blunting of sharp folds no axis sees both sides of (beyond the paper): on by default;
+  /// blunt.rounds = 0 refuses such a model instead (InputError).
+  BluntOptions blunt;
   /// Detail restoration after resolve, when a smoothed copy was decomposed.
   RestoreOptions restore;
   /// Rounds of restore -> blocks -> validate; after a failing round the regions whose blocks
@@ -145,9 +149,20 @@ struct CandidateSetTrial {
   int same_as = -1;
 };
 
+/// What blunting sharp folds did before the decomposition (DecomposeOptions::blunt).
+struct Blunting {
+  int rounds = 0;             ///< rounds run (0: nothing was blunted)
+  int folded_faces = 0;       ///< triangles no valid box covered before the first round
+  int moved_vertices = 0;     ///< vertices moved, over all rounds
+  double largest_move = 0.0;  ///< the largest distance a vertex moved, model units
+};
+
 /// What smoothing and restoration did (paper 4.5).
 struct Faithfulness {
-  std::string source;            ///< "taubin" or "given" (a smoothed mesh from the user)
+  /// The copy decomposed: "taubin", "given" (a smoothed mesh from the user), "blunted" (the
+  /// input with its sharp folds blunted), "taubin+blunted" or "given+blunted".
+  std::string source;
+  Blunting blunting;             ///< rounds = 0 unless folds were blunted
   int smoothed_blocks = 0;       ///< blocks cut from the smoothed surface
   int rounds = 0;                ///< restore rounds run
   bool restored = false;         ///< false: every round failed, the smoothed blocks are kept
@@ -194,7 +209,8 @@ using Progress =
 /// Runs the pipeline (for several orientations with DecomposeOptions::orientations > 1; an
 /// orientation whose pipeline throws InputError or SolverError is then recorded and skipped,
 /// and the first such error is rethrown only when every orientation failed). Throws InputError
-/// when the mesh cannot be decomposed (e.g. a sharp edge no axis can mill), UsageError for
+/// when the mesh cannot be decomposed (e.g. a sharp edge no axis can mill that blunting, when
+/// on, did not remove: UnseedableFacesError), UsageError for
 /// options out of range, SolverError when a solver fails. A result whose validation fails is
 /// returned as is: the caller decides (the CLI exits 4).
 /// `counter`, when given, is reset at each stage's start and counts the work done within the

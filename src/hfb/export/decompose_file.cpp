@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "hfb/core/error.hpp"
+#include "hfb/core/units.hpp"
 #include "hfb/export/decomposition_writer.hpp"
 #include "hfb/mesh/load.hpp"
 #include "hfb/smooth/laplacian.hpp"
@@ -27,8 +28,8 @@ Decomposition decompose_and_write(const Mesh& mesh, const std::string& input_lab
     const auto start = std::chrono::steady_clock::now();
     if (progress) progress("export", "", 0.0);
     d.warnings = write_decomposition(d, options, input_label, outdir, protected_inputs);
-    if (std::string warning = covering_time_warning(d, options); !warning.empty()) {
-      d.warnings.push_back(std::move(warning));
+    for (std::string warning : {covering_time_warning(d, options), blunting_warning(d, options)}) {
+      if (!warning.empty()) d.warnings.push_back(std::move(warning));
     }
     const std::chrono::duration<double> seconds = std::chrono::steady_clock::now() - start;
     if (progress) {
@@ -54,6 +55,25 @@ std::string covering_time_warning(const Decomposition& d, const DecomposeOptions
        << options.cover.time_limit_seconds
        << " s, shared by the sets): another run, or another machine, may give other blocks; a "
           "larger limit lets more of them finish (decomposition.json: cover_time_limited)";
+  return text.str();
+}
+
+std::string blunting_warning(const Decomposition& d, const DecomposeOptions& options) {
+  if (!d.faithfulness || d.faithfulness->blunting.rounds == 0) return {};
+  const Blunting& b = d.faithfulness->blunting;
+  const Deviation& deviation = d.faithfulness->deviation;
+  const double mm = millimetres_per_unit(options.unit);
+  std::ostringstream text;
+  text << b.folded_faces
+       << " triangle(s) lay on sharp folds no milling axis sees both sides of, which no strict "
+          "block can hold: "
+       << b.moved_vertices << " vertices around them were blunted (moved by up to "
+       << b.largest_move * mm << " mm, " << b.rounds
+       << " round(s)) and the details restored where the blocks allow; the blocks' surface "
+          "(restored.obj) deviates from the input by up to "
+       << deviation.max_relative * deviation.diagonal * mm << " mm (" << deviation.max_relative
+       << " of the diagonal; decomposition.json: faithfulness); "
+          "--no-blunt refuses such a model instead";
   return text.str();
 }
 

@@ -23,6 +23,10 @@ Decomposition decompose_file(const std::filesystem::path& input,
 /// differ on another run or machine. Empty otherwise.
 std::string covering_time_warning(const Decomposition& d, const DecomposeOptions& options);
 
+/// A warning when sharp folds were blunted (DecomposeOptions::blunt): the blocks then make a
+/// surface that differs from the input there, by the deviation it names. Empty otherwise.
+std::string blunting_warning(const Decomposition& d, const DecomposeOptions& options);
+
 /// The same for a mesh in memory; `input_label` is recorded as the input's name.
 Decomposition decompose_to_folder(const Mesh& mesh, const std::string& input_label,
                                   const std::filesystem::path& outdir,

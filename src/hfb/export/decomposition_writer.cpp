@@ -84,6 +84,8 @@ json options_json(const DecomposeOptions& o) {
     options["smooth"] = {
         {"iterations", o.smooth.iterations}, {"lambda", o.smooth.lambda}, {"mu", o.smooth.mu}};
   }
+  options["blunt"] = {
+      {"rounds", o.blunt.rounds}, {"rings", o.blunt.rings}, {"steps", o.blunt.steps}};
   return options;
 }
 
@@ -192,7 +194,13 @@ json deviation_json(const Deviation& deviation) {
 
 // Paper 4.5: what smoothing cost and what restoration gave back.
 json faithfulness_json(const Faithfulness& f) {
+  const Blunting& b = f.blunting;
   return {{"smoothed_mesh", f.source},
+          {"blunting",
+           {{"rounds", b.rounds},
+            {"folded_faces", b.folded_faces},
+            {"moved_vertices", b.moved_vertices},
+            {"largest_move", b.largest_move}}},
           {"smoothed_blocks", f.smoothed_blocks},
           {"restored", f.restored},
           {"restore_rounds", f.rounds},
