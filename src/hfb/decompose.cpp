@@ -397,9 +397,21 @@ struct GrowthInputs {
   std::optional<CoverageIndex>& coverage;
   std::optional<RegionClipper>& clipper;
   const FieldSet* fields;  // the paper's growth only
-  const MaterialGrid& material_grid;
+  std::optional<MaterialGrid>& material_grid;
   double spacing;  // grid spacing, model units
 };
+
+// After the resolution only the cut needs the surface, its mesh and the clipper: growth's and
+// resolve's indexes are released before the cut and the validation, which need memory of their
+// own (on a dense mesh the indexes are a third of the peak).
+void release_resolve_inputs(const GrowthInputs& in) {
+  in.surface->obstacles = {};
+  in.surface->neighbours = {};
+  in.surface->contacts = {};
+  in.coverage.reset();
+  in.material.reset();
+  in.material_grid.reset();
+}
 
 // Stages grow..blocks of one candidate set.
 struct CandidateSet {
@@ -485,9 +497,9 @@ CandidateSet grow_and_cover(const GrowthInputs& in, const DecomposeOptions& opti
                   set.cover.time_limited ? ", stopped by the time limit)" : ")");
   });
   // Later stages need only the chosen boxes of a set; its per-box face lists and its copy of
-  // the shared obstacles would make the memory grow with the number of sets.
+  // the shared mesh would make the memory grow with the number of sets.
   set.candidates.covered_faces = {};
-  set.candidates.obstacles = {};
+  set.candidates.mesh = {};
   return set;
 }
 
@@ -506,10 +518,10 @@ std::string resolve_summary(const CandidateSet& set) {
 // A set's line shows its share of the pass's time, in proportion to its resolutions' own.
 void resolve_sets(std::vector<CandidateSet>& runs, const GrowthInputs& in,
                   const DecomposeOptions& options, const std::function<Stages(int)>& set_stages) {
-  const Mesh& mesh = in.surface->mesh;  // = each set's candidates.mesh, as its obstacles
+  const Mesh& mesh = in.surface->mesh;  // each set's candidates were grown on it
   if (!in.material) in.material.emplace(mesh);
-  const MaterialVolume volume{[&](const Vec3& p) { return in.material_grid.cells_below(p); },
-                              in.material_grid.cell_volume()};
+  const MaterialVolume volume{[&](const Vec3& p) { return in.material_grid->cells_below(p); },
+                              in.material_grid->cell_volume()};
   const SizeLimits limits{bounding_box(mesh), growth_options(options, in.spacing).chamber};
   const SnapContext snap{mesh, in.surface->obstacles, limits, *in.coverage};
   const std::vector<double> distances = snap_distances_of(options, in.spacing);
@@ -615,8 +627,9 @@ std::vector<int> cut_by_blocks(const std::vector<CandidateSet>& runs) {
 // Merging (exact unions) costs as much as the rest of a candidate set on some models, and the
 // sets that cut into the fewest blocks are those that end with the fewest (docs/grow.md): only
 // the best `merged_sets` of them are merged.
-void merge_fewest(std::vector<CandidateSet>& runs, const DecomposeOptions& options,
-                  Decomposition& d, const Progress& progress, WorkCounter* counter) {
+void merge_fewest(std::vector<CandidateSet>& runs, const Mesh& surface,
+                  const DecomposeOptions& options, Decomposition& d, const Progress& progress,
+                  WorkCounter* counter) {
   std::vector<int> rank = cut_by_blocks(runs);
   rank.resize(std::min(rank.size(), static_cast<std::size_t>(options.merged_sets)));
   std::sort(rank.begin(), rank.end());
@@ -625,7 +638,7 @@ void merge_fewest(std::vector<CandidateSet>& runs, const DecomposeOptions& optio
     Stages stages(d, prefixed_progress(progress, "candidate set", k, runs.size()), counter);
     stages.run("merge", [&] {
       const std::size_t cut = set.blocks.blocks.size();
-      merge_cut_blocks(set.candidates.mesh, set.blocks, options);
+      merge_cut_blocks(surface, set.blocks, options);
       set.merged = true;
       return concat(cut, " -> ", set.blocks.blocks.size(), " blocks (", set.blocks.stats.merged,
                     " removed by merging)");
@@ -650,8 +663,9 @@ CandidateSetTrial summarise(const CandidateSet& set, const Mesh& solid) {
   return trial;
 }
 
-// Makes `set` the decomposition's result (before restoration and validation).
-void adopt(const CandidateSet& set, const Mesh& solid, Decomposition& d) {
+// Makes `set`, grown on `surface`, the decomposition's result (before restoration and
+// validation).
+void adopt(const CandidateSet& set, const Mesh& surface, const Mesh& solid, Decomposition& d) {
   if (d.faithfulness) {  // restoration starts afresh for each set
     Faithfulness fresh;
     fresh.source = d.faithfulness->source;
@@ -659,6 +673,7 @@ void adopt(const CandidateSet& set, const Mesh& solid, Decomposition& d) {
     d.faithfulness = std::move(fresh);
   }
   d.candidates = set.candidates;
+  d.candidates.mesh = surface;
   d.cover = set.cover;
   d.chosen = set.cover.chosen;
   d.resolve = set.resolve;
@@ -761,15 +776,9 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
   std::optional<MaterialProbe> material;
   std::optional<CoverageIndex> coverage;
   std::optional<RegionClipper> clipper;
-  const GrowthInputs inputs{working,
-                            deep_points,
-                            surface,
-                            material,
-                            coverage,
-                            clipper,
-                            fields ? &*fields : nullptr,
-                            *material_grid,
-                            spacing};
+  const GrowthInputs inputs{
+      working,       deep_points, surface, material, coverage, clipper, fields ? &*fields : nullptr,
+      material_grid, spacing};
   const int sets = options.stop_after_boxes ? 1 : options.candidate_sets;
   const auto set_stages = [&](int k) {
     return Stages(d, prefixed_progress(progress, "candidate set", k, sets), counter);
@@ -789,6 +798,7 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
     }
   }
   resolve_sets(runs, inputs, options, set_stages);
+  release_resolve_inputs(inputs);
   // The cut costs more than growth, cover and resolution together on most models: only the
   // cut_sets sets that promise the fewest blocks are cut, then the merged_sets of them cut into
   // the fewest blocks are merged (docs/grow.md).
@@ -798,7 +808,7 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
     Stages stages_of_set = set_stages(promise[i]);
     cut_set(runs[promise[i]], inputs, stages_of_set);
   }
-  if (options.merge_blocks) merge_fewest(runs, options, d, progress, counter);
+  if (options.merge_blocks) merge_fewest(runs, surface->mesh, options, d, progress, counter);
   const Mesh solid = smoothing ? to_input_frame(working, d.rotation) : input;
 
   // Validated (after restoration, with smoothing) best first; the first valid one is kept
@@ -814,7 +824,7 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
       Stages stages_of_set = set_stages(k);
       cut_set(runs[k], inputs, stages_of_set);
     }
-    adopt(runs[k], solid, d);
+    adopt(runs[k], surface->mesh, solid, d);
     d.chosen_candidate_set = k;
     if (smoothing) {
       stages.run("restore", [&] { return restore_stage({detailed, working, input}, options, d); });

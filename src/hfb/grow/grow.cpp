@@ -352,15 +352,15 @@ void split_candidates_into_patches(Candidates& candidates, const CoverageIndex& 
 // Moves candidate faces off the planes of concave contacts where that keeps each box valid and
 // covering what it covered, so that no block is pinched where the surface touches a box plane.
 void clear_candidate_contacts(Candidates& candidates, const ConcaveContacts& contacts,
-                              const CoverageIndex& coverage, const SizeLimits& limits) {
+                              const ObstacleSets& obstacles, const CoverageIndex& coverage,
+                              const SizeLimits& limits) {
   if (contacts.size() == 0) return;
   const double clearance = contact_clearance * limits.domain.diagonal();
   std::vector<char> cleared(candidates.boxes.size(), 0);
   tbb::parallel_for(0, static_cast<int>(candidates.boxes.size()), [&](int i) {
     CandidateBox& c = candidates.boxes[i];
-    const Box moved =
-        clear_contacts(c.box, c.direction, contacts,
-                       candidates.obstacles[static_cast<int>(c.direction)], limits, clearance);
+    const Box moved = clear_contacts(c.box, c.direction, contacts,
+                                     obstacles[static_cast<int>(c.direction)], limits, clearance);
     if (moved == c.box) return;
     std::vector<int> covered = coverage.covered_faces(moved);
     const std::vector<int>& before = candidates.covered_faces[i];
@@ -415,7 +415,10 @@ Candidates grow_candidates(const Mesh& mesh, const GrowOptions& options,
                            const std::vector<Vec3>& deep_points, const FieldSet* fields,
                            WorkCounter* counter) {
   check_reseed_below(options);
-  return grow_candidates(prepare_growth(mesh, options, deep_points), options, fields, counter);
+  GrowthSurface surface = prepare_growth(mesh, options, deep_points);
+  Candidates candidates = grow_candidates(surface, options, fields, counter);
+  candidates.obstacles = std::move(surface.obstacles);
+  return candidates;
 }
 
 Candidates grow_candidates(const GrowthSurface& surface, const GrowOptions& options,
@@ -426,7 +429,6 @@ Candidates grow_candidates(const GrowthSurface& surface, const GrowOptions& opti
   check_reseed_below(options);
   Candidates result;
   result.mesh = surface.mesh;
-  result.obstacles = surface.obstacles;
   result.stats = surface.stats;
   const ObstacleSets& obstacles = surface.obstacles;
   const SizeLimits limits{bounding_box(result.mesh), options.chamber};
@@ -463,7 +465,7 @@ Candidates grow_candidates(const GrowthSurface& surface, const GrowOptions& opti
     split_candidates_into_patches(result, coverage, surface.neighbours);
     remove_duplicates(result);
   }
-  clear_candidate_contacts(result, surface.contacts, coverage, limits);
+  clear_candidate_contacts(result, surface.contacts, obstacles, coverage, limits);
   remove_duplicates(result);
   return result;
 }

@@ -85,8 +85,11 @@ ObstacleSets build_obstacle_sets(const Mesh& mesh, double overhang_degrees,
                                  const std::vector<Vec3>& deep_points);
 
 struct Candidates {
-  Mesh mesh;               ///< the input, after any refinement; face indices below refer to it
-  ObstacleSets obstacles;  ///< for `mesh`: later stages re-check moved boxes exactly
+  Mesh mesh;  ///< the input, after any refinement; face indices below refer to it
+  /// For `mesh`: later stages re-check moved boxes exactly. Empty from the grow_candidates
+  /// given a GrowthSurface, whose obstacles they are (a copy per seed order would cost as
+  /// much memory as the surface's indexes).
+  ObstacleSets obstacles;
   std::vector<CandidateBox> boxes;
   std::vector<std::vector<int>> covered_faces;  ///< per box, increasing
   GrowStats stats;
@@ -130,7 +133,7 @@ GrowthSurface prepare_growth(const Mesh& mesh, const GrowOptions& options,
 /// seed). `fields` (built from the mesh with the same overhang angle) are required by
 /// GrowthMethod::paper and unused otherwise. `counter`, when given, counts the faces covered
 /// so far. `coverage`, when given, is a CoverageIndex of surface.mesh to use (several sets
-/// can share one); else one is built.
+/// can share one); else one is built. The result's obstacles are left empty: use surface's.
 Candidates grow_candidates(const GrowthSurface& surface, const GrowOptions& options,
                            const FieldSet* fields = nullptr, WorkCounter* counter = nullptr,
                            const CoverageIndex* coverage = nullptr);
