@@ -4,6 +4,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "hfb/mesh/io.hpp"
+#include "hfb/orient/rotation.hpp"
+#include "hfb/shapes/shapes.hpp"
+
 #include "support/support.hpp"
 
 namespace fs = std::filesystem;
@@ -74,6 +78,25 @@ TEST(CliReport, PageWorksInAHeadlessBrowser) {
   if (run.exit_code == 77) GTEST_SKIP() << run.out;
   EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
   std::cout << run.out;
+}
+
+// A blob with a sharp fold (bench case "turned 78") is decomposed from a blunted copy: the page
+// says so and shows the deviation from the input.
+TEST(CliReport, ABluntedDecompositionShowsItsDeviation) {
+  if (!test::in_path("node")) GTEST_SKIP() << "node is not installed (scripts/setup installs it)";
+  const fs::path dir = test::scratch_dir("cli-report-blunted");
+  const fs::path input = dir / "folded.obj";
+  write_mesh(apply_rotation(shapes::blob({0.16, 14, 61232}), parse_rotation("221,128,337")), input);
+  const fs::path outdir = dir / "out";
+  const test::CliResult run = test::run_cli(
+      {"decompose", input.string(), "-o", outdir.string(), "--candidate-sets", "2", "--quiet"});
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  const fs::path script = fs::path(HFB_SOURCE_DIR) / "viewer" / "test" / "report.test.mjs";
+  const test::CliResult page = test::run_program({"node", script.string(), outdir.string()});
+  if (page.exit_code == 77) GTEST_SKIP() << page.out;
+  EXPECT_EQ(page.exit_code, 0) << page.out << page.err;
+  EXPECT_NE(page.out.find("ok   the deviation from the input is shown: blunted"), std::string::npos)
+      << page.out;
 }
 
 }  // namespace

@@ -306,9 +306,30 @@ function summarySection(manifest) {
     ['blocks', String(f.blocks)],
     ['inner pieces dropped', `${f.inner_pieces} (${fmt(f.inner_volume)} ${manifest.unit}³)`],
     ['films dropped', String(f.films ?? 0)],
+    ...faithfulnessRows(manifest),
   ];
-  return table(['', ''], rows.map(([name, value]) => element('tr', {},
-      element('td', {text: name}), element('td', {class: 'text', text: String(value)}))));
+  return Object.assign(table(['', ''], rows.map(([name, value]) => element('tr', {},
+      element('td', {text: name}), element('td', {class: 'text', text: String(value)})))),
+      {id: 'summary'});
+}
+
+// A smoothed or blunted copy was decomposed: the blocks make a surface that differs from the
+// input, by the deviation shown (decomposition.json faithfulness).
+function faithfulnessRows(manifest) {
+  const f = manifest.faithfulness;
+  if (!f) return [];
+  const d = f.deviation;
+  const rows = [
+    ['decomposed copy', f.smoothed_mesh],
+    ['deviation from the input', `max ${fmt(d.max_relative * d.diagonal)} ${manifest.unit} ` +
+        `(${fmt(d.max_relative)} of the diagonal), mean ${fmt(d.mean_relative)} of it`],
+  ];
+  const b = f.blunting;
+  if (b && b.rounds > 0) {
+    rows.push(['sharp folds blunted', `${b.folded_faces} triangles; ${b.moved_vertices} ` +
+        `vertices moved by up to ${fmt(b.largest_move)} ${manifest.unit}`]);
+  }
+  return rows;
 }
 
 // Stages in pipeline order (decomposition.json lists them alphabetically), then any others.

@@ -3,7 +3,8 @@
 //   node viewer/test/report.test.mjs OUTDIR [--screenshot FILE]
 // Checks that the page loads without console errors, draws the model, shows as many blocks
 // as OUTDIR/decomposition.json lists, that the exploded-view slider changes the picture and
-// that clicking a block shows its figures. Exit 0: all passed; 1: a check failed; 77: skipped
+// that clicking a block shows its figures, and, when a smoothed or blunted copy was decomposed,
+// the deviation from the input. Exit 0: all passed; 1: a check failed; 77: skipped
 // because there is no Chromium ($HFB_CHROMIUM or /usr/bin/chromium).
 import {existsSync, readFileSync} from 'node:fs';
 import {resolve} from 'node:path';
@@ -125,6 +126,16 @@ try {
       selected !== undefined && selected !== '' && panel.includes(`Block ${selected}`) &&
           panel.includes('stock') && panel.includes('volume'),
       `block ${selected}`);
+
+  if (manifest.faithfulness) {
+    const summary = await page.textContent('#summary');
+    const blunted = manifest.faithfulness.blunting && manifest.faithfulness.blunting.rounds > 0;
+    check('the deviation from the input is shown',
+        summary.includes('deviation from the input') &&
+            summary.includes(manifest.faithfulness.smoothed_mesh) &&
+            (!blunted || summary.includes('sharp folds blunted')),
+        manifest.faithfulness.smoothed_mesh);
+  }
 
   if (screenshot) await page.screenshot({path: screenshot});
   check('no console errors or warnings', errors.length === 0, errors.join('; '));
