@@ -111,7 +111,7 @@ TEST(CliSmooth, ASharpFoldIsBluntedWithAWarningOrRefusedWithNoBlunt) {
   EXPECT_GE(f.at("blunting").at("rounds").get<int>(), 1);
   EXPECT_EQ(f.at("blunting").at("folded_faces"), 1);
   EXPECT_GT(f.at("blunting").at("moved_vertices").get<int>(), 0);
-  EXPECT_EQ(json.at("options").at("blunt").at("rounds"), 4);
+  EXPECT_EQ(json.at("options").at("blunt").at("rounds"), 6);
   const auto check = run_cli({"validate", (out / "restored.obj").string(), out.string()});
   EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
 

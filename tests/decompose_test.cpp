@@ -517,19 +517,20 @@ TEST(Blunting, TiltedWallsAreNotBlunted) {
   }
 }
 
-// A fold blunting cannot round (a thin ear whose triangles are larger than its thickness, bench
-// case "turned 14"): every round runs, then the first refusal is thrown with what was tried.
+// A fold one round of blunting does not round (a thin ear whose triangles are larger than its
+// thickness, bench case "turned 14", which the second round rounds): with one round allowed,
+// the first refusal is thrown with what was tried.
 TEST(Blunting, AFoldThatStaysIsRefusedSayingWhatBluntingDid) {
   const Mesh turned = apply_rotation(shapes::blob({0.16, 12, 7130}), parse_rotation("237,324,119"));
   DecomposeOptions options;
   options.candidate_sets = 2;
-  options.blunt.rounds = 2;
+  options.blunt.rounds = 1;
   try {
     decompose(turned, options);
     ADD_FAILURE() << "expected an UnseedableFacesError";
   } catch (const UnseedableFacesError& error) {
     const std::string message = error.what();
-    EXPECT_NE(message.find("; blunting the folds (2 round(s), "), std::string::npos) << message;
+    EXPECT_NE(message.find("; blunting the folds (1 round(s), "), std::string::npos) << message;
     EXPECT_NE(message.find("did not help"), std::string::npos) << message;
     EXPECT_FALSE(error.face_boxes().empty());
   }

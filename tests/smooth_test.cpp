@@ -116,6 +116,20 @@ TEST(Blunt, MovesOnlyTheMarkedVerticesTowardsTheirNeighbours) {
   EXPECT_TRUE(check_solid(blunted).usable());
 }
 
+// The steps double every round; every third round adds a ring.
+TEST(Blunt, RoundsSmoothLongerAndEveryThirdOneWider) {
+  BluntOptions options;
+  options.rings = 1;
+  options.steps = 3;
+  EXPECT_EQ(blunt_steps(options, 0), 3);
+  EXPECT_EQ(blunt_steps(options, 1), 6);
+  EXPECT_EQ(blunt_steps(options, 4), 48);
+  EXPECT_EQ(blunt_rings(options, 0), 1);
+  EXPECT_EQ(blunt_rings(options, 2), 1);
+  EXPECT_EQ(blunt_rings(options, 3), 2);
+  EXPECT_EQ(blunt_rings(options, 6), 3);
+}
+
 TEST(Blunt, OptionsOutOfRangeAreRefused) {
   EXPECT_NO_THROW(check_options(BluntOptions{}));
   BluntOptions rounds;

@@ -896,7 +896,7 @@ UnseedableFacesError refusal(const UnseedableFacesError& first, const Blunting& 
 
 // The pipeline in one frame. No strict block can hold a sharp fold no axis sees both sides of
 // (smooth/blunt.hpp): with options.blunt.rounds > 0 the vertices around the faces no box covers
-// are smoothed, one ring wider each round, and the pipeline runs on that copy, restoring the
+// are smoothed, more each round, and the pipeline runs on that copy, restoring the
 // details where the blocks allow. Blunting stops after options.blunt.rounds rounds, when the
 // blunted surface would cross itself, or at once when all the faces are walls that rounding
 // tilted (an overhang of 1e-6 degrees holds those); the first refusal is then thrown, saying
@@ -921,8 +921,8 @@ Decomposition decompose_blunting_folds(const Mesh& input, const Orientation& ori
       const Mesh& from = blunted ? *blunted : *start;
       const std::vector<char> moving =
           vertices_near(from, centres_in_input_frame(error.face_boxes(), orientation.rotation),
-                        1e-9 * bounding_box_diagonal(from), options.blunt.rings + round);
-      Mesh next = blunt(from, moving, options.blunt.steps);
+                        1e-9 * bounding_box_diagonal(from), blunt_rings(options.blunt, round));
+      Mesh next = blunt(from, moving, blunt_steps(options.blunt, round));
       smoothed.blunting.rounds = round + 1;
       if (round == 0) smoothed.blunting.folded_faces = folded;
       record_moves(*start, next, smoothed.blunting);

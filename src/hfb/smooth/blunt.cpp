@@ -24,6 +24,14 @@ void check_options(const BluntOptions& options) {
   check_range("steps", options.steps, 1, 100);
 }
 
+int blunt_rings(const BluntOptions& options, int round) {
+  return options.rings + round / 3;
+}
+
+int blunt_steps(const BluntOptions& options, int round) {
+  return options.steps << round;
+}
+
 std::vector<char> vertices_near(const Mesh& mesh, const std::vector<Vec3>& points, double margin,
                                 int rings) {
   std::vector<Box> face_boxes;

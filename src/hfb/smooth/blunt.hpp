@@ -13,16 +13,27 @@
 
 namespace hfb {
 
+/// Round r (from 0) moves the vertices of the faces still folded and blunt_rings(r) rings
+/// around them by blunt_steps(r) umbrella steps. The steps double each round: smoothing a
+/// crease's own vertices against their fixed neighbours is what rounds it, and a wider ring
+/// moves the crease along without rounding it; every third round adds a ring, for the folds
+/// whose neighbours must give way too.
 struct BluntOptions {
-  /// Rounds of blunting and trying again, each one vertex ring wider; [0, 10], default 4.
-  /// 0: never blunt (a model with such a fold is refused, InputError).
-  int rounds = 4;
+  /// Rounds of blunting and trying again; [0, 10], default 6. 0: never blunt (a model with
+  /// such a fold is refused, InputError).
+  int rounds = 6;
   /// Vertex rings around the fold's faces that move in the first round, besides their own
   /// vertices; [0, 10], default 0.
   int rings = 0;
-  /// Umbrella steps v += (mean of its neighbours - v) / 2 per round; [1, 100], default 5.
+  /// Umbrella steps v += (mean of its neighbours - v) / 2 in the first round; [1, 100],
+  /// default 5.
   int steps = 5;
 };
+
+/// Rings moved in round r: rings + r / 3.
+int blunt_rings(const BluntOptions& options, int round);
+/// Umbrella steps in round r: steps * 2^r.
+int blunt_steps(const BluntOptions& options, int round);
 
 /// Throws UsageError naming the first option outside its range.
 void check_options(const BluntOptions& options);
