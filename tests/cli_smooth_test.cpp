@@ -114,6 +114,15 @@ TEST(CliSmooth, ASharpFoldIsBluntedWithAWarningOrRefusedWithNoBlunt) {
   EXPECT_EQ(json.at("options").at("blunt").at("rounds"), 6);
   const auto check = run_cli({"validate", (out / "restored.obj").string(), out.string()});
   EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+  // Against the input itself the blunted fold is not covered; the note says what to do.
+  const auto against_input = run_cli({"validate", input.string(), out.string()});
+  EXPECT_EQ(against_input.exit_code, 4) << against_input.out << against_input.err;
+  EXPECT_NE(against_input.err.find("note: these blocks were cut from a copy of the input (blunted"),
+            std::string::npos)
+      << against_input.err;
+  EXPECT_NE(against_input.err.find("restored.obj; validate them against that file"),
+            std::string::npos)
+      << against_input.err;
 
   const auto refused = run_cli({"decompose", input.string(), "-o", (dir / "refused").string(),
                                 "--candidate-sets", "2", "--no-blunt"});

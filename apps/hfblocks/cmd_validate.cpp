@@ -1,7 +1,9 @@
 // hfblocks validate INPUT OUTDIR | INPUT --blocks FILES... [--dirs LIST]: is a set of blocks a
 // valid height-field block decomposition of INPUT? Exit 0 only when it is, 4 when it is not.
+#include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -62,8 +64,10 @@ void run_validate(const ValidateArguments& args, bool unit_given, int& exit_stat
   options.unit = args.unit;
   std::vector<BlockInput> blocks;
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  std::optional<std::string> decomposed_copy;
   if (!args.outdir.empty()) {
     const DecompositionManifest manifest = read_decomposition_manifest(args.outdir);
+    decomposed_copy = manifest.decomposed_copy;
     blocks = read_decomposition_blocks(manifest, args.outdir);
     rotation = manifest.rotation;
     if (!unit_given) options.unit = manifest.unit;
@@ -76,6 +80,14 @@ void run_validate(const ValidateArguments& args, bool unit_given, int& exit_stat
   }
   const ValidationReport report = validate_decomposition(solid.mesh, blocks, options, rotation);
   std::cout << (args.json ? to_json(report) + "\n" : to_text(report));
+  if (!report.valid && decomposed_copy) {
+    const std::filesystem::path restored = std::filesystem::path(args.outdir) / "restored.obj";
+    std::cerr << "hfblocks: note: these blocks were cut from a copy of the input ("
+              << *decomposed_copy
+              << " in decomposition.json's faithfulness), which differs from it where the "
+                 "details could not be restored: they make "
+              << restored.string() << "; validate them against that file\n";
+  }
   exit_status = static_cast<int>(report.valid ? ExitCode::ok : ExitCode::invalid_result);
 }
 

@@ -41,6 +41,10 @@ class ManifestParser {
     const json& blocks = field(root, "blocks", "blocks");
     if (!blocks.is_array()) fail("\"blocks\"", "is not an array");
     for (std::size_t i = 0; i < blocks.size(); ++i) manifest.blocks.push_back(block(blocks[i], i));
+    if (root.contains("faithfulness")) {
+      manifest.decomposed_copy =
+          string_field(root["faithfulness"], "smoothed_mesh", "faithfulness.smoothed_mesh");
+    }
     return manifest;
   }
 

@@ -31,6 +31,9 @@ struct DecompositionManifest {
   /// Input frame to milling frame: p_milling = rotation * p_input.
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
   std::vector<DecompositionBlock> blocks;
+  /// "faithfulness"."smoothed_mesh" when a smoothed or blunted copy of the input was decomposed
+  /// ("taubin", "blunted", ...): the blocks then make restored.obj, not the input.
+  std::optional<std::string> decomposed_copy;
 };
 
 /// Name of the manifest inside an output folder.
