@@ -702,21 +702,31 @@ Mesh in_milling_frame(const Mesh& input, const Eigen::Matrix3d& rotation) {
 // Taubin-smoothed input when options.smooth asks for it, else the input itself.
 struct SmoothedInput {
   const Mesh* mesh = nullptr;
-  std::string source;  // Faithfulness::source
-  Blunting blunting;
+  bool given = false;  // the user's smoothed mesh, or a blunted copy of it
+  Blunting blunting;   // rounds > 0: `mesh` is a blunted copy
 };
+
+// Faithfulness::source of the copy decomposed.
+std::string source_of(const SmoothedInput& smoothed, const DecomposeOptions& options) {
+  const bool blunted = smoothed.blunting.rounds > 0;
+  if (smoothed.given) return blunted ? "given+blunted" : "given";
+  if (options.smooth.iterations > 0) return blunted ? "taubin+blunted" : "taubin";
+  return "blunted";
+}
 
 // What the smooth stage decomposes instead of the input, for its log line.
 std::string smoothing_summary(const SmoothedInput& smoothed, const DecomposeOptions& options) {
-  std::string taubin = concat(options.smooth.iterations, " Taubin iterations");
-  if (smoothed.mesh == nullptr) return taubin;
-  const Blunting& b = smoothed.blunting;
-  std::string blunted = concat("sharp folds blunted (", b.folded_faces, " triangles, ",
-                               b.moved_vertices, " vertices, ", b.rounds, " round(s))");
-  if (smoothed.source == "blunted") return blunted;
-  if (smoothed.source == "taubin+blunted") return concat(taubin, ", ", blunted);
-  if (smoothed.source == "given+blunted") return concat("smoothed mesh given, ", blunted);
-  return "smoothed mesh given";
+  std::vector<std::string> parts;
+  if (smoothed.given) parts.emplace_back("smoothed mesh given");
+  if (!smoothed.given && options.smooth.iterations > 0)
+    parts.push_back(concat(options.smooth.iterations, " Taubin iterations"));
+  if (const Blunting& b = smoothed.blunting; b.rounds > 0) {
+    parts.push_back(concat("sharp folds blunted (", b.folded_faces, " triangles, ",
+                           b.moved_vertices, " vertices, ", b.rounds, " round(s))"));
+  }
+  std::string summary = parts.front();
+  for (std::size_t i = 1; i < parts.size(); ++i) summary += ", " + parts[i];
+  return summary;
 }
 
 // The pipeline after the orientation stage, in the milling frame given by `rotation`.
@@ -736,7 +746,7 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
     check_smoothing_options(options);
     stages.run("smooth", [&] {
       d.faithfulness.emplace();
-      d.faithfulness->source = smoothed.mesh != nullptr ? smoothed.source : "taubin";
+      d.faithfulness->source = source_of(smoothed, options);
       d.faithfulness->blunting = smoothed.blunting;
       detailed = std::move(working);
       working = usable_smoothed_copy(detailed, smoothed.mesh, options, d.rotation);
@@ -869,19 +879,11 @@ Mesh blunting_start(const Mesh& input, const Mesh* smoothed_input,
   return input;
 }
 
-std::string blunted_source(const Mesh* smoothed_input, const DecomposeOptions& options) {
-  if (smoothed_input != nullptr) return "given+blunted";
-  return options.smooth.iterations > 0 ? "taubin+blunted" : "blunted";
-}
-
-void record_moves(const Mesh& from, const Mesh& to, Blunting& blunting) {
-  blunting.moved_vertices = 0;
-  blunting.largest_move = 0.0;
-  for (std::size_t v = 0; v < from.vertices.size(); ++v) {
-    const double move = (to.vertices[v] - from.vertices[v]).norm();
-    blunting.moved_vertices += move > 0.0 ? 1 : 0;
-    blunting.largest_move = std::max(blunting.largest_move, move);
-  }
+int moved_vertices(const Mesh& from, const Mesh& to) {
+  int moved = 0;
+  for (std::size_t v = 0; v < from.vertices.size(); ++v)
+    moved += to.vertices[v] != from.vertices[v] ? 1 : 0;
+  return moved;
 }
 
 // The refusal of a fold, with what blunting tried when it ran.
@@ -905,7 +907,7 @@ Decomposition decompose_blunting_folds(const Mesh& input, const Orientation& ori
                                        const DecomposeOptions& options, const Progress& progress,
                                        WorkCounter* counter, const Mesh* smoothed_input) {
   check_options(options.blunt);
-  SmoothedInput smoothed{smoothed_input, "given", {}};
+  SmoothedInput smoothed{smoothed_input, smoothed_input != nullptr, {}};
   std::optional<Mesh> start, blunted;
   std::optional<UnseedableFacesError> first;
   for (int round = 0;; ++round) {
@@ -925,7 +927,8 @@ Decomposition decompose_blunting_folds(const Mesh& input, const Orientation& ori
       Mesh next = blunt(from, moving, blunt_steps(options.blunt, round));
       smoothed.blunting.rounds = round + 1;
       if (round == 0) smoothed.blunting.folded_faces = folded;
-      record_moves(*start, next, smoothed.blunting);
+      smoothed.blunting.moved_vertices = moved_vertices(*start, next);
+      smoothed.blunting.largest_move = largest_move(*start, next);
       if (!check_solid(next).usable()) {
         throw refusal(*first, smoothed.blunting, ": it made the surface cross itself");
       }
@@ -937,7 +940,7 @@ Decomposition decompose_blunting_folds(const Mesh& input, const Orientation& ori
                  0.0);
       }
       blunted = std::move(next);
-      smoothed = {&*blunted, blunted_source(smoothed_input, options), smoothed.blunting};
+      smoothed.mesh = &*blunted;
     }
   }
 }
