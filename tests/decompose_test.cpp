@@ -502,6 +502,38 @@ TEST(Blunting, ASharpFoldIsBluntedAndTheDeviationReported) {
   EXPECT_LT(d.faithfulness->deviation.mean_relative, 1e-3);
 }
 
+// With Taubin smoothing asked for, a fold the smoothing leaves (bench case "turned 313" after one
+// iteration) is blunted on the smoothed copy.
+TEST(Blunting, AFoldLeftBySmoothingIsBluntedOnTheSmoothedCopy) {
+  const Mesh turned =
+      apply_rotation(shapes::blob({0.16, 12, 61351}), parse_rotation("158,207,265"));
+  DecomposeOptions options;
+  options.candidate_sets = 2;
+  options.smooth.iterations = 1;
+  const Decomposition d = decompose(turned, options);
+  ASSERT_TRUE(d.validation);
+  EXPECT_TRUE(d.validation->valid) << to_text(*d.validation);
+  ASSERT_TRUE(d.faithfulness);
+  EXPECT_EQ(d.faithfulness->source, "taubin+blunted");
+  EXPECT_GE(d.faithfulness->blunting.rounds, 1);
+  EXPECT_GE(d.faithfulness->blunting.folded_faces, 1);
+}
+
+// A smoothed mesh given with a fold in it (here the folded blob of "turned 78" itself) is
+// blunted too, and the record says it was the given one.
+TEST(Blunting, AGivenSmoothedMeshWithAFoldIsBlunted) {
+  const Mesh turned =
+      apply_rotation(shapes::blob({0.16, 14, 61232}), parse_rotation("221,128,337"));
+  DecomposeOptions options;
+  options.candidate_sets = 2;
+  const Decomposition d = decompose(turned, options, {}, nullptr, &turned);
+  ASSERT_TRUE(d.validation);
+  EXPECT_TRUE(d.validation->valid) << to_text(*d.validation);
+  ASSERT_TRUE(d.faithfulness);
+  EXPECT_EQ(d.faithfulness->source, "given+blunted");
+  EXPECT_GE(d.faithfulness->blunting.rounds, 1);
+}
+
 // Walls that rounding tilted are no fold: blunting cannot straighten them, so it does not
 // run, and the refusal keeps its hint for them.
 TEST(Blunting, TiltedWallsAreNotBlunted) {
