@@ -5,9 +5,8 @@
 #include <nlohmann/json.hpp>
 
 #include "hfb/mesh/io.hpp"
-#include "hfb/orient/rotation.hpp"
-#include "hfb/shapes/shapes.hpp"
 
+#include "support/meshes.hpp"
 #include "support/support.hpp"
 
 namespace fs = std::filesystem;
@@ -86,7 +85,7 @@ TEST(CliReport, ABluntedDecompositionShowsItsDeviation) {
   if (!test::in_path("node")) GTEST_SKIP() << "node is not installed (scripts/setup installs it)";
   const fs::path dir = test::scratch_dir("cli-report-blunted");
   const fs::path input = dir / "folded.obj";
-  write_mesh(apply_rotation(shapes::blob({0.16, 14, 61232}), parse_rotation("221,128,337")), input);
+  write_mesh(test::folded_blob(), input);
   const fs::path outdir = dir / "out";
   const test::CliResult run = test::run_cli(
       {"decompose", input.string(), "-o", outdir.string(), "--candidate-sets", "2", "--quiet"});

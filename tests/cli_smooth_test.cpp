@@ -5,9 +5,9 @@
 #include <nlohmann/json.hpp>
 
 #include "hfb/mesh/io.hpp"
-#include "hfb/orient/rotation.hpp"
 #include "hfb/shapes/shapes.hpp"
 
+#include "support/meshes.hpp"
 #include "support/support.hpp"
 
 namespace fs = std::filesystem;
@@ -97,7 +97,7 @@ TEST(CliSmooth, OptionsThatMakeNoSenseTogetherExitTwo) {
 TEST(CliSmooth, ASharpFoldIsBluntedWithAWarningOrRefusedWithNoBlunt) {
   const fs::path dir = test::scratch_dir("cli_smooth_blunt");
   const fs::path input = dir / "folded.obj";
-  write_mesh(apply_rotation(shapes::blob({0.16, 14, 61232}), parse_rotation("221,128,337")), input);
+  write_mesh(test::folded_blob(), input);
   const fs::path out = dir / "out";
   const auto run =
       run_cli({"decompose", input.string(), "-o", out.string(), "--candidate-sets", "2"});

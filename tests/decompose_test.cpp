@@ -474,8 +474,7 @@ TEST(CandidateSets, ASharpFoldGetsAnOverhangAngleThatHoldsIt) {
 // blunting; by default the few vertices around the fold are blunted, the blocks are valid for
 // the restored surface, and what moved and the deviation left are reported.
 TEST(Blunting, ASharpFoldIsBluntedAndTheDeviationReported) {
-  const Mesh turned =
-      apply_rotation(shapes::blob({0.16, 14, 61232}), parse_rotation("221,128,337"));
+  const Mesh turned = test::folded_blob();
   DecomposeOptions options;
   options.candidate_sets = 2;
   options.blunt.rounds = 0;
@@ -522,8 +521,7 @@ TEST(Blunting, AFoldLeftBySmoothingIsBluntedOnTheSmoothedCopy) {
 // A smoothed mesh given with a fold in it (here the folded blob of "turned 78" itself) is
 // blunted too, and the record says it was the given one.
 TEST(Blunting, AGivenSmoothedMeshWithAFoldIsBlunted) {
-  const Mesh turned =
-      apply_rotation(shapes::blob({0.16, 14, 61232}), parse_rotation("221,128,337"));
+  const Mesh turned = test::folded_blob();
   DecomposeOptions options;
   options.candidate_sets = 2;
   const Decomposition d = decompose(turned, options, {}, nullptr, &turned);

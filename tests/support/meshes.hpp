@@ -4,6 +4,8 @@
 #include <utility>
 
 #include "hfb/mesh/mesh.hpp"
+#include "hfb/orient/rotation.hpp"
+#include "hfb/shapes/shapes.hpp"
 
 namespace hfb::test {
 
@@ -31,6 +33,12 @@ inline Mesh combined(Mesh a, const Mesh& b) {
   a.vertices.insert(a.vertices.end(), b.vertices.begin(), b.vertices.end());
   for (Triangle t : b.faces) a.faces.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
   return a;
+}
+
+/// A coarse blob turned at random (bench case "turned 78") with one sharp fold no axis sees
+/// from both sides: refused without blunting, blunted in a round or two.
+inline Mesh folded_blob() {
+  return apply_rotation(shapes::blob({0.16, 14, 61232}), parse_rotation("221,128,337"));
 }
 
 /// Every face turned the other way.
