@@ -565,6 +565,63 @@ TEST(Overlap, NonManifoldIntersectionIsMeasuredAnotherWay) {
   EXPECT_NEAR(v.volume, 2.0, 1e-12);
 }
 
+// Blocks whose intersection, both differences and union all have two unit cubes meeting along
+// an edge (each in its own square of 2 x 2 cells, z in [0, 1]), so that CGAL can produce none
+// of the four booleans as a manifold. A thin slab above, in both, gives them the same bounding
+// box (clipping to the common box changes neither), and posts of one or the other join each
+// block's cells to it. Exact overlap: 4 cubes and the slab.
+struct UnmeasurablePair {
+  Mesh a, b;
+  double overlap;
+};
+
+UnmeasurablePair unmeasurable_pair() {
+  const auto cell = [](double x0, double y0) { return box(x0, y0, 0, x0 + 1, y0 + 1, 1); };
+  const auto post = [](double x0, double y0) { return box(x0, y0, 1, x0 + 1, y0 + 1, 3); };
+  const Box slab = box(-1, -1, 3, 13, 3, 3.5);
+  std::vector<Box> a = {slab, post(0, 1), post(3, 0), post(6, 1), post(9, 0)};
+  std::vector<Box> b = {slab, post(1, 0), post(3, 1), post(6, 0), post(10, 1)};
+  for (const Box& c : {cell(0, 0), cell(0, 1), cell(1, 1)}) a.push_back(c);  // both: (0,0), (1,1)
+  for (const Box& c : {cell(0, 0), cell(1, 0), cell(1, 1)}) b.push_back(c);
+  for (const Box& c : {cell(3, 0), cell(3, 1), cell(4, 1)}) a.push_back(c);  // A \ B: (3,0), (4,1)
+  b.push_back(cell(3, 1));
+  a.push_back(cell(6, 1));  // B \ A: (6,0), (7,1)
+  for (const Box& c : {cell(6, 0), cell(6, 1), cell(7, 1)}) b.push_back(c);
+  a.push_back(cell(9, 0));  // A u B: (9,0), (10,1)
+  b.push_back(cell(10, 1));
+  return {union_of_boxes(a), union_of_boxes(b), 4.0 + 14 * 4 * 0.5};
+}
+
+TEST(Overlap, APairNoBooleanCanMeasureIsBoundedInstead) {
+  const UnmeasurablePair pair = unmeasurable_pair();
+  ASSERT_TRUE(check_solid(pair.a).usable());
+  ASSERT_TRUE(check_solid(pair.b).usable());
+  EXPECT_FALSE(corefined_intersection_volume(pair.a, pair.b).computed);
+  const OverlapReport report = check_overlaps({pair.a, pair.b});
+  EXPECT_EQ(report.pairs_not_computed, 1);
+  EXPECT_EQ(report.pairs_bounded, 1);
+  ASSERT_EQ(report.pairs.size(), 1u);
+  EXPECT_TRUE(report.pairs[0].overlap.upper_bound);
+  EXPECT_GE(report.total_volume, pair.overlap);
+  EXPECT_LT(report.total_volume, pair.overlap * (1 + 1e-6));
+}
+
+TEST(Validate, AnOverlapNoBooleanCanMeasureFailsByItsBound) {
+  const UnmeasurablePair pair = unmeasurable_pair();
+  const Mesh solid = union_of_boxes({box(-1, -1, 0, 13, 3, 3.5)});
+  const ValidationReport report =
+      validate_decomposition(solid, {{pair.a, Direction::neg_z, "a.obj", std::nullopt},
+                                     {pair.b, Direction::neg_z, "b.obj", std::nullopt}});
+  EXPECT_EQ(report.overlap.pairs_not_computed, 1);
+  EXPECT_EQ(distinct_kinds(report).count(FailureKind::overlap_not_computed), 0u);
+  const auto overlap =
+      std::find_if(report.failures.begin(), report.failures.end(),
+                   [](const Failure& f) { return f.kind == FailureKind::overlap; });
+  ASSERT_NE(overlap, report.failures.end()) << explain(report);
+  EXPECT_NE(overlap->message.find("may overlap block 1 by a volume of up to 32"), std::string::npos)
+      << overlap->message;
+}
+
 TEST(Overlap, ContactFacesAFewUlpsApartAreSnappedTogether) {
   // The upper box's bottom sits 2 ulps below the lower box's top, as after a rotation round
   // trip: an exact sliver of overlap, measured as none once coordinates are snapped.

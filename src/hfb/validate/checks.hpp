@@ -107,7 +107,8 @@ struct OverlapVolume {
   double volume = 0.0;    ///< volume of the intersection (model units^3)
   bool computed = false;  ///< false when no exact boolean could produce it
   /// `volume` is an upper bound (the boxes where the blocks might overlap, see
-  /// check_overlaps), not the exact volume.
+  /// check_overlaps), not the exact volume. check_overlaps bounds a pair it cannot compute
+  /// when both blocks are solids the bound can be found on (`computed` stays false).
   bool upper_bound = false;
 };
 
@@ -149,8 +150,8 @@ struct OverlapReport {
   /// Pairs with a non-zero intersection or whose intersection could not be computed, in
   /// (first, second) order.
   std::vector<OverlapPair> pairs;
-  int pairs_not_computed = 0;
-  int pairs_bounded = 0;  ///< pairs whose volume is an upper bound; total_volume is one then
+  int pairs_not_computed = 0;  ///< no boolean could measure them (bounded or not)
+  int pairs_bounded = 0;       ///< pairs whose volume is an upper bound; total_volume is one then
 };
 
 /// Pairwise intersection volumes of `blocks` (each as required by intersection_volume),
@@ -168,7 +169,9 @@ struct OverlapReport {
 /// `written`, when not empty, holds the same blocks as their files hold them, in another frame
 /// (`blocks` rotated back, up to rounding): a pair that corefinement cannot measure in
 /// `blocks`, because rounding into their frame folded one of them, is measured on those
-/// (volume does not change with the frame).
+/// (volume does not change with the frame). A pair that no boolean can measure in either frame
+/// is bounded by overlap_regions 12 levels deep instead (not computed, upper bound), unless
+/// one of its blocks is no usable solid.
 OverlapReport check_overlaps(const std::vector<Mesh>& blocks, double snap_tolerance = 0.0,
                              double volume_tolerance = 0.0, const std::vector<Mesh>& written = {});
 

@@ -252,6 +252,22 @@ OverlapVolume measured(const PairInOneFrame& pair) {
   return a && b ? corefined_volume(*a, *b) : OverlapVolume{0.0, false};
 }
 
+/// How deep overlap_regions splits a pair that no boolean can measure: the first bound splits 2
+/// levels deep. 12 levels bounded the pairs met so far (blocks of a turned, coarse hollow sphere
+/// lying a few ulps into each other) to 1e-16 of the solid, in 0.1 s a pair.
+constexpr int unmeasured_pair_splits = 12;
+
+// A pair that no boolean could measure, bounded instead by the boxes of a deeper
+// overlap_regions (not computed, upper bound); unbounded when one of the two is no solid the
+// regions can be found on.
+OverlapVolume bounded_instead(const PairInOneFrame& pair) {
+  if (!corefinable(pair.first) || !corefinable(pair.second)) return {0.0, false};
+  double bound = 0.0;
+  for (const Box& region : overlap_regions(pair.first, pair.second, unmeasured_pair_splits))
+    bound += region.volume();
+  return {bound * volume_bound_rounding, false, true};
+}
+
 }  // namespace
 
 OverlapVolume intersection_volume(const Mesh& a, const Mesh& b) {
@@ -301,11 +317,13 @@ OverlapReport check_overlaps(const std::vector<Mesh>& given_blocks, double snap_
   if (total_bound * volume_bound_rounding > volume_tolerance / volume_bound_rounding) {
     tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
       if (!candidates[k].overlap.upper_bound) return;
-      candidates[k].overlap = measured(in_one_frame(snapped, given_blocks, candidates[k]));
+      const PairInOneFrame pair = in_one_frame(snapped, given_blocks, candidates[k]);
+      candidates[k].overlap = measured(pair);
       if (!candidates[k].overlap.computed && !written.empty()) {
         candidates[k].overlap = corefined_intersection_volume(written[candidates[k].first],
                                                               written[candidates[k].second]);
       }
+      if (!candidates[k].overlap.computed) candidates[k].overlap = bounded_instead(pair);
     });
   }
 

@@ -147,16 +147,21 @@ void add_global_failures(ValidationReport& r) {
   if (r.overlap_relative > o.overlap_tolerance) {
     for (const OverlapPair& p : r.overlap.pairs) {
       if (p.overlap.volume <= 0.0) continue;
+      // A pair no boolean could measure is known by its bound alone.
+      const bool bound_only = !p.overlap.computed;
       r.failures.push_back(
           {FailureKind::overlap, p.first,
-           printf_string("overlaps block %d by a volume of %.6g (%.4g %% of the solid; "
-                         "all overlaps together %.4g %%, tolerance %.4g %%)",
-                         p.second, p.overlap.volume, 100.0 * p.overlap.volume / r.solid_volume,
-                         100.0 * r.overlap_relative, 100.0 * o.overlap_tolerance)});
+           printf_string("%s block %d by a volume of %s%.6g (%.4g %% of the solid; "
+                         "all overlaps together %.4g %%, tolerance %.4g %%)%s",
+                         bound_only ? "may overlap" : "overlaps", p.second,
+                         bound_only ? "up to " : "", p.overlap.volume,
+                         100.0 * p.overlap.volume / r.solid_volume, 100.0 * r.overlap_relative,
+                         100.0 * o.overlap_tolerance,
+                         bound_only ? "; no exact boolean could measure it" : "")});
     }
   }
   for (const OverlapPair& p : r.overlap.pairs) {
-    if (p.overlap.computed) continue;
+    if (p.overlap.computed || p.overlap.upper_bound) continue;
     r.failures.push_back(
         {FailureKind::overlap_not_computed, p.first,
          printf_string("its overlap with block %d could not be computed exactly", p.second)});

@@ -72,7 +72,7 @@ enum class FailureKind {
   not_height_field,      ///< faces facing against the direction above the base
   below_base,            ///< vertices below the declared base
   overlap,               ///< blocks overlap by more than the tolerance
-  overlap_not_computed,  ///< no exact boolean could measure an overlap
+  overlap_not_computed,  ///< no exact boolean could measure an overlap, nor bound it
   uncovered,             ///< part of the solid's surface is on no block surface
   outside_solid,         ///< part of a block surface lies outside the solid
 };
