@@ -759,6 +759,7 @@ TEST(Repair, DegenerateFacesThatCancelAreRemoved) {
   mesh.faces.push_back({0, 1, 8});
   mesh.faces.push_back({8, 1, 0});
   EXPECT_EQ(check_solid(mesh).degenerate_faces, 3);
+  EXPECT_EQ(cancelling_zero_area_faces(mesh), (std::vector<int>{13, 14}));  // the fin
   EXPECT_EQ(remove_degenerate_faces(mesh), 3);
   EXPECT_EQ(mesh.faces, cube().faces);
   EXPECT_EQ(remove_unreferenced_vertices(mesh), 1);
@@ -775,6 +776,7 @@ TEST(Repair, ZeroAreaCapNeededToStayClosedIsKept) {
   const SolidCheck before = check_solid(mesh);
   ASSERT_TRUE(before.closed_manifold()) << describe_problems(before);
   EXPECT_EQ(before.degenerate_faces, 1);
+  EXPECT_TRUE(cancelling_zero_area_faces(mesh).empty());
   EXPECT_EQ(remove_degenerate_faces(mesh), 0);
   EXPECT_FALSE(check_solid(mesh).usable());
   EXPECT_NE(describe_problems(check_solid(mesh)).find("1 degenerate (zero-area) face"),

@@ -838,6 +838,38 @@ int flip_collinear_faces(Mesh& mesh, std::vector<char>& on_solid) {
       });
 }
 
+// Zero-area faces whose edges cancel each other, as a face and its reverse that welding and
+// flips can leave where the solid grazes a grid line, bound nothing and make their edges
+// non-manifold: they are dropped, with the vertices no other face uses. Returns how many.
+int drop_cancelling_faces(ClippedSolid& clip) {
+  const std::vector<int> cancelling = cancelling_zero_area_faces(clip.mesh);
+  if (cancelling.empty()) return 0;
+  std::vector<char> drop(clip.mesh.faces.size(), 0);
+  for (int f : cancelling) drop[f] = 1;
+  std::vector<char> on_solid;
+  std::vector<int> index(clip.mesh.vertices.size(), -1);
+  Mesh mesh;
+  std::vector<K::Point_3> exact;
+  for (std::size_t f = 0; f < drop.size(); ++f) {
+    if (drop[f]) continue;
+    Triangle t = clip.mesh.faces[f];
+    for (int& x : t) {
+      if (index[x] < 0) {
+        index[x] = static_cast<int>(mesh.vertices.size());
+        mesh.vertices.push_back(clip.mesh.vertices[x]);
+        exact.push_back(clip.exact_vertices[x]);
+      }
+      x = index[x];
+    }
+    mesh.faces.push_back(t);
+    on_solid.push_back(clip.on_solid[f]);
+  }
+  clip.mesh = std::move(mesh);
+  clip.exact_vertices = std::move(exact);
+  clip.on_solid = std::move(on_solid);
+  return static_cast<int>(cancelling.size());
+}
+
 // Distinct exact vertices that round to one double point (where the solid's surface passes
 // within a few ulps of a grid line or corner) become one vertex; the faces between them had no
 // rounded area and are dropped.
@@ -865,6 +897,7 @@ ClippedSolid Clip::assemble(const Output& out, const std::vector<int>& weld) con
   }
   for (int v = 0; v < pool_.size(); ++v) result.welded_vertices += weld[v] != v ? 1 : 0;
   result.flipped_edges = flip_collinear_faces(result.mesh, result.on_solid);
+  result.dropped_faces += drop_cancelling_faces(result);
   result.defects.failed_caps = out.failed_caps;
   count_topology_defects(result.mesh, result.defects);
   count_degenerate_faces(result.mesh, result.defects);

@@ -50,8 +50,10 @@ struct ClippedSolid {
   std::vector<char> on_solid;
   ClipDefects defects;      ///< of the rounded mesh, after the repairs
   int welded_vertices = 0;  ///< exact vertices merged into another one by rounding or welding
-  int dropped_faces = 0;    ///< faces left with two equal corners by the welding
-  int flipped_edges = 0;    ///< flips that repaired faces made collinear by rounding
+  /// Faces left with two equal corners by the welding, and zero-area faces that cancel each
+  /// other (a face and its reverse) after the flips.
+  int dropped_faces = 0;
+  int flipped_edges = 0;  ///< flips that repaired faces made collinear by rounding
 };
 
 /// The solid as the clipper needs it (defined in region_clip.cpp).

@@ -223,17 +223,20 @@ int snap_close_coordinates(Mesh& mesh, double tolerance) {
   return changed;
 }
 
-int remove_degenerate_faces(Mesh& mesh) {
-  std::vector<bool> remove(mesh.faces.size(), false);
+std::vector<int> cancelling_zero_area_faces(const Mesh& mesh) {
   std::vector<int> zero_area;
   for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
-    if (topology::has_repeated_index(mesh.faces[f])) {
-      remove[f] = true;
-    } else if (topology::is_zero_area(mesh, f)) {
+    if (!topology::has_repeated_index(mesh.faces[f]) && topology::is_zero_area(mesh, f))
       zero_area.push_back(f);
-    }
   }
-  for (int f : self_cancelling(mesh, zero_area)) remove[f] = true;
+  return self_cancelling(mesh, zero_area);
+}
+
+int remove_degenerate_faces(Mesh& mesh) {
+  std::vector<bool> remove(mesh.faces.size(), false);
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f)
+    remove[f] = topology::has_repeated_index(mesh.faces[f]);
+  for (int f : cancelling_zero_area_faces(mesh)) remove[f] = true;
   std::vector<Triangle> kept;
   kept.reserve(mesh.faces.size());
   for (std::size_t f = 0; f < mesh.faces.size(); ++f) {

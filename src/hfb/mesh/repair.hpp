@@ -67,6 +67,11 @@ int snap_close_coordinates(std::vector<Mesh>& meshes, double tolerance);
 int flip_thin_faces(Mesh& mesh, const std::function<bool(const Mesh&, const Triangle&)>& thin,
                     const std::function<void(int, int)>& flipped = {});
 
+/// The zero-area faces (exact test) that form sets whose directed edges cancel each other, as
+/// a face and its reverse do: removing them all takes both faces off every edge they touch, so
+/// the mesh is never opened. Sorted indices.
+std::vector<int> cancelling_zero_area_faces(const Mesh& mesh);
+
 /// Removes faces with a repeated vertex (their edges cancel) and sets of zero-area faces whose
 /// edges cancel each other (exact test), so that no edge loses a face it was paired with:
 /// the mesh is never opened. Zero-area faces needed to keep it closed stay. Returns how many
