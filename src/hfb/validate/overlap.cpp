@@ -254,7 +254,7 @@ OverlapVolume measured(const PairInOneFrame& pair) {
 
 /// How deep overlap_regions splits a pair that no boolean can measure: the first bound splits 2
 /// levels deep. 12 levels bounded the pairs met so far (blocks of a turned, coarse hollow sphere
-/// lying a few ulps into each other) to 1e-16 of the solid, in 0.1 s a pair.
+/// of 1.7 mm^3 lying a few ulps into each other) to 1.5e-15 mm^3 at most, in 0.1 s a pair.
 constexpr int unmeasured_pair_splits = 12;
 
 // A pair that no boolean could measure, bounded instead by the boxes of a deeper
