@@ -125,6 +125,30 @@ TEST(OverlapFilter, CannotProveSeparationByARotatedPlane) {
                              test::transformed(union_of_boxes({box(1, 0, 0, 2, 1, 1)}), rotation)));
 }
 
+TEST(OverlapFilter, TheLargestBoundsAreMeasuredFirst) {
+  // Two pairs of prisms split along a diagonal, which no axis-aligned box proves apart: a
+  // large pair overlapping by a thin band (exact volume shift (1 - shift)), and a small pair
+  // far from it that only touches. Only the large pair's bound is worth measuring.
+  const double shift = 1e-3;
+  const std::vector<Mesh> blocks = {
+      prism({0, 0}, {1, 0}, {0, 1}), prism({1 - shift, 0}, {1 - shift, 1}, {-shift, 1}),
+      prism({5, 5}, {5.05, 5}, {5, 5.05}), prism({5.05, 5}, {5.05, 5.05}, {5, 5.05})};
+  const double large_overlap = shift * (1 - shift);
+  const OverlapReport all = check_overlaps(blocks, 0.0, 0.0);
+  ASSERT_EQ(all.pairs.size(), 1u);  // the small pair measured too: exactly 0
+  EXPECT_FALSE(all.pairs[0].overlap.upper_bound);
+  EXPECT_NEAR(all.total_volume, large_overlap, 1e-15);
+  const OverlapReport some = check_overlaps(blocks, 0.0, 2 * large_overlap);
+  ASSERT_EQ(some.pairs.size(), 2u);
+  EXPECT_EQ(some.pairs[0].first, 0);
+  EXPECT_FALSE(some.pairs[0].overlap.upper_bound);  // measured
+  EXPECT_NEAR(some.pairs[0].overlap.volume, large_overlap, 1e-15);
+  EXPECT_EQ(some.pairs[1].first, 2);
+  EXPECT_TRUE(some.pairs[1].overlap.upper_bound);  // its bound is within half the tolerance
+  EXPECT_GT(some.pairs[1].overlap.volume, 0.0);
+  EXPECT_LE(some.pairs[1].overlap.volume, large_overlap);
+}
+
 TEST(OverlapFilter, BoundsWithinTheToleranceReplaceCorefinement) {
   // A cube, a slab overlapping its top by `depth`, and an L around both that touches them.
   const double start = 1 - 1e-9;

@@ -164,14 +164,16 @@ struct OverlapReport {
 /// volume exactly 0, the others at most the volume of the boxes it leaves. When those bounds
 /// together are at most `volume_tolerance` (model units^3, >= 0), they are reported as the
 /// pairs' volumes (marked upper_bound: the verdict "overlap within the tolerance" is decided
-/// all the same); otherwise those pairs are measured exactly by corefinement. Runs in
-/// parallel; the result does not depend on the thread count.
+/// all the same); otherwise they are tightened (overlap_regions 12 levels deep) and, if still
+/// too large together, the pairs are measured exactly by corefinement, largest bound first,
+/// until the bounds left are within half the tolerance, and all of them when the total is
+/// still over it. Runs in parallel; the result does not depend on the thread count.
 /// `written`, when not empty, holds the same blocks as their files hold them, in another frame
 /// (`blocks` rotated back, up to rounding): a pair that corefinement cannot measure in
 /// `blocks`, because rounding into their frame folded one of them, is measured on those
 /// (volume does not change with the frame). A pair that no boolean can measure in either frame
-/// is bounded by overlap_regions 12 levels deep instead (not computed, upper bound), unless
-/// one of its blocks is no usable solid.
+/// keeps its bound 12 levels deep (not computed, upper bound), unless one of its blocks is no
+/// usable solid.
 OverlapReport check_overlaps(const std::vector<Mesh>& blocks, double snap_tolerance = 0.0,
                              double volume_tolerance = 0.0, const std::vector<Mesh>& written = {});
 

@@ -252,20 +252,62 @@ OverlapVolume measured(const PairInOneFrame& pair) {
   return a && b ? corefined_volume(*a, *b) : OverlapVolume{0.0, false};
 }
 
-/// How deep overlap_regions splits a pair that no boolean can measure: the first bound splits 2
-/// levels deep. 12 levels bounded the pairs met so far (blocks of a turned, coarse hollow sphere
-/// of 1.7 mm^3 lying a few ulps into each other) to 1.5e-15 mm^3 at most, in 0.1 s a pair.
-constexpr int unmeasured_pair_splits = 12;
-
-// A pair that no boolean could measure, bounded instead by the boxes of a deeper
-// overlap_regions (not computed, upper bound); unbounded when one of the two is no solid the
-// regions can be found on.
-OverlapVolume bounded_instead(const PairInOneFrame& pair) {
-  if (!corefinable(pair.first) || !corefinable(pair.second)) return {0.0, false};
+// The volume of the boxes overlap_regions leaves for a pair, `max_splits` levels deep, rounded
+// up: an upper bound of the pair's overlap.
+double region_bound(const PairInOneFrame& pair, int max_splits) {
   double bound = 0.0;
-  for (const Box& region : overlap_regions(pair.first, pair.second, unmeasured_pair_splits))
+  for (const Box& region : overlap_regions(pair.first, pair.second, max_splits))
     bound += region.volume();
-  return {bound * volume_bound_rounding, false, true};
+  return bound * volume_bound_rounding;
+}
+
+/// How deep overlap_regions splits the pairs its first bound (2 levels) leaves too large, before
+/// any is measured by corefinement. 12 levels bounded the pairs of a turned, coarse hollow sphere
+/// of 1.7 mm^3 (blocks lying a few ulps into each other, that no boolean could measure) to
+/// 1.5e-15 mm^3 at most, in 0.1 s a pair, and halved the validation of its 262 blocks, which
+/// had spent 6 of its 8 s measuring pairs (docs/validate.md).
+constexpr int deep_splits = 12;
+
+// Whether the pairs' volumes together stay within the tolerance (with a margin, so that the
+// relative figure derived from the total stays within the relative tolerance too).
+bool within(const std::vector<OverlapPair>& pairs, double volume_tolerance) {
+  double total = 0.0;
+  for (const OverlapPair& pair : pairs) total += pair.overlap.volume;
+  return total * volume_bound_rounding <= volume_tolerance / volume_bound_rounding;
+}
+
+// The bounded pairs (indices into `pairs`), largest bound first (then by index), up to where
+// the bounds after them sum to at most `allowance` (model units^3).
+std::vector<std::size_t> largest_bounds(const std::vector<OverlapPair>& pairs, double allowance) {
+  std::vector<std::size_t> bounded;
+  double left = 0.0;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    if (!pairs[k].overlap.upper_bound) continue;
+    bounded.push_back(k);
+    left += pairs[k].overlap.volume;
+  }
+  std::stable_sort(bounded.begin(), bounded.end(), [&](std::size_t a, std::size_t b) {
+    return pairs[a].overlap.volume > pairs[b].overlap.volume;
+  });
+  std::size_t count = 0;
+  while (count < bounded.size() && left * volume_bound_rounding > allowance) {
+    left -= pairs[bounded[count]].overlap.volume;
+    ++count;
+  }
+  bounded.resize(count);
+  return bounded;
+}
+
+// The pairs still bounded (computed, upper bound) that are not in `measured`.
+std::vector<std::size_t> bounded_left(const std::vector<OverlapPair>& pairs,
+                                      const std::vector<std::size_t>& measured) {
+  std::vector<char> done(pairs.size(), 0);
+  for (std::size_t k : measured) done[k] = 1;
+  std::vector<std::size_t> left;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    if (!done[k] && pairs[k].overlap.computed && pairs[k].overlap.upper_bound) left.push_back(k);
+  }
+  return left;
 }
 
 }  // namespace
@@ -303,28 +345,39 @@ OverlapReport check_overlaps(const std::vector<Mesh>& given_blocks, double snap_
   // The snapped pairs: proven ones overlap by exactly 0, any other by at most the volume of
   // the boxes left unproven.
   tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
-    const PairInOneFrame pair = in_one_frame(snapped, given_blocks, candidates[k]);
-    double bound = 0.0;
-    for (const Box& region : overlap_regions(pair.first, pair.second)) bound += region.volume();
-    candidates[k].overlap = {bound * volume_bound_rounding, true, bound > 0.0};
+    const double bound = region_bound(in_one_frame(snapped, given_blocks, candidates[k]), 2);
+    candidates[k].overlap = {bound, true, bound > 0.0};
   });
-  double total_bound = 0.0;
-  for (const OverlapPair& pair : candidates) total_bound += pair.overlap.volume;
-  // Corefinement only when the bounds could exceed the tolerance: the verdict needs the
-  // exact figures then.
-  // (With a margin, so that the relative figure derived from the total stays within the
-  // relative tolerance too.)
-  if (total_bound * volume_bound_rounding > volume_tolerance / volume_bound_rounding) {
+  // Bounds too large together are made tighter, on solids the regions can be found on, and
+  // only then are pairs measured exactly by corefinement, the largest bounds first, until the
+  // bounds left are within half the tolerance (all of them when the verdict needs it). A pair
+  // that no boolean can measure in either frame keeps its deep bound (not computed).
+  std::vector<char> deep(candidates.size(), 0);
+  if (!within(candidates, volume_tolerance)) {
     tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
-      if (!candidates[k].overlap.upper_bound) return;
       const PairInOneFrame pair = in_one_frame(snapped, given_blocks, candidates[k]);
-      candidates[k].overlap = measured(pair);
-      if (!candidates[k].overlap.computed && !written.empty()) {
-        candidates[k].overlap = corefined_intersection_volume(written[candidates[k].first],
-                                                              written[candidates[k].second]);
-      }
-      if (!candidates[k].overlap.computed) candidates[k].overlap = bounded_instead(pair);
+      if (!candidates[k].overlap.upper_bound || !corefinable(pair.first) ||
+          !corefinable(pair.second))
+        return;
+      const double bound = region_bound(pair, deep_splits);
+      candidates[k].overlap = {bound, true, bound > 0.0};
+      deep[k] = 1;
     });
+  }
+  const auto measure = [&](const std::vector<std::size_t>& pairs) {
+    tbb::parallel_for(std::size_t{0}, pairs.size(), [&](std::size_t i) {
+      OverlapPair& pair = candidates[pairs[i]];
+      const OverlapVolume bound = pair.overlap;
+      pair.overlap = measured(in_one_frame(snapped, given_blocks, pair));
+      if (!pair.overlap.computed && !written.empty())
+        pair.overlap = corefined_intersection_volume(written[pair.first], written[pair.second]);
+      if (!pair.overlap.computed && deep[pairs[i]]) pair.overlap = {bound.volume, false, true};
+    });
+  };
+  if (!within(candidates, volume_tolerance)) {
+    const std::vector<std::size_t> largest = largest_bounds(candidates, volume_tolerance / 2);
+    measure(largest);
+    if (!within(candidates, volume_tolerance)) measure(bounded_left(candidates, largest));
   }
 
   OverlapReport report;
