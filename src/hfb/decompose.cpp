@@ -12,6 +12,7 @@
 #include "hfb/blocks/merge.hpp"
 #include "hfb/blocks/region_clip.hpp"
 #include "hfb/core/error.hpp"
+#include "hfb/core/text.hpp"
 #include "hfb/cover/cover.hpp"
 #include "hfb/field/depth.hpp"
 #include "hfb/mesh/check.hpp"
@@ -724,9 +725,7 @@ std::string smoothing_summary(const SmoothedInput& smoothed, const DecomposeOpti
     parts.push_back(concat("sharp folds blunted (", b.folded_faces, " triangles, ",
                            b.moved_vertices, " vertices, ", b.rounds, " round(s))"));
   }
-  std::string summary = parts.front();
-  for (std::size_t i = 1; i < parts.size(); ++i) summary += ", " + parts[i];
-  return summary;
+  return join(parts, ", ");
 }
 
 // The pipeline after the orientation stage, in the milling frame given by `rotation`.

@@ -8,6 +8,7 @@
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Side_of_triangle_mesh.h>
 
+#include "hfb/core/text.hpp"
 #include "hfb/mesh/cgal_mesh.hpp"
 #include "hfb/mesh/repair.hpp"
 #include "hfb/mesh/topology.hpp"
@@ -161,12 +162,6 @@ std::string component_list(const std::vector<std::pair<int, int>>& pairs, const 
     text += std::to_string(pairs[i].first + 1) + joiner + std::to_string(pairs[i].second + 1);
   }
   if (pairs.size() > 3) text += ", ...";
-  return text;
-}
-
-std::string join(const std::vector<std::string>& parts, const std::string& separator) {
-  std::string text;
-  for (std::size_t i = 0; i < parts.size(); ++i) text += (i > 0 ? separator : "") + parts[i];
   return text;
 }
 
