@@ -56,6 +56,18 @@ TEST(CliInfo, PrintsTheFiguresOfAValidMesh) {
   EXPECT_TRUE(result.err.empty()) << result.err;
 }
 
+TEST(CliInfo, PartsThatPassThroughEachOtherAreUnitedAndSaidSo) {
+  const fs::path path =
+      write_mesh_file("overlapping.obj", combined(cube(), cube(Vec3(0.5, 0.5, 0.5))));
+  const test::CliResult text = test::run_cli({"info", path.string()});
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("2 intersecting parts united"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("1.875 mm^3"), std::string::npos) << text.out;
+  const test::CliResult json = test::run_cli({"info", "--json", path.string()});
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  EXPECT_EQ(nlohmann::json::parse(json.out)["fixed"]["parts_united"], 2) << json.out;
+}
+
 TEST(CliInfo, JsonAndUnits) {
   const fs::path path = write_mesh_file("cube.ply", cube());
   const test::CliResult result = test::run_cli({"info", path.string(), "--unit", "in", "--json"});
@@ -191,7 +203,8 @@ INSTANTIATE_TEST_SUITE_P(
         Unusable{"edge.obj", obj_text(combined(cube(), cube(Vec3(1, 1, 0)))),
                  "1 non-manifold edge"},
         Unusable{"folded.obj", obj_text(folded_cube()), "self-intersecting"},
-        Unusable{"crossing.obj", obj_text(combined(cube(), cube(Vec3(0.5, 0.5, 0.5)))),
+        // Parts that pass through each other are united, unless one also crosses itself.
+        Unusable{"crossing.obj", obj_text(combined(folded_cube(), cube(Vec3(0.5, 0.5, 0.5)))),
                  "components 1 and 2 intersect each other"},
         Unusable{"nested.obj", obj_text(combined(cube(Vec3::Zero(), 3), cube(Vec3(1, 1, 1)))),
                  "component 2 lies inside another component but faces outward"},

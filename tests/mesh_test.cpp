@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 #include <numeric>
+#include <optional>
 #include <random>
 #include <set>
 #include <sstream>
@@ -22,6 +23,7 @@
 #include "hfb/mesh/load.hpp"
 #include "hfb/mesh/repair.hpp"
 #include "hfb/mesh/triangulate.hpp"
+#include "hfb/mesh/unite.hpp"
 
 #include "support/meshes.hpp"
 #include "support/support.hpp"
@@ -864,6 +866,84 @@ TEST(LoadSolid, RepairsAndReportsOrRejectsNamingTheFile) {
               std::string::npos)
         << e.what();
   }
+}
+
+// Closed parts pushed into each other (a figure whose arms are separate shells): the solid
+// is their union, which load_solid computes exactly rather than refuse the mesh.
+TEST(LoadSolid, IntersectingPartsAreUnited) {
+  const fs::path path = test::scratch_dir("mesh-load-united") / "overlapping.obj";
+  // Two unit cubes that share a cube of side 1/2: the union holds 2 - 1/8.
+  write_mesh(combined(cube(), cube(Vec3(0.5, 0.5, 0.5))), path);
+  const LoadedMesh loaded = load_solid(path);
+  EXPECT_EQ(loaded.report.parts_united, 2);
+  EXPECT_TRUE(loaded.check.usable());
+  ASSERT_EQ(loaded.check.components.size(), 1U);
+  EXPECT_NEAR(signed_volume(loaded.mesh), 1.875, 1e-12);
+
+  for (const LoadOptions& options :
+       {LoadOptions{.repair = RepairMode::strict}, LoadOptions{.unite_parts = false}}) {
+    try {
+      load_solid(path, options);
+      FAIL() << "strict loading, or loading told not to unite, must refuse the parts";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("components 1 and 2 intersect each other"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+TEST(UniteParts, EachGroupOfIntersectingPartsBecomesOneAndTheOthersStay) {
+  // Two overlapping cubes, a cube apart, and a cube with a smaller one through its corner
+  // (overlap 0.7^3), in an order that mixes the groups.
+  Mesh mesh = combined(cube(), cube(Vec3(6, 0, 0)));
+  mesh = combined(std::move(mesh), cube(Vec3(3, 0, 0)));
+  mesh = combined(std::move(mesh), cube(Vec3(0.5, 0.5, 0.5)));
+  mesh = combined(std::move(mesh), cube(Vec3(6.3, 0.3, 0.3), 0.9));
+  const SolidCheck check = check_solid(mesh);
+  ASSERT_TRUE(parts_can_be_united(check));
+  const std::optional<UnitedParts> united = unite_intersecting_parts(mesh, check);
+  ASSERT_TRUE(united);
+  EXPECT_EQ(united->parts_united, 4);
+  EXPECT_EQ(united->unions, 2);
+  const SolidCheck after = check_solid(united->mesh);
+  EXPECT_TRUE(after.usable());
+  EXPECT_EQ(after.components.size(), 3U);
+  EXPECT_NEAR(signed_volume(united->mesh), 1.875 + 1.0 + (1.0 + 0.729 - 0.343), 1e-12);
+}
+
+TEST(UniteParts, PartsOnACommonPlaneAndStackedSpheresAreUnited) {
+  // Faces of the two boxes overlap in the planes y = 0, y = 1, z = 0 and z = 1.
+  const Mesh slid = combined(cube(), cube(Vec3(0.5, 0, 0)));
+  const std::optional<UnitedParts> box = unite_intersecting_parts(slid, check_solid(slid));
+  ASSERT_TRUE(box);
+  EXPECT_NEAR(signed_volume(box->mesh), 1.5, 1e-12);
+  EXPECT_EQ(check_solid(box->mesh).components.size(), 1U);
+
+  const Mesh stack = test::stacked_spheres();
+  const SolidCheck check = check_solid(stack);
+  ASSERT_TRUE(parts_can_be_united(check));
+  const std::optional<UnitedParts> united = unite_intersecting_parts(stack, check);
+  ASSERT_TRUE(united);
+  EXPECT_EQ(united->parts_united, 3);
+  const double sum = signed_volume(stack);
+  const double v = signed_volume(united->mesh);
+  EXPECT_LT(v, sum);
+  EXPECT_GT(v, 0.9 * sum);  // the caps the spheres share are small
+}
+
+TEST(UniteParts, APartCrossingItselfOrACavityWallCrossingAPartIsNotUnited) {
+  Mesh folded = cube();
+  folded.vertices[7] = Vec3(0.4, 0.3, -0.5);  // the top corner pushed through the bottom
+  const SolidCheck crossing = check_solid(combined(folded, cube(Vec3(0.5, 0.5, 0.5))));
+  EXPECT_GT(crossing.intersecting_face_pairs_within_components, 0);
+  EXPECT_FALSE(parts_can_be_united(crossing));
+  // A cavity whose wall pokes out of the solid around it: the solid is undefined there.
+  const SolidCheck cavity =
+      check_solid(combined(cube(Vec3::Zero(), 3), inverted(cube(Vec3(2.5, 1, 1)))));
+  EXPECT_FALSE(cavity.intersecting_components.empty());
+  EXPECT_FALSE(parts_can_be_united(cavity));
+  EXPECT_FALSE(parts_can_be_united(check_solid(cube())));
 }
 
 TEST(LoadSolid, StlIsMergedEvenInStrictMode) {

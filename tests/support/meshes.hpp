@@ -41,6 +41,19 @@ inline Mesh folded_blob() {
   return apply_rotation(shapes::blob({0.16, 14, 61232}), parse_rotation("221,128,337"));
 }
 
+/// Three icospheres (3 subdivisions) of radii 1, 0.7 and 0.45 stacked along z, each pushed
+/// into the one below, as three separate closed parts (a snowman built of overlapping shells).
+inline Mesh stacked_spheres() {
+  Mesh stack;
+  const std::pair<double, double> radius_and_height[] = {{1.0, 0.0}, {0.7, 1.4}, {0.45, 2.4}};
+  for (const auto& [radius, height] : radius_and_height) {
+    Mesh ball = shapes::sphere({radius, 3});
+    for (Vec3& v : ball.vertices) v.z() += height;
+    stack = combined(std::move(stack), ball);
+  }
+  return stack;
+}
+
 /// Every face turned the other way.
 inline Mesh inverted(Mesh m) {
   for (Triangle& t : m.faces) std::swap(t[1], t[2]);

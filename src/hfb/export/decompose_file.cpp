@@ -42,6 +42,13 @@ Decomposition decompose_and_write(const Mesh& mesh, const std::string& input_lab
   return d;
 }
 
+std::string union_note(const LoadedMesh& loaded) {
+  return std::to_string(loaded.report.parts_united) +
+         " closed parts of the input pass through each other: they were replaced by their exact "
+         "union, and the blocks are those of the united solid (`hfblocks info` shows it; "
+         "unite them yourself to choose otherwise)";
+}
+
 }  // namespace
 
 std::string covering_time_warning(const Decomposition& d, const DecomposeOptions& options) {
@@ -87,12 +94,15 @@ Decomposition decompose_to_folder(const Mesh& mesh, const std::string& input_lab
 Decomposition decompose_file(const fs::path& input, const fs::path& outdir,
                              const DecomposeOptions& options, const Progress& progress,
                              WorkCounter* counter, const fs::path& smooth_mesh) {
-  const LoadedMesh loaded = load_solid(input);
+  // A smoothed copy must keep the input's faces: neither is united then.
+  const LoadedMesh loaded = load_solid(input, {.unite_parts = smooth_mesh.empty()});
   if (smooth_mesh.empty()) {
-    return decompose_and_write(loaded.mesh, input.string(), outdir, options, progress, counter,
-                               {input}, nullptr);
+    Decomposition d = decompose_and_write(loaded.mesh, input.string(), outdir, options, progress,
+                                          counter, {input}, nullptr);
+    if (loaded.report.parts_united > 0) d.warnings.insert(d.warnings.begin(), union_note(loaded));
+    return d;
   }
-  const LoadedMesh smoothed = load_solid(smooth_mesh);
+  const LoadedMesh smoothed = load_solid(smooth_mesh, {.unite_parts = false});
   if (!same_connectivity(loaded.mesh, smoothed.mesh)) {
     throw InputError("--smooth-mesh '" + smooth_mesh.string() + "' has " +
                      std::to_string(smoothed.mesh.vertices.size()) + " vertices and " +

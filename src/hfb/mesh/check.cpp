@@ -127,7 +127,11 @@ void find_intersections(const Mesh& mesh, const topology::Components& components
   for (const auto& [f, g] : pairs) {
     const int a = components.of_face[f];
     const int b = components.of_face[g];
-    if (a != b) check.intersecting_components.emplace_back(std::min(a, b), std::max(a, b));
+    if (a == b) {
+      ++check.intersecting_face_pairs_within_components;
+    } else {
+      check.intersecting_components.emplace_back(std::min(a, b), std::max(a, b));
+    }
   }
   auto& list = check.intersecting_components;
   std::sort(list.begin(), list.end());

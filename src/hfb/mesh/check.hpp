@@ -67,6 +67,9 @@ struct SolidCheck : ManifoldDefects {
   bool intersections_tested = false;
   /// Pairs of faces that meet other than in a shared edge or vertex (exact predicates).
   int intersecting_face_pairs = 0;
+  /// Of those pairs, the ones whose two faces belong to one component: a part that passes
+  /// through itself, which no union of parts mends.
+  int intersecting_face_pairs_within_components = 0;
   /// Component pairs (i < j, 0-based) that have intersecting faces.
   std::vector<std::pair<int, int>> intersecting_components;
   /// (inner, outer) component pairs: inner lies inside outer (a cavity's wall, or a part

@@ -48,6 +48,7 @@ std::string fixed_text(const RepairReport& fixed) {
   add(fixed.duplicate_vertices_merged, "duplicate vertex merged", "duplicate vertices merged");
   add(fixed.degenerate_faces_removed, "degenerate face removed", "degenerate faces removed");
   add(fixed.components_flipped, "inward component flipped", "inward components flipped");
+  add(fixed.parts_united, "intersecting part united", "intersecting parts united");
   return text;
 }
 
@@ -139,7 +140,8 @@ nlohmann::json to_json(const MeshInfo& info) {
         {"unreferenced_vertices_removed", info.fixed.unreferenced_vertices_removed},
         {"duplicate_vertices_merged", info.fixed.duplicate_vertices_merged},
         {"degenerate_faces_removed", info.fixed.degenerate_faces_removed},
-        {"components_flipped", info.fixed.components_flipped}}},
+        {"components_flipped", info.fixed.components_flipped},
+        {"parts_united", info.fixed.parts_united}}},
   };
 }
 

@@ -3,6 +3,7 @@
 #include "hfb/core/error.hpp"
 #include "hfb/mesh/io.hpp"
 #include "hfb/mesh/triangulate.hpp"
+#include "hfb/mesh/unite.hpp"
 
 namespace hfb {
 
@@ -18,6 +19,17 @@ LoadedMesh load_solid(const std::filesystem::path& path, const LoadOptions& opti
   loaded.report = repair_solid(loaded.mesh, options.repair);
   loaded.report.polygons_triangulated = triangulated;
   loaded.check = check_solid(loaded.mesh);
+  if (!loaded.check.usable() && options.repair == RepairMode::fix_harmless && options.unite_parts &&
+      parts_can_be_united(loaded.check)) {
+    if (std::optional<UnitedParts> united = unite_intersecting_parts(loaded.mesh, loaded.check)) {
+      loaded.mesh = std::move(united->mesh);
+      loaded.report.parts_united = united->parts_united;
+      loaded.check = check_solid(loaded.mesh);
+    } else {
+      throw InputError(path.string() + ": " + describe_problems(loaded.check) +
+                       " (their exact union, tried here, is not a usable solid once rounded)");
+    }
+  }
   if (!loaded.check.usable())
     throw InputError(path.string() + ": " + describe_problems(loaded.check));
   return loaded;

@@ -13,6 +13,9 @@ namespace hfb {
 struct LoadOptions {
   /// fix_harmless (default) or strict (fix nothing but coincident and unused vertices).
   RepairMode repair = RepairMode::fix_harmless;
+  /// With fix_harmless: closed, outward parts that pass through each other (and nothing else
+  /// wrong) are replaced by their exact union (unite.hpp) rather than refused.
+  bool unite_parts = true;
 };
 
 struct LoadedMesh {
@@ -21,9 +24,9 @@ struct LoadedMesh {
   SolidCheck check;     ///< the checks the mesh passed (components, genus, volumes)
 };
 
-/// Reads `path` (see read_polygon_soup), triangulates it, repairs it as `options` allow and
-/// checks it. Throws InputError naming the file and saying what is wrong, with counts, when
-/// it cannot be read or is not usable (SolidCheck::usable).
+/// Reads `path` (see read_polygon_soup), triangulates it, repairs it as `options` allow
+/// (uniting intersecting parts last) and checks it. Throws InputError naming the file and saying
+/// what is wrong, with counts, when it cannot be read or is not usable (SolidCheck::usable).
 LoadedMesh load_solid(const std::filesystem::path& path, const LoadOptions& options = {});
 
 }  // namespace hfb

@@ -65,7 +65,8 @@ std::vector<int> self_cancelling(const Mesh& mesh, std::vector<int> candidates) 
 
 bool RepairReport::nothing_fixed() const {
   return polygons_triangulated == 0 && unreferenced_vertices_removed == 0 &&
-         duplicate_vertices_merged == 0 && degenerate_faces_removed == 0 && components_flipped == 0;
+         duplicate_vertices_merged == 0 && degenerate_faces_removed == 0 &&
+         components_flipped == 0 && parts_united == 0;
 }
 
 int remove_unreferenced_vertices(Mesh& mesh) {

@@ -26,6 +26,7 @@ struct RepairReport {
   int duplicate_vertices_merged = 0;      ///< vertices equal to an earlier one, merged into it
   int degenerate_faces_removed = 0;       ///< repeated-vertex or zero-area faces removed
   int components_flipped = 0;             ///< closed components turned from inward to outward
+  int parts_united = 0;  ///< intersecting components replaced by their union (load_solid)
 
   [[nodiscard]] bool nothing_fixed() const;
 };
