@@ -9,6 +9,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "hfb/mesh/io.hpp"
+
+#include "support/meshes.hpp"
 #include "support/support.hpp"
 
 namespace fs = std::filesystem;
@@ -87,6 +90,23 @@ TEST(CliDecompose, SingleHeightFieldsStayOneBlock) {
         decompose_and_validate(generate(shape, dir), dir / shape, {"--orientation", "none"});
     EXPECT_EQ(manifest["figures"]["blocks"], 1) << shape;
   }
+}
+
+// Three spheres stacked into each other as separate shells: decomposed as their union, which
+// the warning names; the validator, reading the same file, checks the blocks against it.
+TEST(CliDecompose, PartsThatPassThroughEachOtherAreDecomposedAsTheirUnion) {
+  const fs::path dir = test::scratch_dir("cli_decompose_united");
+  const fs::path input = dir / "snowman.obj";
+  write_mesh(test::stacked_spheres(), input);
+  const json manifest = decompose_and_validate(input, dir / "out", {"--candidate-sets", "2"});
+  EXPECT_LE(manifest["figures"]["blocks"].get<int>(), 8);
+  const auto result = run_cli(
+      {"decompose", input.string(), "-o", (dir / "again").string(), "-q", "--candidate-sets", "2"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_NE(result.err.find("warning: 3 closed parts of the input pass through each other: "
+                            "they were replaced by their exact union"),
+            std::string::npos)
+      << result.err;
 }
 
 TEST(CliDecompose, ResultDoesNotDependOnTheThreadCount) {

@@ -16,6 +16,7 @@
 #include "hfb/core/error.hpp"
 #include "hfb/export/decomposition_writer.hpp"
 #include "hfb/mesh/load.hpp"
+#include "hfb/mesh/unite.hpp"
 #include "hfb/orient/rotation.hpp"
 #include "hfb/shapes/shapes.hpp"
 
@@ -65,6 +66,34 @@ TEST(OrientationSearch, SeveralOrientationsChooseAValidResultWithNoMoreBlocks) {
   if (one.validation->valid) {
     EXPECT_LE(several.blocks.blocks.size(), one.blocks.blocks.size());
   }
+}
+
+// Three stacked spheres, united: in the input's frame the horizontal axes see both sides of
+// each crease where two spheres meet, in the frame the objective prefers they do not, and
+// growth stops at a fold there. The input's frame, tried as a fallback before any blunting,
+// gives a few valid blocks of the input as it is.
+TEST(OrientationSearch, AFrameThatSeesBothSidesOfACreaseIsFoundBeforeBlunting) {
+  const Mesh parts = test::stacked_spheres();
+  const SolidCheck check = check_solid(parts);
+  const Mesh stack = unite_intersecting_parts(parts, check).value().mesh;
+  DecomposeOptions options;
+  options.candidate_sets = 2;
+  const Decomposition d = decompose(stack, options);
+  ASSERT_TRUE(d.validation);
+  EXPECT_TRUE(d.validation->valid) << to_text(*d.validation);
+  ASSERT_GE(d.orientation_trials.size(), 2U);
+  const OrientationTrial& first = d.orientation_trials.front();
+  EXPECT_FALSE(first.completed);
+  EXPECT_FALSE(first.fallback);
+  EXPECT_NE(first.error.find("cannot be covered by any valid box"), std::string::npos)
+      << first.error;
+  EXPECT_FALSE(first.rotation == Eigen::Matrix3d::Identity());
+  const OrientationTrial& chosen = d.orientation_trials[d.chosen_trial];
+  EXPECT_TRUE(chosen.fallback);
+  EXPECT_FALSE(chosen.blunted);
+  EXPECT_TRUE(chosen.rotation == Eigen::Matrix3d::Identity());
+  EXPECT_FALSE(d.faithfulness && d.faithfulness->blunting.rounds > 0);
+  EXPECT_LE(d.blocks.blocks.size(), 8U);
 }
 
 TEST(OrientationSearch, IsDeterministicAndRecordedInTheJson) {

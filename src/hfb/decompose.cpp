@@ -71,27 +71,47 @@ bool is_identity(const Eigen::Matrix3d& r) {
   return r == Eigen::Matrix3d::Identity();
 }
 
-// The orientations to try, best objective first (paper 4.1; several with orientations > 1).
-std::vector<Orientation> orientations_to_try(const Mesh& input, const DecomposeOptions& options) {
+// The orientations to try, best objective first (paper 4.1; several with orientations > 1),
+// and those to fall back on when none of them gives a valid result: the input's frame, then
+// the other candidates of the objective, in its order.
+struct OrientationPlan {
+  std::vector<Orientation> tried;
+  std::vector<Orientation> fallbacks;
+};
+
+OrientationPlan plan_orientations(const Mesh& input, const DecomposeOptions& options) {
   switch (options.orientation) {
     case OrientationMode::automatic: {
       OrientOptions orient_options = options.orient;
       orient_options.candidate_count =
           std::max(orient_options.candidate_count, options.orientations);
       const OrientationResult oriented = orient(input, orient_options);
-      if (options.orientations == 1) return {{oriented.rotation, oriented.objective_after}};
-      std::vector<Orientation> tried = oriented.candidates;
-      if (static_cast<int>(tried.size()) > options.orientations) tried.resize(options.orientations);
-      const bool has_identity = std::any_of(
-          tried.begin(), tried.end(), [](const Orientation& o) { return is_identity(o.rotation); });
-      if (!has_identity) tried.push_back({Eigen::Matrix3d::Identity(), oriented.objective_before});
-      return tried;
+      // The candidates are best first; the first is oriented.rotation.
+      OrientationPlan plan;
+      std::vector<Orientation> others = oriented.candidates;
+      const auto kept =
+          static_cast<std::ptrdiff_t>(std::min<std::size_t>(options.orientations, others.size()));
+      plan.tried.assign(others.begin(), others.begin() + kept);
+      others.erase(others.begin(), others.begin() + kept);
+      const auto identity = [](const Orientation& o) { return is_identity(o.rotation); };
+      if (std::none_of(plan.tried.begin(), plan.tried.end(), identity)) {
+        const Orientation input_frame{Eigen::Matrix3d::Identity(), oriented.objective_before};
+        if (options.orientations == 1) {
+          plan.fallbacks.push_back(input_frame);
+        } else {
+          plan.tried.push_back(input_frame);
+        }
+      }
+      std::copy_if(others.begin(), others.end(), std::back_inserter(plan.fallbacks),
+                   [&](const Orientation& o) { return !identity(o); });
+      return plan;
     }
     case OrientationMode::none:
       return {
-          {Eigen::Matrix3d::Identity(), alignment_objective(input, Eigen::Matrix3d::Identity())}};
+          {{Eigen::Matrix3d::Identity(), alignment_objective(input, Eigen::Matrix3d::Identity())}},
+          {}};
     case OrientationMode::given:
-      return {{options.rotation, alignment_objective(input, options.rotation)}};
+      return {{{options.rotation, alignment_objective(input, options.rotation)}}, {}};
   }
   return {};
 }
@@ -442,13 +462,17 @@ bool fewer_blocks(const CandidateSet& a, const CandidateSet& b) {
 
 // Progress messages prefixed with the trial they are about ("orientation 2 of 4: ...");
 // unchanged when there is only one.
-Progress prefixed_progress(const Progress& progress, const std::string& what, std::size_t trial,
-                           std::size_t trials) {
-  if (!progress || trials == 1) return progress;
-  const std::string prefix = concat(what, " ", trial + 1, " of ", trials, ": ");
+Progress prefixed(const Progress& progress, const std::string& prefix) {
+  if (!progress) return progress;
   return [=](const std::string& stage, const std::string& message, double seconds) {
     progress(stage, message.empty() ? message : prefix + message, seconds);
   };
+}
+
+Progress prefixed_progress(const Progress& progress, const std::string& what, std::size_t trial,
+                           std::size_t trials) {
+  if (trials == 1) return progress;
+  return prefixed(progress, concat(what, " ", trial + 1, " of ", trials, ": "));
 }
 
 // How few blocks a resolution promises: its boxes, plus the blocks it estimates tiny or narrow
@@ -950,18 +974,33 @@ OrientationTrial summarise(const Orientation& orientation, const Decomposition& 
   trial.objective = orientation.objective;
   trial.completed = true;
   trial.valid = d.validation && d.validation->valid;
+  trial.blunted = d.faithfulness && d.faithfulness->blunting.rounds > 0;
   trial.blocks = static_cast<int>(d.blocks.blocks.size());
   if (d.validation) trial.smallest_block_relative = d.validation->smallest_block_relative;
   trial.seconds = seconds;
   return trial;
 }
 
-// Valid beats invalid; then fewer blocks; then the larger smallest block.
+// Valid beats invalid; then blocks of the input as it is beat blocks of a blunted copy; then
+// fewer blocks; then the larger smallest block.
 bool better(const OrientationTrial& a, const OrientationTrial& b) {
   if (a.valid != b.valid) return a.valid;
   if (!a.valid) return false;
+  if (a.blunted != b.blunted) return b.blunted;
   if (a.blocks != b.blocks) return a.blocks < b.blocks;
   return a.smallest_block_relative > b.smallest_block_relative;
+}
+
+// An orientation whose pipeline threw `error`.
+OrientationTrial failed(const Orientation& orientation, bool fallback, double seconds,
+                        const std::string& error) {
+  OrientationTrial trial;
+  trial.rotation = orientation.rotation;
+  trial.objective = orientation.objective;
+  trial.fallback = fallback;
+  trial.seconds = seconds;
+  trial.error = error;
+  return trial;
 }
 
 // Adds each stage's time to the stage of the same name in `total` (appended when new).
@@ -977,6 +1016,116 @@ void add_timings(std::vector<StageTiming>& total, const std::vector<StageTiming>
   }
 }
 
+// Runs the pipeline for orientations and keeps the best result (`better`), each trial and the
+// error to report when none completes.
+class OrientationSearch {
+ public:
+  OrientationSearch(const Mesh& input, WorkCounter* counter, const Mesh* smoothed_input,
+                    std::vector<StageTiming> timings)
+      : input_(input),
+        counter_(counter),
+        smoothed_input_(smoothed_input),
+        timings_(std::move(timings)) {}
+
+  // Every orientation given, in order; those `only` selects (by index) when given.
+  void run_all(const std::vector<Orientation>& orientations, const DecomposeOptions& options,
+               const Progress& progress, const std::vector<bool>& only = {}) {
+    for (std::size_t i = 0; i < orientations.size(); ++i) {
+      if (!only.empty() && !only[i]) continue;
+      run(orientations[i], options,
+          prefixed_progress(progress, "orientation", i, orientations.size()), false);
+    }
+  }
+
+  // The fallbacks, in order, until one gives a valid result; those `only` selects when given.
+  void run_until_valid(const std::vector<Orientation>& fallbacks, const DecomposeOptions& options,
+                       const Progress& progress, const std::vector<bool>& only = {}) {
+    for (std::size_t i = 0; i < fallbacks.size() && !found_valid(); ++i) {
+      if (!only.empty() && !only[i]) continue;
+      const bool input_frame = is_identity(fallbacks[i].rotation);
+      run(fallbacks[i], options,
+          prefixed(progress, concat("fallback orientation ", i + 1, " of ", fallbacks.size(),
+                                    input_frame ? " (input frame)" : "", ": ")),
+          true);
+    }
+  }
+
+  [[nodiscard]] bool found_valid() const { return best_ && trials_[best_->chosen_trial].valid; }
+
+  // Per orientation of `orientations` (run as fallbacks or not): did it stop at a sharp fold?
+  [[nodiscard]] std::vector<bool> stopped_at_folds(const std::vector<Orientation>& orientations,
+                                                   bool fallback) const {
+    std::vector<bool> folded(orientations.size(), false);
+    for (std::size_t i = 0; i < orientations.size(); ++i) {
+      for (std::size_t t = 0; t < trials_.size(); ++t) {
+        if (trials_[t].fallback == fallback && trials_[t].rotation == orientations[i].rotation)
+          folded[i] = fold_[t];
+      }
+    }
+    return folded;
+  }
+
+  // The next error recorded, if any, is the one reported instead of the first so far.
+  void report_next_error() { replace_error_ = true; }
+
+  Decomposition result(double objective_before) && {
+    if (!best_) std::rethrow_exception(first_error_);
+    best_->objective_before = objective_before;
+    best_->timings = std::move(timings_);
+    best_->orientation_trials = std::move(trials_);
+    return std::move(*best_);
+  }
+
+ private:
+  void run(const Orientation& orientation, const DecomposeOptions& options,
+           const Progress& progress, bool fallback) {
+    const auto start = std::chrono::steady_clock::now();
+    bool fold = false;
+    try {
+      Decomposition d = decompose_blunting_folds(input_, orientation, options, progress, counter_,
+                                                 smoothed_input_);
+      trials_.push_back(summarise(orientation, d, seconds_since(start)));
+      trials_.back().fallback = fallback;
+      add_timings(timings_, d.timings);
+      if (!best_ || better(trials_.back(), trials_[best_->chosen_trial])) {
+        best_ = std::move(d);
+        best_->chosen_trial = static_cast<int>(trials_.size()) - 1;
+      }
+    } catch (const UnseedableFacesError& error) {
+      fold = true;
+      record(orientation, fallback, seconds_since(start), error.what());
+    } catch (const InputError& error) {
+      record(orientation, fallback, seconds_since(start), error.what());
+    } catch (const SolverError& error) {
+      record(orientation, fallback, seconds_since(start), error.what());
+    }
+    fold_.resize(trials_.size(), false);
+    fold_.back() = fold;
+  }
+
+  void record(const Orientation& orientation, bool fallback, double seconds, const char* what) {
+    if (!first_error_ || replace_error_) first_error_ = std::current_exception();
+    replace_error_ = false;
+    trials_.push_back(failed(orientation, fallback, seconds, what));
+  }
+
+  const Mesh& input_;
+  WorkCounter* counter_;
+  const Mesh* smoothed_input_;
+  std::vector<StageTiming> timings_;
+  std::optional<Decomposition> best_;
+  std::vector<OrientationTrial> trials_;
+  std::vector<bool> fold_;  // per trial: stopped at a sharp fold
+  std::exception_ptr first_error_;
+  bool replace_error_ = false;
+};
+
+DecomposeOptions without_blunting(const DecomposeOptions& options) {
+  DecomposeOptions unblunted = options;
+  unblunted.blunt.rounds = 0;
+  return unblunted;
+}
+
 }  // namespace
 
 Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
@@ -984,48 +1133,36 @@ Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
                         const Mesh* smoothed_input) {
   check_orientations(options);
   check_set_and_merge_options(options);
+  check_options(options.blunt);  // before any orientation runs without blunting
   Decomposition orient_record;
-  std::vector<Orientation> tried;
+  OrientationPlan plan;
   Stages(orient_record, progress, counter).run("orient", [&] {
     orient_record.objective_before = alignment_objective(input, Eigen::Matrix3d::Identity());
-    tried = orientations_to_try(input, options);
-    if (options.stop_after_boxes) tried.resize(1);
+    plan = plan_orientations(input, options);
+    if (options.stop_after_boxes) plan.tried.resize(1);
+    const std::vector<Orientation>& tried = plan.tried;
     return concat("objective ", orient_record.objective_before, " -> ", tried.front().objective,
                   is_identity(tried.front().rotation) ? " (input frame kept)" : "",
                   tried.size() > 1 ? concat(", ", tried.size(), " orientations to try") : "");
   });
 
-  std::optional<Decomposition> best;
-  std::vector<OrientationTrial> trials;
-  std::vector<StageTiming> timings = orient_record.timings;
-  std::exception_ptr first_error;
-  for (std::size_t i = 0; i < tried.size(); ++i) {
-    const auto start = std::chrono::steady_clock::now();
-    try {
-      Decomposition d = decompose_blunting_folds(
-          input, tried[i], options, prefixed_progress(progress, "orientation", i, tried.size()),
-          counter, smoothed_input);
-      trials.push_back(summarise(tried[i], d, seconds_since(start)));
-      add_timings(timings, d.timings);
-      if (!best || better(trials.back(), trials[best->chosen_trial])) {
-        best = std::move(d);
-        best->chosen_trial = static_cast<int>(i);
-      }
-    } catch (const InputError& error) {
-      if (!first_error) first_error = std::current_exception();
-      trials.push_back({tried[i].rotation, tried[i].objective, false, false, 0, 0.0,
-                        seconds_since(start), error.what()});
-    } catch (const SolverError& error) {
-      if (!first_error) first_error = std::current_exception();
-      trials.push_back({tried[i].rotation, tried[i].objective, false, false, 0, 0.0,
-                        seconds_since(start), error.what()});
-    }
+  // Blunting moves the input's vertices, and the objective knows nothing of sharp folds: a
+  // frame it ranks lower may see both sides of a crease the best cannot (two parts meeting at
+  // an angle). So the input as it is comes first, in every orientation planned, then in the
+  // fallbacks until one is valid (a frame that needs blunting fails at once, in growth); only
+  // when none is valid are the frames that stopped at a fold tried again, blunting it.
+  OrientationSearch search(input, counter, smoothed_input, orient_record.timings);
+  const DecomposeOptions unblunted = without_blunting(options);
+  search.run_all(plan.tried, unblunted, progress);
+  search.run_until_valid(plan.fallbacks, unblunted, progress);
+  if (!search.found_valid() && options.blunt.rounds > 0) {
+    const std::vector<bool> tried_folds = search.stopped_at_folds(plan.tried, false);
+    const std::vector<bool> fallback_folds = search.stopped_at_folds(plan.fallbacks, true);
+    search.report_next_error();
+    search.run_all(plan.tried, options, progress, tried_folds);
+    search.run_until_valid(plan.fallbacks, options, progress, fallback_folds);
   }
-  if (!best) std::rethrow_exception(first_error);
-  best->objective_before = orient_record.objective_before;
-  best->timings = std::move(timings);
-  best->orientation_trials = std::move(trials);
-  return std::move(*best);
+  return std::move(search).result(orient_record.objective_before);
 }
 
 }  // namespace hfb

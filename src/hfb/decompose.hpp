@@ -119,9 +119,14 @@ struct StageTiming {
 /// One orientation the pipeline ran for (DecomposeOptions::orientations).
 struct OrientationTrial {
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< input -> milling frame
-  double objective = 0.0;                ///< orientation objective of `rotation` (paper 4.1)
-  bool completed = false;                ///< the pipeline ran without error (else `error`)
-  bool valid = false;                    ///< the validator accepted the blocks
+  double objective = 0.0;  ///< orientation objective of `rotation` (paper 4.1)
+  bool completed = false;  ///< the pipeline ran without error (else `error`)
+  bool valid = false;      ///< the validator accepted the blocks
+  /// Sharp folds were blunted (Faithfulness::blunting): the blocks deviate from the input.
+  bool blunted = false;
+  /// Tried because no orientation before it gave a valid result without blunting (the input's
+  /// frame, then the objective's other candidates).
+  bool fallback = false;
   int blocks = 0;                        ///< blocks made (when completed)
   double smallest_block_relative = 0.0;  ///< smallest block volume / solid volume
   double seconds = 0.0;                  ///< wall-clock of fields..validate for it

@@ -176,6 +176,8 @@ json orientation_trials_json(const Decomposition& d) {
                   {"objective", t.objective},
                   {"completed", t.completed},
                   {"valid", t.valid},
+                  {"blunted", t.blunted},
+                  {"fallback", t.fallback},
                   {"blocks", t.blocks},
                   {"smallest_block_relative", t.smallest_block_relative},
                   {"seconds", t.seconds},
