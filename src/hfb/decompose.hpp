@@ -44,9 +44,11 @@ struct DecomposeOptions {
   /// K, the orientations tried with OrientationMode::automatic. 1: the best rotation of the
   /// orientation objective only (paper 4.1). K > 1: the whole pipeline runs for the K best
   /// distinct local minima of the objective (OrientationResult::candidates) and for the input's
-  /// own frame when it is not among them; of the valid results, the one with the fewest blocks
-  /// is kept, then the one with the largest smallest block, then the better objective. Only a
-  /// valid result is chosen over an invalid one. Count, 1..orient.refinement_starts + 1
+  /// own frame when it is not among them; of the valid results, one of the input as it is
+  /// beats one of a blunted copy, then the one with the fewest blocks is kept, then the one with
+  /// the largest smallest block, then the better objective. Only a valid result is chosen over
+  /// an invalid one. Either way, when none is valid, the fallbacks run (decompose()). Count,
+  /// 1..orient.refinement_starts + 1
   /// (13 with the default OrientOptions); default 1. K > 1 needs OrientationMode::automatic;
   /// with stop_after_boxes only the best orientation is grown.
   int orientations = 1;
@@ -213,7 +215,11 @@ using Progress =
 
 /// Runs the pipeline (for several orientations with DecomposeOptions::orientations > 1; an
 /// orientation whose pipeline throws InputError or SolverError is then recorded and skipped,
-/// and the first such error is rethrown only when every orientation failed). Throws InputError
+/// and the first such error is rethrown only when every orientation failed). With automatic
+/// orientation, every planned orientation runs without blunting first; when none gives a
+/// valid result, the input's frame and the objective's other candidates do, one at a time,
+/// until one is valid; only then are the frames that stopped at a sharp fold run again with
+/// blunting (docs/orient.md, "Falling back on other orientations"). Throws InputError
 /// when the mesh cannot be decomposed (e.g. a sharp edge no axis can mill that blunting, when
 /// on, did not remove: UnseedableFacesError), UsageError for
 /// options out of range, SolverError when a solver fails. A result whose validation fails is
