@@ -893,6 +893,23 @@ TEST(LoadSolid, IntersectingPartsAreUnited) {
   }
 }
 
+// Two cubes that touch along part of an edge only: their union would be pinched there.
+TEST(LoadSolid, PartsWhoseUnionIsPinchedAreRefusedSayingSo) {
+  const fs::path path = test::scratch_dir("mesh-load-pinched") / "touching.obj";
+  write_mesh(combined(cube(), cube(Vec3(1, 1, -0.5))), path);
+  try {
+    load_solid(path);
+    FAIL() << "parts touching along an edge must be refused";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("components 1 and 2 intersect each other"), std::string::npos)
+        << message;
+    EXPECT_NE(message.find("tried here: their exact union is no closed 2-manifold solid"),
+              std::string::npos)
+        << message;
+  }
+}
+
 TEST(UniteParts, EachGroupOfIntersectingPartsBecomesOneAndTheOthersStay) {
   // Two overlapping cubes, a cube apart, and a cube with a smaller one through its corner
   // (overlap 0.7^3), in an order that mixes the groups.
@@ -909,6 +926,8 @@ TEST(UniteParts, EachGroupOfIntersectingPartsBecomesOneAndTheOthersStay) {
   const SolidCheck after = check_solid(united->mesh);
   EXPECT_TRUE(after.usable());
   EXPECT_EQ(after.components.size(), 3U);
+  EXPECT_EQ(united->check.components.size(), 3U);
+  EXPECT_TRUE(united->check.usable());
   EXPECT_NEAR(signed_volume(united->mesh), 1.875 + 1.0 + (1.0 + 0.729 - 0.343), 1e-12);
 }
 

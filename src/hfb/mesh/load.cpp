@@ -24,10 +24,11 @@ LoadedMesh load_solid(const std::filesystem::path& path, const LoadOptions& opti
     if (std::optional<UnitedParts> united = unite_intersecting_parts(loaded.mesh, loaded.check)) {
       loaded.mesh = std::move(united->mesh);
       loaded.report.parts_united = united->parts_united;
-      loaded.check = check_solid(loaded.mesh);
+      loaded.check = std::move(united->check);
     } else {
       throw InputError(path.string() + ": " + describe_problems(loaded.check) +
-                       " (their exact union, tried here, is not a usable solid once rounded)");
+                       " (tried here: their exact union is no closed 2-manifold solid, as when "
+                       "parts touch along an edge or at a point)");
     }
   }
   if (!loaded.check.usable())

@@ -54,21 +54,34 @@ std::vector<int> intersecting_groups(const SolidCheck& check) {
   return parent;
 }
 
-// The exact union of the parts, in order; nullopt when CGAL cannot make it a 2-manifold.
+// The exact union of the parts, nullopt when CGAL cannot make it a 2-manifold. United in
+// pairs, then pairs of those, and so on: each face takes part in about log2(parts) unions,
+// where uniting one part at a time into the whole would corefine the whole each time.
 std::optional<Mesh> exact_union(const std::vector<const Mesh*>& parts) {
-  cgal::ExactMesh result = cgal::to_surface_mesh<cgal::ExactMesh>(*parts.front());
-  for (std::size_t i = 1; i < parts.size(); ++i) {
-    cgal::ExactMesh next = cgal::to_surface_mesh<cgal::ExactMesh>(*parts[i]);
-    cgal::ExactMesh united;
-    try {
-      if (!CGAL::Polygon_mesh_processing::corefine_and_compute_union(result, next, united))
+  std::vector<cgal::ExactMesh> level;
+  level.reserve(parts.size());
+  for (const Mesh* part : parts) level.push_back(cgal::to_surface_mesh<cgal::ExactMesh>(*part));
+  while (level.size() > 1) {
+    std::vector<cgal::ExactMesh> next;
+    for (std::size_t i = 0; i < level.size(); i += 2) {
+      if (i + 1 == level.size()) {
+        next.push_back(std::move(level[i]));
+        continue;
+      }
+      cgal::ExactMesh united;
+      try {
+        if (!CGAL::Polygon_mesh_processing::corefine_and_compute_union(level[i], level[i + 1],
+                                                                       united)) {
+          return std::nullopt;
+        }
+      } catch (const std::exception&) {  // CGAL's precondition failures on degenerate input
         return std::nullopt;
-    } catch (const std::exception&) {  // CGAL's precondition failures on degenerate input
-      return std::nullopt;
+      }
+      next.push_back(std::move(united));
     }
-    result = std::move(united);
+    level = std::move(next);
   }
-  return cgal::from_surface_mesh(result);
+  return cgal::from_surface_mesh(level.front());
 }
 
 // A union's volume lies between its largest part's and the parts' sum (model units^3; a
@@ -114,12 +127,11 @@ std::optional<UnitedParts> unite_intersecting_parts(const Mesh& mesh, const Soli
   const std::vector<Mesh> parts = split_components(mesh, components);
   const std::vector<int> group = intersecting_groups(check);
 
+  std::vector<std::vector<const Mesh*>> groups(components.count);
+  for (int c = 0; c < components.count; ++c) groups[group[c]].push_back(&parts[c]);
+
   UnitedParts united;
-  for (int root = 0; root < components.count; ++root) {
-    std::vector<const Mesh*> members;
-    for (int c = 0; c < components.count; ++c) {
-      if (group[c] == root) members.push_back(&parts[c]);
-    }
+  for (const std::vector<const Mesh*>& members : groups) {
     if (members.empty()) continue;
     if (members.size() == 1) {
       append(united.mesh, *members.front());
@@ -133,10 +145,12 @@ std::optional<UnitedParts> unite_intersecting_parts(const Mesh& mesh, const Soli
   }
   remove_degenerate_faces(united.mesh);
   remove_unreferenced_vertices(united.mesh);
-  if (check_solid(united.mesh).usable()) return united;
+  united.check = check_solid(united.mesh);
+  if (united.check.usable()) return united;
   std::optional<Mesh> mended = mend_rounding_noise(united.mesh);
   if (!mended) return std::nullopt;
   united.mesh = std::move(*mended);
+  united.check = check_solid(united.mesh);
   return united;
 }
 

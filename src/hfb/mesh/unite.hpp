@@ -18,7 +18,8 @@ namespace hfb {
 bool parts_can_be_united(const SolidCheck& check);
 
 struct UnitedParts {
-  Mesh mesh;             ///< a usable solid (check_solid)
+  Mesh mesh;             ///< a usable solid
+  SolidCheck check;      ///< check_solid(mesh)
   int parts_united = 0;  ///< components that were taken into a union with others
   int unions = 0;        ///< groups of components that intersect, each now one boundary
 };
