@@ -1139,7 +1139,10 @@ Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
   Stages(orient_record, progress, counter).run("orient", [&] {
     orient_record.objective_before = alignment_objective(input, Eigen::Matrix3d::Identity());
     plan = plan_orientations(input, options);
-    if (options.stop_after_boxes) plan.tried.resize(1);
+    if (options.stop_after_boxes) {  // boxes are not validated: nothing to fall back from
+      plan.tried.resize(1);
+      plan.fallbacks.clear();
+    }
     const std::vector<Orientation>& tried = plan.tried;
     return concat("objective ", orient_record.objective_before, " -> ", tried.front().objective,
                   is_identity(tried.front().rotation) ? " (input frame kept)" : "",
