@@ -13,20 +13,14 @@
 #include <optional>
 #include <set>
 
-// GCC 12 reports a false -Wmaybe-uninitialized inside CGAL's self-intersection test that
-// corefinement instantiates with Epeck (as in validate/overlap.cpp).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include <CGAL/Polygon_mesh_processing/corefinement.h>
-#pragma GCC diagnostic pop
 #include <tbb/parallel_for.h>
 
 #include "hfb/blocks/region_clip.hpp"
-#include "hfb/mesh/cgal_mesh.hpp"
 #include "hfb/mesh/check.hpp"
 #include "hfb/mesh/facing.hpp"
 #include "hfb/mesh/repair.hpp"
 #include "hfb/mesh/topology.hpp"
+#include "hfb/mesh/unite.hpp"
 
 namespace hfb {
 namespace {
@@ -159,20 +153,6 @@ std::vector<Direction> possible_directions(const Profile& a, const Profile& b,
   return result;
 }
 
-std::optional<Mesh> exact_union(const Mesh& a, const Mesh& b) {
-  cgal::ExactMesh ea = cgal::to_surface_mesh<cgal::ExactMesh>(a);
-  cgal::ExactMesh eb = cgal::to_surface_mesh<cgal::ExactMesh>(b);
-  cgal::ExactMesh result;
-  try {
-    if (!CGAL::Polygon_mesh_processing::corefine_and_compute_union(ea, eb, result)) {
-      return std::nullopt;
-    }
-  } catch (const std::exception&) {  // CGAL's precondition failures on degenerate input
-    return std::nullopt;
-  }
-  return in_canonical_order(cgal::from_surface_mesh(result));
-}
-
 // Strict height field along d on the rounded mesh: faces against d lie in its lowest plane.
 bool height_field(const Mesh& mesh, Direction d, double overhang_degrees) {
   double lowest = level(mesh.vertices.front(), d);
@@ -278,8 +258,9 @@ std::optional<Merged> sound_union_of(const Block& a, const Block& b, const Regio
   // validator rejects its candidate set); corefinement must not see it: it can loop forever on
   // either (a cut block of a turned, thin hollow sphere kept it busy for over 10 minutes).
   if (!check_solid(a.mesh).usable() || !check_solid(b.mesh).usable()) return std::nullopt;
-  std::optional<Mesh> mesh = exact_union(a.mesh, b.mesh);
+  std::optional<Mesh> mesh = exact_union({&a.mesh, &b.mesh});
   if (!mesh) return std::nullopt;
+  *mesh = in_canonical_order(*mesh);
   if (!sound_union(*mesh, volume)) {
     // Rounding can fold a new vertex a few ulps from an old one onto it.
     *mesh = welded(*mesh, a.mesh, b.mesh, 1e-12 * bounding_box(*mesh).diagonal());

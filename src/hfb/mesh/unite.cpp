@@ -54,9 +54,30 @@ std::vector<int> intersecting_groups(const SolidCheck& check) {
   return parent;
 }
 
-// The exact union of the parts, nullopt when CGAL cannot make it a 2-manifold. United in
-// pairs, then pairs of those, and so on: each face takes part in about log2(parts) unions,
-// where uniting one part at a time into the whole would corefine the whole each time.
+// A union's volume lies between its largest part's and the parts' sum (model units^3; a
+// relative slack of 1e-9 for the rounding).
+bool plausible_volume(const Mesh& united, const std::vector<const Mesh*>& parts) {
+  double largest = 0.0, sum = 0.0;
+  for (const Mesh* part : parts) {
+    const double v = signed_volume(*part);
+    largest = std::max(largest, v);
+    sum += v;
+  }
+  const double v = signed_volume(united);
+  return v >= largest * (1.0 - 1e-9) && v <= sum * (1.0 + 1e-9);
+}
+
+void append(Mesh& to, const Mesh& part) {
+  const auto offset = static_cast<int>(to.vertices.size());
+  to.vertices.insert(to.vertices.end(), part.vertices.begin(), part.vertices.end());
+  for (const Triangle& t : part.faces)
+    to.faces.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+}
+
+}  // namespace
+
+// United in pairs, then pairs of those, and so on: each face takes part in about
+// log2(parts) unions, where uniting one part at a time would corefine the whole each time.
 std::optional<Mesh> exact_union(const std::vector<const Mesh*>& parts) {
   std::vector<cgal::ExactMesh> level;
   level.reserve(parts.size());
@@ -83,28 +104,6 @@ std::optional<Mesh> exact_union(const std::vector<const Mesh*>& parts) {
   }
   return cgal::from_surface_mesh(level.front());
 }
-
-// A union's volume lies between its largest part's and the parts' sum (model units^3; a
-// relative slack of 1e-9 for the rounding).
-bool plausible_volume(const Mesh& united, const std::vector<const Mesh*>& parts) {
-  double largest = 0.0, sum = 0.0;
-  for (const Mesh* part : parts) {
-    const double v = signed_volume(*part);
-    largest = std::max(largest, v);
-    sum += v;
-  }
-  const double v = signed_volume(united);
-  return v >= largest * (1.0 - 1e-9) && v <= sum * (1.0 + 1e-9);
-}
-
-void append(Mesh& to, const Mesh& part) {
-  const auto offset = static_cast<int>(to.vertices.size());
-  to.vertices.insert(to.vertices.end(), part.vertices.begin(), part.vertices.end());
-  for (const Triangle& t : part.faces)
-    to.faces.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
-}
-
-}  // namespace
 
 bool parts_can_be_united(const SolidCheck& check) {
   if (check.faces == 0 || check.degenerate_faces > 0 || !check.closed_manifold() ||

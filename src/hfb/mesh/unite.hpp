@@ -5,6 +5,7 @@
 #pragma once
 
 #include <optional>
+#include <vector>
 
 #include "hfb/mesh/check.hpp"
 #include "hfb/mesh/mesh.hpp"
@@ -16,6 +17,13 @@ namespace hfb {
 /// that meets another is outward (a cavity's wall that crosses a part leaves the solid
 /// undefined). The precondition of unite_intersecting_parts, on check_solid's result.
 bool parts_can_be_united(const SolidCheck& check);
+
+/// The union of `parts` (at least one), computed exactly (CGAL corefinement on exact numbers)
+/// and rounded to double once, at the end; nullopt when CGAL cannot make it a 2-manifold (parts
+/// touching along an edge or at a point) or fails a precondition. Each part must be a closed,
+/// outward 2-manifold that does not cross itself: corefinement can loop forever on a pinched
+/// vertex.
+std::optional<Mesh> exact_union(const std::vector<const Mesh*>& parts);
 
 struct UnitedParts {
   Mesh mesh;             ///< a usable solid
