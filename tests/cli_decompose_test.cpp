@@ -100,6 +100,7 @@ TEST(CliDecompose, PartsThatPassThroughEachOtherAreDecomposedAsTheirUnion) {
   write_mesh(test::stacked_spheres(), input);
   const json manifest = decompose_and_validate(input, dir / "out", {"--candidate-sets", "2"});
   EXPECT_LE(manifest["figures"]["blocks"].get<int>(), 8);
+  EXPECT_EQ(manifest["input_repairs"]["parts_united"], 3) << manifest["input_repairs"];
   const auto result = run_cli(
       {"decompose", input.string(), "-o", (dir / "again").string(), "-q", "--candidate-sets", "2"});
   ASSERT_EQ(result.exit_code, 0) << result.err;

@@ -19,6 +19,7 @@
 #include "hfb/cover/set_cover.hpp"
 #include "hfb/field/field_set.hpp"
 #include "hfb/grow/grow.hpp"
+#include "hfb/mesh/repair.hpp"
 #include "hfb/orient/orient.hpp"
 #include "hfb/resolve/resolve.hpp"
 #include "hfb/restore/deviation.hpp"
@@ -200,6 +201,9 @@ struct Decomposition {
   /// What the user must know of the written files, one line each (e.g. a block that does not
   /// fit the chamber); filled by decompose_file.
   std::vector<std::string> warnings;
+  /// What loading the input file fixed (load_solid), e.g. intersecting parts united; filled by
+  /// decompose_file, nothing for a mesh given in memory.
+  RepairReport input_repairs;
   /// Every orientation tried, in the order tried (best objective first; the input's frame
   /// last when added); one entry unless DecomposeOptions::orientations > 1.
   std::vector<OrientationTrial> orientation_trials;

@@ -20,8 +20,9 @@ Decomposition decompose_and_write(const Mesh& mesh, const std::string& input_lab
                                   const fs::path& outdir, const DecomposeOptions& options,
                                   const Progress& progress, WorkCounter* counter,
                                   const std::vector<fs::path>& protected_inputs,
-                                  const Mesh* smoothed) {
+                                  const Mesh* smoothed, const RepairReport& input_repairs = {}) {
   Decomposition d = decompose(mesh, options, progress, counter, smoothed);
+  d.input_repairs = input_repairs;
   if (options.stop_after_boxes) {
     write_candidate_boxes(d, outdir, protected_inputs);
   } else {
@@ -98,7 +99,7 @@ Decomposition decompose_file(const fs::path& input, const fs::path& outdir,
   const LoadedMesh loaded = load_solid(input, {.unite_parts = smooth_mesh.empty()});
   if (smooth_mesh.empty()) {
     Decomposition d = decompose_and_write(loaded.mesh, input.string(), outdir, options, progress,
-                                          counter, {input}, nullptr);
+                                          counter, {input}, nullptr, loaded.report);
     if (loaded.report.parts_united > 0) d.warnings.insert(d.warnings.begin(), union_note(loaded));
     return d;
   }
@@ -116,7 +117,7 @@ Decomposition decompose_file(const fs::path& input, const fs::path& outdir,
                      "order, same faces); smooth this input, or use --smooth ITER instead");
   }
   return decompose_and_write(loaded.mesh, input.string(), outdir, options, progress, counter,
-                             {input, smooth_mesh}, &smoothed.mesh);
+                             {input, smooth_mesh}, &smoothed.mesh, loaded.report);
 }
 
 }  // namespace hfb

@@ -11,6 +11,7 @@
 #include "hfb/export/json_values.hpp"
 #include "hfb/export/preview.hpp"
 #include "hfb/export/report.hpp"
+#include "hfb/mesh/info.hpp"
 #include "hfb/mesh/io.hpp"
 #include "hfb/validate/decomposition_format.hpp"
 
@@ -244,6 +245,7 @@ json decomposition_json(const Decomposition& d, const DecomposeOptions& options,
                  {"version", 1},
                  {"generator", "hfblocks 0.1.0"},
                  {"input", input},
+                 {"input_repairs", to_json(d.input_repairs)},
                  {"unit", std::string(to_string(options.unit))},
                  {"rotation", matrix_json(d.rotation)},
                  {"options", options_json(options)},

@@ -135,14 +135,17 @@ nlohmann::json to_json(const MeshInfo& info) {
       {"surface_area_mm2", info.surface_area * mm * mm},
       {"volume", info.volume},
       {"volume_mm3", info.volume * mm * mm * mm},
-      {"fixed",
-       {{"polygons_triangulated", info.fixed.polygons_triangulated},
-        {"unreferenced_vertices_removed", info.fixed.unreferenced_vertices_removed},
-        {"duplicate_vertices_merged", info.fixed.duplicate_vertices_merged},
-        {"degenerate_faces_removed", info.fixed.degenerate_faces_removed},
-        {"components_flipped", info.fixed.components_flipped},
-        {"parts_united", info.fixed.parts_united}}},
+      {"fixed", to_json(info.fixed)},
   };
+}
+
+nlohmann::json to_json(const RepairReport& fixed) {
+  return {{"polygons_triangulated", fixed.polygons_triangulated},
+          {"unreferenced_vertices_removed", fixed.unreferenced_vertices_removed},
+          {"duplicate_vertices_merged", fixed.duplicate_vertices_merged},
+          {"degenerate_faces_removed", fixed.degenerate_faces_removed},
+          {"components_flipped", fixed.components_flipped},
+          {"parts_united", fixed.parts_united}};
 }
 
 }  // namespace hfb

@@ -43,5 +43,7 @@ MeshInfo mesh_info(const LoadedMesh& loaded, std::string file, Unit unit);
 std::string format_text(const MeshInfo& info);
 /// The same figures for programs; lengths in model units plus *_mm fields.
 nlohmann::json to_json(const MeshInfo& info);
+/// What was fixed, one count per repair (the "fixed" of to_json(MeshInfo)).
+nlohmann::json to_json(const RepairReport& fixed);
 
 }  // namespace hfb
