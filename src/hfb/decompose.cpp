@@ -1027,43 +1027,39 @@ class OrientationSearch {
         smoothed_input_(smoothed_input),
         timings_(std::move(timings)) {}
 
-  // Every orientation given, in order; those `only` selects (by index) when given.
-  void run_all(const std::vector<Orientation>& orientations, const DecomposeOptions& options,
-               const Progress& progress, const std::vector<bool>& only = {}) {
-    for (std::size_t i = 0; i < orientations.size(); ++i) {
-      if (!only.empty() && !only[i]) continue;
-      run(orientations[i], options,
-          prefixed_progress(progress, "orientation", i, orientations.size()), false);
-    }
-  }
-
-  // The fallbacks, in order, until one gives a valid result; those `only` selects when given.
-  void run_until_valid(const std::vector<Orientation>& fallbacks, const DecomposeOptions& options,
-                       const Progress& progress, const std::vector<bool>& only = {}) {
-    for (std::size_t i = 0; i < fallbacks.size() && !found_valid(); ++i) {
-      if (!only.empty() && !only[i]) continue;
-      const bool input_frame = is_identity(fallbacks[i].rotation);
-      run(fallbacks[i], options,
-          prefixed(progress, concat("fallback orientation ", i + 1, " of ", fallbacks.size(),
-                                    input_frame ? " (input frame)" : "", ": ")),
-          true);
-    }
-  }
-
-  [[nodiscard]] bool found_valid() const { return best_ && trials_[best_->chosen_trial].valid; }
-
-  // Per orientation of `orientations` (run as fallbacks or not): did it stop at a sharp fold?
-  [[nodiscard]] std::vector<bool> stopped_at_folds(const std::vector<Orientation>& orientations,
-                                                   bool fallback) const {
+  // Every orientation given, in order; those `only` selects (by index) when given. Returns,
+  // per orientation, whether it stopped at a sharp fold.
+  std::vector<bool> run_all(const std::vector<Orientation>& orientations,
+                            const DecomposeOptions& options, const Progress& progress,
+                            const std::vector<bool>& only = {}) {
     std::vector<bool> folded(orientations.size(), false);
     for (std::size_t i = 0; i < orientations.size(); ++i) {
-      for (std::size_t t = 0; t < trials_.size(); ++t) {
-        if (trials_[t].fallback == fallback && trials_[t].rotation == orientations[i].rotation)
-          folded[i] = fold_[t];
-      }
+      if (!only.empty() && !only[i]) continue;
+      folded[i] = run(orientations[i], options,
+                      prefixed_progress(progress, "orientation", i, orientations.size()), false);
     }
     return folded;
   }
+
+  // The fallbacks, in order, until one gives a valid result; those `only` selects when given.
+  // Returns, per fallback, whether it stopped at a sharp fold.
+  std::vector<bool> run_until_valid(const std::vector<Orientation>& fallbacks,
+                                    const DecomposeOptions& options, const Progress& progress,
+                                    const std::vector<bool>& only = {}) {
+    std::vector<bool> folded(fallbacks.size(), false);
+    for (std::size_t i = 0; i < fallbacks.size() && !found_valid(); ++i) {
+      if (!only.empty() && !only[i]) continue;
+      const bool input_frame = is_identity(fallbacks[i].rotation);
+      folded[i] =
+          run(fallbacks[i], options,
+              prefixed(progress, concat("fallback orientation ", i + 1, " of ", fallbacks.size(),
+                                        input_frame ? " (input frame)" : "", ": ")),
+              true);
+    }
+    return folded;
+  }
+
+  [[nodiscard]] bool found_valid() const { return best_ && trials_[best_->chosen_trial].valid; }
 
   // The next error recorded, if any, is the one reported instead of the first so far.
   void report_next_error() { replace_error_ = true; }
@@ -1077,10 +1073,10 @@ class OrientationSearch {
   }
 
  private:
-  void run(const Orientation& orientation, const DecomposeOptions& options,
+  // Whether it stopped at a sharp fold.
+  bool run(const Orientation& orientation, const DecomposeOptions& options,
            const Progress& progress, bool fallback) {
     const auto start = std::chrono::steady_clock::now();
-    bool fold = false;
     try {
       Decomposition d = decompose_blunting_folds(input_, orientation, options, progress, counter_,
                                                  smoothed_input_);
@@ -1092,15 +1088,14 @@ class OrientationSearch {
         best_->chosen_trial = static_cast<int>(trials_.size()) - 1;
       }
     } catch (const UnseedableFacesError& error) {
-      fold = true;
       record(orientation, fallback, seconds_since(start), error.what());
+      return true;
     } catch (const InputError& error) {
       record(orientation, fallback, seconds_since(start), error.what());
     } catch (const SolverError& error) {
       record(orientation, fallback, seconds_since(start), error.what());
     }
-    fold_.resize(trials_.size(), false);
-    fold_.back() = fold;
+    return false;
   }
 
   void record(const Orientation& orientation, bool fallback, double seconds, const char* what) {
@@ -1115,7 +1110,6 @@ class OrientationSearch {
   std::vector<StageTiming> timings_;
   std::optional<Decomposition> best_;
   std::vector<OrientationTrial> trials_;
-  std::vector<bool> fold_;  // per trial: stopped at a sharp fold
   std::exception_ptr first_error_;
   bool replace_error_ = false;
 };
@@ -1156,11 +1150,10 @@ Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
   // when none is valid are the frames that stopped at a fold tried again, blunting it.
   OrientationSearch search(input, counter, smoothed_input, orient_record.timings);
   const DecomposeOptions unblunted = without_blunting(options);
-  search.run_all(plan.tried, unblunted, progress);
-  search.run_until_valid(plan.fallbacks, unblunted, progress);
+  const std::vector<bool> tried_folds = search.run_all(plan.tried, unblunted, progress);
+  const std::vector<bool> fallback_folds =
+      search.run_until_valid(plan.fallbacks, unblunted, progress);
   if (!search.found_valid() && options.blunt.rounds > 0) {
-    const std::vector<bool> tried_folds = search.stopped_at_folds(plan.tried, false);
-    const std::vector<bool> fallback_folds = search.stopped_at_folds(plan.fallbacks, true);
     search.report_next_error();
     search.run_all(plan.tried, options, progress, tried_folds);
     search.run_until_valid(plan.fallbacks, options, progress, fallback_folds);
