@@ -838,6 +838,18 @@ TEST(Repair, RepairSolidFixesOnlyWhatTheModeAllows) {
 
 // ---- loading ----------------------------------------------------------------------------
 
+// The message of the InputError load_solid throws for `path` (a test failure, and "", when it
+// loads instead).
+std::string load_error(const fs::path& path, const LoadOptions& options = {}) {
+  try {
+    load_solid(path, options);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << path << " loaded; expected an InputError";
+  return {};
+}
+
 TEST(LoadSolid, RepairsAndReportsOrRejectsNamingTheFile) {
   const fs::path dir = test::scratch_dir("mesh-load-solid");
   write_mesh(inverted(cube()), dir / "inverted.off");
@@ -846,26 +858,18 @@ TEST(LoadSolid, RepairsAndReportsOrRejectsNamingTheFile) {
   EXPECT_TRUE(loaded.check.usable());
   EXPECT_GT(signed_volume(loaded.mesh), 0.0);
 
-  try {
-    load_solid(dir / "inverted.off", {RepairMode::strict});
-    FAIL() << "strict mode must not fix the orientation";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("inverted.off: 1 component is oriented inward"),
-              std::string::npos)
-        << e.what();
-  }
+  // Strict mode must not fix the orientation.
+  const std::string inward = load_error(dir / "inverted.off", {RepairMode::strict});
+  EXPECT_NE(inward.find("inverted.off: 1 component is oriented inward"), std::string::npos)
+      << inward;
 
   Mesh open = cube();
   open.faces.resize(10);
   write_mesh(open, dir / "open.stl");
-  try {
-    load_solid(dir / "open.stl");
-    FAIL() << "an open mesh must be rejected";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("open.stl: not a closed 2-manifold: 4 boundary edges"),
-              std::string::npos)
-        << e.what();
-  }
+  const std::string open_error = load_error(dir / "open.stl");
+  EXPECT_NE(open_error.find("open.stl: not a closed 2-manifold: 4 boundary edges"),
+            std::string::npos)
+      << open_error;
 }
 
 // Closed parts pushed into each other (a figure whose arms are separate shells): the solid
@@ -880,16 +884,12 @@ TEST(LoadSolid, IntersectingPartsAreUnited) {
   ASSERT_EQ(loaded.check.components.size(), 1U);
   EXPECT_NEAR(signed_volume(loaded.mesh), 1.875, 1e-12);
 
+  // Strict loading, and loading told not to unite, refuse the parts.
   for (const LoadOptions& options :
        {LoadOptions{.repair = RepairMode::strict}, LoadOptions{.unite_parts = false}}) {
-    try {
-      load_solid(path, options);
-      FAIL() << "strict loading, or loading told not to unite, must refuse the parts";
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("components 1 and 2 intersect each other"),
-                std::string::npos)
-          << e.what();
-    }
+    const std::string message = load_error(path, options);
+    EXPECT_NE(message.find("components 1 and 2 intersect each other"), std::string::npos)
+        << message;
   }
 }
 
@@ -897,17 +897,11 @@ TEST(LoadSolid, IntersectingPartsAreUnited) {
 TEST(LoadSolid, PartsWhoseUnionIsPinchedAreRefusedSayingSo) {
   const fs::path path = test::scratch_dir("mesh-load-pinched") / "touching.obj";
   write_mesh(combined(cube(), cube(Vec3(1, 1, -0.5))), path);
-  try {
-    load_solid(path);
-    FAIL() << "parts touching along an edge must be refused";
-  } catch (const InputError& e) {
-    const std::string message = e.what();
-    EXPECT_NE(message.find("components 1 and 2 intersect each other"), std::string::npos)
-        << message;
-    EXPECT_NE(message.find("tried here: their exact union is no closed 2-manifold solid"),
-              std::string::npos)
-        << message;
-  }
+  const std::string message = load_error(path);
+  EXPECT_NE(message.find("components 1 and 2 intersect each other"), std::string::npos) << message;
+  EXPECT_NE(message.find("tried here: their exact union is no closed 2-manifold solid"),
+            std::string::npos)
+      << message;
 }
 
 TEST(UniteParts, EachGroupOfIntersectingPartsBecomesOneAndTheOthersStay) {
