@@ -104,10 +104,40 @@ TEST(CliDecompose, PartsThatPassThroughEachOtherAreDecomposedAsTheirUnion) {
   const auto result = run_cli(
       {"decompose", input.string(), "-o", (dir / "again").string(), "-q", "--candidate-sets", "2"});
   ASSERT_EQ(result.exit_code, 0) << result.err;
-  EXPECT_NE(result.err.find("warning: 3 closed parts of the input pass through each other: "
-                            "they were replaced by their exact union"),
+  EXPECT_NE(result.err.find("warning: 3 closed parts of the input touch or pass through each "
+                            "other: they were replaced by their exact union"),
             std::string::npos)
       << result.err;
+}
+
+// A ball of voxels, each a cube of its own that shares its corners with its neighbours, the
+// sides split along one diagonal or the other by the parity of x: the walls between cubes of
+// one x layer cancel, the layers (touching face to face on other triangles) are united.
+TEST(CliDecompose, AModelOfTouchingVoxelsIsDecomposedAsOneSolid) {
+  const fs::path dir = test::scratch_dir("cli_decompose_voxels");
+  Mesh voxels;
+  int cells = 0;
+  for (int x = -3; x < 3; ++x) {
+    for (int y = -3; y < 3; ++y) {
+      for (int z = -3; z < 3; ++z) {
+        const Vec3 lo(x, y, z);
+        if ((lo + Vec3::Constant(0.5)).norm() > 2.4) continue;
+        ++cells;
+        voxels = test::combined(
+            std::move(voxels),
+            x % 2 == 0 ? test::cube(lo) : test::box_mesh_other_diagonals(lo, lo + Vec3::Ones()));
+      }
+    }
+  }
+  const fs::path input = dir / "voxels.obj";
+  write_mesh(voxels, input);
+  const json manifest = decompose_and_validate(input, dir / "out", {});
+  EXPECT_GT(manifest["input_repairs"]["opposite_faces_removed"].get<int>(), 0);
+  EXPECT_GT(manifest["input_repairs"]["parts_united"].get<int>(), 1);
+  double volume = 0.0;
+  for (const json& block : manifest["blocks"]) volume += block["volume"].get<double>();
+  EXPECT_NEAR(volume, cells, 1e-9 * cells);
+  EXPECT_LE(manifest["figures"]["blocks"].get<int>(), 6);
 }
 
 TEST(CliDecompose, ResultDoesNotDependOnTheThreadCount) {

@@ -22,6 +22,7 @@
 #include "hfb/mesh/io.hpp"
 #include "hfb/mesh/load.hpp"
 #include "hfb/mesh/repair.hpp"
+#include "hfb/mesh/separate.hpp"
 #include "hfb/mesh/triangulate.hpp"
 #include "hfb/mesh/unite.hpp"
 
@@ -42,6 +43,7 @@ Mesh tetrahedron() {
   return m;
 }
 
+using test::box_mesh_other_diagonals;
 using test::combined;
 using test::cube;
 using test::inverted;
@@ -902,6 +904,67 @@ TEST(LoadSolid, PartsWhoseUnionIsPinchedAreRefusedSayingSo) {
   EXPECT_NE(message.find("tried here: their exact union is no closed 2-manifold solid"),
             std::string::npos)
       << message;
+}
+
+// Parts laid against each other that share the corners where they touch (voxels, bodies of an
+// assembly): once coincident vertices are merged, four faces meet at each edge of the contact.
+TEST(Repair, AFaceAndItsReverseGoAsTheWallBetweenPartsThatTouch) {
+  Mesh mesh = combined(cube(), cube(Vec3(1, 0, 0)));
+  const RepairReport report = repair_solid(mesh);
+  EXPECT_EQ(report.opposite_faces_removed, 4);  // the two triangles of the shared side, twice
+  const SolidCheck check = check_solid(mesh);
+  EXPECT_TRUE(check.usable());
+  ASSERT_EQ(check.components.size(), 1U);
+  EXPECT_NEAR(signed_volume(mesh), 2.0, 1e-12);
+
+  Mesh strict = combined(cube(), cube(Vec3(1, 0, 0)));
+  EXPECT_EQ(repair_solid(strict, RepairMode::strict).opposite_faces_removed, 0);
+  EXPECT_GT(check_solid(strict).non_manifold_edges, 0);
+}
+
+TEST(SeparateTouchingParts, FacesAroundASharedEdgePairUpByTheSolidBetweenThem) {
+  // The shared side is split along different diagonals, so no face cancels another.
+  Mesh mesh = combined(cube(), box_mesh_other_diagonals(Vec3(1, 0, 0), Vec3(2, 1, 1)));
+  repair_solid(mesh);
+  ASSERT_EQ(check_solid(mesh).non_manifold_edges, 4);
+
+  const SeparatedParts separated = separate_touching_parts(mesh);
+  EXPECT_EQ(separated.edges_separated, 4);
+  EXPECT_EQ(separated.vertices_copied, 4);
+  EXPECT_EQ(separated.mesh.faces.size(), mesh.faces.size());
+  const SolidCheck check = check_solid(separated.mesh);
+  EXPECT_TRUE(check.closed_manifold());
+  ASSERT_EQ(check.components.size(), 2U);
+  for (const ComponentCheck& part : check.components) EXPECT_NEAR(part.signed_volume, 1.0, 1e-12);
+  ASSERT_TRUE(parts_can_be_united(check));
+  const std::optional<UnitedParts> united = unite_intersecting_parts(separated.mesh, check);
+  ASSERT_TRUE(united);
+  EXPECT_EQ(united->check.components.size(), 1U);
+  EXPECT_NEAR(signed_volume(united->mesh), 2.0, 1e-12);
+}
+
+// Four cubes in a square, each side split unlike its neighbour's, listed so that the first two
+// touch along an edge only: that pair has no 2-manifold union, the square has.
+TEST(LoadSolid, PartsThatTouchFaceToFaceAreUnitedAndAnEdgeContactIsRefused) {
+  const fs::path dir = test::scratch_dir("mesh-load-touching");
+  Mesh square = combined(cube(), cube(Vec3(1, 1, 0)));
+  square = combined(std::move(square), box_mesh_other_diagonals(Vec3(1, 0, 0), Vec3(2, 1, 1)));
+  square = combined(std::move(square), box_mesh_other_diagonals(Vec3(0, 1, 0), Vec3(1, 2, 1)));
+  write_mesh(square, dir / "square.obj");
+  const LoadedMesh loaded = load_solid(dir / "square.obj");
+  EXPECT_EQ(loaded.report.parts_united, 4);
+  EXPECT_TRUE(loaded.check.usable());
+  ASSERT_EQ(loaded.check.components.size(), 1U);
+  EXPECT_NEAR(signed_volume(loaded.mesh), 4.0, 1e-12);
+
+  write_mesh(combined(cube(), cube(Vec3(1, 1, 0))), dir / "diagonal.obj");
+  const std::string message = load_error(dir / "diagonal.obj");
+  EXPECT_NE(message.find("1 non-manifold edge"), std::string::npos) << message;
+  EXPECT_NE(message.find("tried here: their exact union is no closed 2-manifold solid"),
+            std::string::npos)
+      << message;
+  EXPECT_NE(load_error(dir / "square.obj", {.repair = RepairMode::strict}).find("non-manifold"),
+            std::string::npos);
 }
 
 TEST(UniteParts, EachGroupOfIntersectingPartsBecomesOneAndTheOthersStay) {

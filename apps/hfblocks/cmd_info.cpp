@@ -23,8 +23,9 @@ void add_info_command(CLI::App& root, int& exit_status) {
   CLI::App* command = root.add_subcommand(
       "info",
       "Read a mesh (.obj, .off, .stl, .ply), fix harmless defects (unreferenced or duplicate "
-      "vertices, degenerate faces, inward orientation; closed parts that pass through each "
-      "other are united) and print faces, vertices, components, genus, bounding box, area, "
+      "vertices, degenerate faces, inward orientation; closed parts that touch or pass "
+      "through each other are united) and print faces, vertices, components, genus, bounding box, "
+      "area, "
       "volume and what was fixed. Exits 3 when the mesh does not bound a usable solid (open, "
       "non-manifold, self-intersecting, nested...).");
   auto arguments = std::make_shared<InfoArguments>();

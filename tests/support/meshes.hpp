@@ -22,6 +22,21 @@ inline Mesh box_mesh(const Vec3& lo, const Vec3& hi) {
   return m;
 }
 
+/// The box of box_mesh with each side split along its other diagonal: beside a box_mesh, the
+/// two share corners but no triangle.
+inline Mesh box_mesh_other_diagonals(const Vec3& lo, const Vec3& hi) {
+  Mesh m = box_mesh(lo, hi);
+  // Each side as an outward cycle a-b-c-d; box_mesh splits it into a-b-d and b-c-d.
+  const int sides[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  m.faces.clear();
+  for (const auto& s : sides) {
+    m.faces.push_back({s[0], s[1], s[2]});
+    m.faces.push_back({s[0], s[2], s[3]});
+  }
+  return m;
+}
+
 /// Axis-aligned cube [lo, lo + size]^3, as box_mesh.
 inline Mesh cube(const Vec3& lo = Vec3::Zero(), double size = 1.0) {
   return box_mesh(lo, lo + Vec3::Constant(size));

@@ -45,7 +45,8 @@ Decomposition decompose_and_write(const Mesh& mesh, const std::string& input_lab
 
 std::string union_note(const LoadedMesh& loaded) {
   return std::to_string(loaded.report.parts_united) +
-         " closed parts of the input pass through each other: they were replaced by their exact "
+         " closed parts of the input touch or pass through each other: they were replaced by their "
+         "exact "
          "union, and the blocks are those of the united solid (`hfblocks info` shows it; "
          "unite them yourself to choose otherwise)";
 }

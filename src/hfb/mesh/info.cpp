@@ -47,8 +47,11 @@ std::string fixed_text(const RepairReport& fixed) {
       "unreferenced vertices removed");
   add(fixed.duplicate_vertices_merged, "duplicate vertex merged", "duplicate vertices merged");
   add(fixed.degenerate_faces_removed, "degenerate face removed", "degenerate faces removed");
+  add(fixed.opposite_faces_removed, "face between touching parts removed",
+      "faces between touching parts removed");
   add(fixed.components_flipped, "inward component flipped", "inward components flipped");
-  add(fixed.parts_united, "intersecting part united", "intersecting parts united");
+  add(fixed.parts_united, "touching or intersecting part united",
+      "touching or intersecting parts united");
   return text;
 }
 
@@ -144,6 +147,7 @@ nlohmann::json to_json(const RepairReport& fixed) {
           {"unreferenced_vertices_removed", fixed.unreferenced_vertices_removed},
           {"duplicate_vertices_merged", fixed.duplicate_vertices_merged},
           {"degenerate_faces_removed", fixed.degenerate_faces_removed},
+          {"opposite_faces_removed", fixed.opposite_faces_removed},
           {"components_flipped", fixed.components_flipped},
           {"parts_united", fixed.parts_united}};
 }

@@ -2,10 +2,27 @@
 
 #include "hfb/core/error.hpp"
 #include "hfb/mesh/io.hpp"
+#include "hfb/mesh/separate.hpp"
 #include "hfb/mesh/triangulate.hpp"
 #include "hfb/mesh/unite.hpp"
 
 namespace hfb {
+namespace {
+
+// Parts that touch at shared edges or vertices, each given its own vertices, so that they can be
+// united like parts that pass through each other; `mesh` and `check` are left as they are
+// when that does not give parts to unite.
+void separate_touching(Mesh& mesh, SolidCheck& check) {
+  if (check.non_manifold_edges == 0 && check.non_manifold_vertices == 0) return;
+  SeparatedParts separated = separate_touching_parts(mesh);
+  if (separated.vertices_copied == 0) return;
+  SolidCheck separated_check = check_solid(separated.mesh);
+  if (!parts_can_be_united(separated_check)) return;
+  mesh = std::move(separated.mesh);
+  check = std::move(separated_check);
+}
+
+}  // namespace
 
 LoadedMesh load_solid(const std::filesystem::path& path, const LoadOptions& options) {
   const PolygonSoup soup = read_polygon_soup(path);
@@ -19,16 +36,20 @@ LoadedMesh load_solid(const std::filesystem::path& path, const LoadOptions& opti
   loaded.report = repair_solid(loaded.mesh, options.repair);
   loaded.report.polygons_triangulated = triangulated;
   loaded.check = check_solid(loaded.mesh);
-  if (!loaded.check.usable() && options.repair == RepairMode::fix_harmless && options.unite_parts &&
-      parts_can_be_united(loaded.check)) {
-    if (std::optional<UnitedParts> united = unite_intersecting_parts(loaded.mesh, loaded.check)) {
-      loaded.mesh = std::move(united->mesh);
-      loaded.report.parts_united = united->parts_united;
-      loaded.check = std::move(united->check);
-    } else {
-      throw InputError(path.string() + ": " + describe_problems(loaded.check) +
-                       " (tried here: their exact union is no closed 2-manifold solid, as when "
-                       "parts touch along an edge or at a point)");
+  const bool unite = options.repair == RepairMode::fix_harmless && options.unite_parts;
+  if (!loaded.check.usable() && unite) {
+    const SolidCheck as_read = loaded.check;
+    separate_touching(loaded.mesh, loaded.check);
+    if (parts_can_be_united(loaded.check)) {
+      if (std::optional<UnitedParts> united = unite_intersecting_parts(loaded.mesh, loaded.check)) {
+        loaded.mesh = std::move(united->mesh);
+        loaded.report.parts_united = united->parts_united;
+        loaded.check = std::move(united->check);
+      } else {
+        throw InputError(path.string() + ": " + describe_problems(as_read) +
+                         " (tried here: their exact union is no closed 2-manifold solid, as when "
+                         "parts touch along an edge or at a point)");
+      }
     }
   }
   if (!loaded.check.usable())

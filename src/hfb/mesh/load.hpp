@@ -13,8 +13,9 @@ namespace hfb {
 struct LoadOptions {
   /// fix_harmless (default) or strict (fix nothing but coincident and unused vertices).
   RepairMode repair = RepairMode::fix_harmless;
-  /// With fix_harmless: closed, outward parts that pass through each other (and nothing else
-  /// wrong) are replaced by their exact union (unite.hpp) rather than refused.
+  /// With fix_harmless: closed, outward parts that pass through each other or touch at shared
+  /// edges (separate.hpp), and nothing else wrong, are replaced by their exact union
+  /// (unite.hpp) rather than refused.
   bool unite_parts = true;
 };
 

@@ -1,6 +1,7 @@
 #include "hfb/mesh/repair.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <cstdint>
 #include <map>
@@ -61,12 +62,24 @@ std::vector<int> self_cancelling(const Mesh& mesh, std::vector<int> candidates) 
   }
 }
 
+// Removes the faces `remove` marks, keeping the others in order. Returns how many.
+int remove_faces(Mesh& mesh, const std::vector<bool>& remove) {
+  std::vector<Triangle> kept;
+  kept.reserve(mesh.faces.size());
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+    if (!remove[f]) kept.push_back(mesh.faces[f]);
+  }
+  const auto removed = static_cast<int>(mesh.faces.size() - kept.size());
+  mesh.faces = std::move(kept);
+  return removed;
+}
+
 }  // namespace
 
 bool RepairReport::nothing_fixed() const {
   return polygons_triangulated == 0 && unreferenced_vertices_removed == 0 &&
          duplicate_vertices_merged == 0 && degenerate_faces_removed == 0 &&
-         components_flipped == 0 && parts_united == 0;
+         opposite_faces_removed == 0 && components_flipped == 0 && parts_united == 0;
 }
 
 int remove_unreferenced_vertices(Mesh& mesh) {
@@ -238,14 +251,26 @@ int remove_degenerate_faces(Mesh& mesh) {
   for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f)
     remove[f] = topology::has_repeated_index(mesh.faces[f]);
   for (int f : cancelling_zero_area_faces(mesh)) remove[f] = true;
-  std::vector<Triangle> kept;
-  kept.reserve(mesh.faces.size());
-  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
-    if (!remove[f]) kept.push_back(mesh.faces[f]);
+  return remove_faces(mesh, remove);
+}
+
+int remove_opposite_faces(Mesh& mesh) {
+  // Faces by their vertices in ascending order; the parity of the permutation is the face's
+  // orientation relative to that order.
+  std::map<std::array<int, 3>, std::array<std::vector<int>, 2>> by_vertices;
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+    const Triangle& t = mesh.faces[f];
+    const int first = static_cast<int>(std::min_element(t.begin(), t.end()) - t.begin());
+    const int b = t[(first + 1) % 3];
+    const int c = t[(first + 2) % 3];
+    by_vertices[{t[first], std::min(b, c), std::max(b, c)}][b < c ? 0 : 1].push_back(f);
   }
-  const auto removed = static_cast<int>(mesh.faces.size() - kept.size());
-  mesh.faces = std::move(kept);
-  return removed;
+  std::vector<bool> remove(mesh.faces.size(), false);
+  for (const auto& [vertices, ways] : by_vertices) {
+    const std::size_t pairs = std::min(ways[0].size(), ways[1].size());
+    for (std::size_t i = 0; i < pairs; ++i) remove[ways[0][i]] = remove[ways[1][i]] = true;
+  }
+  return remove_faces(mesh, remove);
 }
 
 int orient_outward(Mesh& mesh) {
@@ -285,6 +310,7 @@ RepairReport repair_solid(Mesh& mesh, RepairMode mode) {
   report.duplicate_vertices_merged = merge_duplicate_vertices(mesh);
   if (mode == RepairMode::strict) return report;
   report.degenerate_faces_removed = remove_degenerate_faces(mesh);
+  report.opposite_faces_removed = remove_opposite_faces(mesh);
   report.unreferenced_vertices_removed += remove_unreferenced_vertices(mesh);
   report.components_flipped = orient_outward(mesh);
   return report;

@@ -25,8 +25,10 @@ struct RepairReport {
   int unreferenced_vertices_removed = 0;  ///< vertices no face uses
   int duplicate_vertices_merged = 0;      ///< vertices equal to an earlier one, merged into it
   int degenerate_faces_removed = 0;       ///< repeated-vertex or zero-area faces removed
-  int components_flipped = 0;             ///< closed components turned from inward to outward
-  int parts_united = 0;  ///< intersecting components replaced by their union (load_solid)
+  int opposite_faces_removed =
+      0;                       ///< faces removed with their reverse (walls between touching parts)
+  int components_flipped = 0;  ///< closed components turned from inward to outward
+  int parts_united = 0;        ///< touching or intersecting components replaced by their union
 
   [[nodiscard]] bool nothing_fixed() const;
 };
@@ -72,6 +74,13 @@ int flip_thin_faces(Mesh& mesh, const std::function<bool(const Mesh&, const Tria
 /// a face and its reverse do: removing them all takes both faces off every edge they touch, so
 /// the mesh is never opened. Sorted indices.
 std::vector<int> cancelling_zero_area_faces(const Mesh& mesh);
+
+/// Removes each face together with a reverse of it (the same three vertices in the opposite
+/// order), as where two parts touch face to face and share the corners there: the wall between
+/// them. The solid is unchanged (the two faces bound nothing between them, and every edge keeps
+/// as many faces running each way as before), and the touching parts become one. Returns how
+/// many faces were removed (twice the pairs).
+int remove_opposite_faces(Mesh& mesh);
 
 /// Removes faces with a repeated vertex (their edges cancel) and sets of zero-area faces whose
 /// edges cancel each other (exact test), so that no edge loses a face it was paired with:

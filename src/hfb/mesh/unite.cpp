@@ -76,30 +76,37 @@ void append(Mesh& to, const Mesh& part) {
 
 }  // namespace
 
+// The union of two parts, or nullopt when CGAL cannot make it a 2-manifold or refuses them.
+std::optional<cgal::ExactMesh> united_pair(cgal::ExactMesh& a, cgal::ExactMesh& b) {
+  cgal::ExactMesh united;
+  try {
+    if (!CGAL::Polygon_mesh_processing::corefine_and_compute_union(a, b, united))
+      return std::nullopt;
+  } catch (const std::exception&) {  // CGAL's precondition failures on degenerate input
+    return std::nullopt;
+  }
+  return united;
+}
+
 // United in pairs, then pairs of those, and so on: each face takes part in about
-// log2(parts) unions, where uniting one part at a time would corefine the whole each time.
+// log2(parts) unions, where uniting one part at a time would corefine the whole each time. Two
+// neighbours in the list may touch along an edge only (two voxels on a diagonal), which no
+// 2-manifold holds though the whole union may: such a pair is not united on that level, and
+// each of them goes on to be paired with another. A level that unites nothing ends the search.
 std::optional<Mesh> exact_union(const std::vector<const Mesh*>& parts) {
   std::vector<cgal::ExactMesh> level;
   level.reserve(parts.size());
   for (const Mesh* part : parts) level.push_back(cgal::to_surface_mesh<cgal::ExactMesh>(*part));
   while (level.size() > 1) {
     std::vector<cgal::ExactMesh> next;
-    for (std::size_t i = 0; i < level.size(); i += 2) {
-      if (i + 1 == level.size()) {
-        next.push_back(std::move(level[i]));
-        continue;
-      }
-      cgal::ExactMesh united;
-      try {
-        if (!CGAL::Polygon_mesh_processing::corefine_and_compute_union(level[i], level[i + 1],
-                                                                       united)) {
-          return std::nullopt;
-        }
-      } catch (const std::exception&) {  // CGAL's precondition failures on degenerate input
-        return std::nullopt;
-      }
-      next.push_back(std::move(united));
+    std::size_t i = 0;
+    while (i < level.size()) {
+      std::optional<cgal::ExactMesh> united;
+      if (i + 1 < level.size()) united = united_pair(level[i], level[i + 1]);
+      next.push_back(united ? std::move(*united) : std::move(level[i]));
+      i += united ? 2 : 1;
     }
+    if (next.size() == level.size()) return std::nullopt;
     level = std::move(next);
   }
   return cgal::from_surface_mesh(level.front());
