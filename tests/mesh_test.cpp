@@ -959,7 +959,9 @@ TEST(LoadSolid, PartsThatTouchFaceToFaceAreUnitedAndAnEdgeContactIsRefused) {
 
   write_mesh(combined(cube(), cube(Vec3(1, 1, 0))), dir / "diagonal.obj");
   const std::string message = load_error(dir / "diagonal.obj");
-  EXPECT_NE(message.find("1 non-manifold edge"), std::string::npos) << message;
+  EXPECT_NE(message.find("1 non-manifold edge, 2 non-manifold vertices (the first at (1, 1, 0.5))"),
+            std::string::npos)
+      << message;
   EXPECT_NE(message.find("tried here: their exact union is no closed 2-manifold solid"),
             std::string::npos)
       << message;

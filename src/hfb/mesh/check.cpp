@@ -1,9 +1,11 @@
 #include "hfb/mesh/check.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <numeric>
+#include <sstream>
 
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Side_of_triangle_mesh.h>
@@ -80,6 +82,18 @@ ManifoldDefects defects_of(const EdgeTable& edges, const std::vector<bool>& pinc
   defects.non_manifold_vertices =
       static_cast<int>(std::count(pinched.begin(), pinched.end(), true));
   return defects;
+}
+
+std::optional<Vec3> first_defect_point(const Mesh& mesh, const EdgeTable& edges,
+                                       const std::vector<bool>& pinched) {
+  for (int e = 0; e < edges.edge_count(); ++e) {
+    if (edges.is_manifold_edge(e)) continue;
+    const std::uint64_t key = edges.uses[edges.group_starts[e]].key;
+    return (mesh.vertices[key >> 32] + mesh.vertices[key & 0xffffffffU]) / 2.0;
+  }
+  const auto vertex = std::find(pinched.begin(), pinched.end(), true);
+  if (vertex == pinched.end()) return std::nullopt;
+  return mesh.vertices[vertex - pinched.begin()];
 }
 
 // Each component's edges, and whether they all are manifold.
@@ -277,6 +291,7 @@ SolidCheck check_solid(const Mesh& mesh) {
   count_component_edges(edges, components, check, component_closed);
   const std::vector<bool> pinched = non_manifold_vertices(mesh, edges);
   static_cast<ManifoldDefects&>(check) = defects_of(edges, pinched);
+  check.first_defect_at = first_defect_point(mesh, edges, pinched);
   for (int f = 0; f < check.faces; ++f) {
     const int c = components.of_face[f];
     if (c >= 0 &&
@@ -318,10 +333,19 @@ std::string describe_problems(const SolidCheck& check) {
     std::vector<std::string> remedies;
     if (check.boundary_edges > 0) remedies.emplace_back("close the holes");
     if (check.non_manifold_edges > 0 || check.non_manifold_vertices > 0) {
-      remedies.emplace_back("separate or unite the parts that touch");
+      remedies.emplace_back(
+          "separate or unite the parts that touch (parts that meet only along an edge or at a "
+          "point, as voxels on a diagonal, must be joined by more or moved apart)");
     }
     if (check.misoriented_edges > 0) remedies.emplace_back("orient the faces consistently");
-    problems.push_back("not a closed 2-manifold: " + join(counts, ", ") + "; " +
+    std::string where;
+    if (check.first_defect_at) {
+      const Vec3& p = *check.first_defect_at;
+      std::ostringstream text;
+      text << " (the first at (" << p.x() << ", " << p.y() << ", " << p.z() << "))";
+      where = text.str();
+    }
+    problems.push_back("not a closed 2-manifold: " + join(counts, ", ") + where + "; " +
                        join(remedies, ", ") + " or remesh");
   }
   if (check.closed_manifold() && !check.intersections_tested) {

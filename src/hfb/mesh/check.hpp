@@ -59,6 +59,9 @@ struct SolidCheck : ManifoldDefects {
   int faces = 0;
   int vertices = 0;          ///< vertices used by faces
   int degenerate_faces = 0;  ///< faces with a repeated vertex or zero area (exact test)
+  /// Where the first manifold defect lies (model units): the midpoint of the first boundary,
+  /// non-manifold or misoriented edge, else the first non-manifold vertex; none without one.
+  std::optional<Vec3> first_defect_at;
   /// Ordered by their first face; faces with a repeated vertex belong to none.
   std::vector<ComponentCheck> components;
   /// Intersections and nesting are tested on closed 2-manifolds only (they are meaningless
