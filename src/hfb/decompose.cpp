@@ -859,18 +859,22 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
     }
     adopt(runs[k], surface->mesh, solid, d);
     d.chosen_candidate_set = k;
-    if (smoothing) {
+    // With smoothing, the blocks of the smoothed surface are validated first: restoration only
+    // moves the surface back towards the input where the blocks stay valid, and falls back on
+    // these blocks, so it is run for valid ones only (on a blunted surface whose blocks fail,
+    // every set's rounds would fail too, at several validations each).
+    const auto validate = [&](const char* which) {
+      d.validation =
+          validate_blocks(d.solid, d.blocks, d.input_frame_blocks, options, d.rotation, counter);
+      return concat(d.validation->valid ? "valid" : "INVALID", ": ", d.validation->block_count,
+                    " blocks, ", d.validation->failures.size(), " failures", which,
+                    sets > 1 ? concat(" (candidate set ", k + 1, ")") : "");
+    };
+    stages.run("validate", [&] { return validate(smoothing ? " of the smoothed surface" : ""); });
+    if (smoothing && d.validation->valid) {
+      // A restored round replaces the blocks and their (valid) validation.
       stages.run("restore", [&] { return restore_stage({detailed, working, input}, options, d); });
     }
-    stages.run("validate", [&] {
-      if (!d.validation) {
-        d.validation =
-            validate_blocks(d.solid, d.blocks, d.input_frame_blocks, options, d.rotation, counter);
-      }
-      return concat(d.validation->valid ? "valid" : "INVALID", ": ", d.validation->block_count,
-                    " blocks, ", d.validation->failures.size(), " failures",
-                    sets > 1 ? concat(" (candidate set ", k + 1, ")") : "");
-    });
     validated[k] = 1;
     valid[k] = d.validation->valid ? 1 : 0;
     if (d.validation->valid) break;
