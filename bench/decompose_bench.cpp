@@ -48,6 +48,7 @@ struct Settings {
   int turned = 0;                        ///< generated shapes with random parameters, turned
   int first_turned = 1;                  ///< number (and seed) of the first of them, >= 1
   bool turned_cavities = false;          ///< the turned shapes are shapes with cavities
+  bool turned_unions = false;            ///< the turned shapes are overlapping parts
   double overhang_degrees = 0.0;         ///< --overhang of decompose, degrees [0, 89]
   bool height_limits = true;             ///< false: every run without a height limit
   fs::path hfblocks = HFB_CLI_PATH;      ///< the CLI binary
@@ -306,6 +307,42 @@ TurnedShape draw_shape_with_cavities(hfb::SplitMix64& rng) {
           {{"cavity_radius", draw.real(0.2, 0.85)}, {"subdivisions", draw.integer(1, 3)}}};
 }
 
+// Three numbers from `rng`, each an angle (degrees, a multiple of 90 when `square`) or a
+// rotation angle in [0, 360), as text for parse_rotation.
+std::string draw_angles(hfb::SplitMix64& rng, bool square) {
+  std::ostringstream angles;
+  for (int axis = 0; axis < 3; ++axis) {
+    const auto angle =
+        square ? 90 * static_cast<int>(rng.below(4)) : static_cast<int>(rng.below(360));
+    angles << (axis ? "," : "") << angle;
+  }
+  return angles.str();
+}
+
+// 2 to 4 drawn shapes, each scaled by 0.5 to 1.2, turned (by multiples of 90 degrees in 2 of
+// 5 cases, else at random), moved by up to 0.8 along each axis and written as separate closed
+// parts of one mesh: they overlap or touch, as the shells of a model built from parts do.
+hfb::Mesh draw_union(hfb::SplitMix64& rng, std::string& note) {
+  const int parts = 2 + static_cast<int>(rng.below(3));
+  const bool square = rng.uniform() < 0.4;
+  hfb::Mesh all;
+  for (int i = 0; i < parts; ++i) {
+    const TurnedShape shape = draw_shape(rng);
+    const double scale = 0.5 + 0.7 * rng.uniform();
+    hfb::Vec3 shift;
+    for (int axis = 0; axis < 3; ++axis) shift[axis] = -0.8 + 1.6 * rng.uniform();
+    const std::string angles = draw_angles(rng, square);
+    hfb::Mesh part = hfb::apply_rotation(hfb::shapes::generate_shape(shape.name, shape.parameters),
+                                         hfb::parse_rotation(angles));
+    const auto offset = static_cast<int>(all.vertices.size());
+    for (const hfb::Vec3& v : part.vertices) all.vertices.push_back(scale * v + shift);
+    for (hfb::Triangle t : part.faces)
+      all.faces.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+    note += (i ? " + " : "") + shape.name + " turned " + angles;
+  }
+  return all;
+}
+
 // `s.turned` cases that no model on the project's machine resembles by construction: a
 // generated shape with random parameters, turned by a random rotation in floating point (as a
 // model exported in another frame is), each from its own seed (the case number).
@@ -315,20 +352,27 @@ std::vector<Job> turned_jobs(const Settings& s) {
   std::vector<Job> jobs;
   for (int k = s.first_turned; k < s.first_turned + s.turned; ++k) {
     hfb::SplitMix64 rng(static_cast<std::uint64_t>(k));
+    if (s.turned_unions) {
+      const std::string name = "union " + std::to_string(k);
+      if (!selected(s, name)) continue;
+      Job job{
+          name, folder / ("union-" + std::to_string(k) + ".obj"), std::nullopt, std::nullopt, {}};
+      hfb::write_mesh(draw_union(rng, job.note), job.input);
+      jobs.push_back(std::move(job));
+      continue;
+    }
     const TurnedShape shape = s.turned_cavities ? draw_shape_with_cavities(rng) : draw_shape(rng);
     const std::string name = "turned " + std::to_string(k) + " " + shape.name;
     if (!selected(s, name)) continue;
-    std::ostringstream angles;
-    for (int axis = 0; axis < 3; ++axis)
-      angles << (axis ? "," : "") << static_cast<int>(rng.below(360));
+    const std::string angles = draw_angles(rng, false);
     const fs::path file = folder / (std::to_string(k) + "-" + shape.name + ".obj");
     hfb::write_mesh(hfb::apply_rotation(hfb::shapes::generate_shape(shape.name, shape.parameters),
-                                        hfb::parse_rotation(angles.str())),
+                                        hfb::parse_rotation(angles)),
                     file);
     Job job{name, file, std::nullopt, std::nullopt, {}};
     for (const auto& [key, value] : shape.parameters)
       job.note.append(key).append("=").append(value).append(" ");
-    job.note += "turned " + angles.str();
+    job.note += "turned " + angles;
     jobs.push_back(std::move(job));
   }
   return jobs;
@@ -638,6 +682,10 @@ int run_command_line(int argc, char** argv) {
   app.add_flag("--turned-cavities", s.turned_cavities,
                "The turned shapes are shapes with cavities (hollow box, hollow sphere), drawn "
                "the same way");
+  app.add_flag("--turned-unions", s.turned_unions,
+               "The turned cases are 2 to 4 drawn shapes, scaled, turned and moved into each "
+               "other as separate parts of one mesh (decomposed as their union)")
+      ->excludes("--turned-cavities");
   app.add_option("--overhang", s.overhang_degrees,
                  "decompose --overhang DEG: the overhang allowed (validated with it), [0, 89]; "
                  "shows what the paper's tolerance buys")
