@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <map>
 #include <numeric>
+#include <tuple>
 #include <unordered_map>
 
 #include "hfb/mesh/check.hpp"
@@ -255,20 +256,34 @@ int remove_degenerate_faces(Mesh& mesh) {
 }
 
 int remove_opposite_faces(Mesh& mesh) {
-  // Faces by their vertices in ascending order; the parity of the permutation is the face's
-  // orientation relative to that order.
-  std::map<std::array<int, 3>, std::array<std::vector<int>, 2>> by_vertices;
+  // Each face as its vertices in ascending order and the parity of the permutation that sorts
+  // them (its orientation relative to that order), sorted so that a face and its reverses meet.
+  struct Sorted {
+    std::array<int, 3> vertices;
+    int way;
+    int face;
+    bool operator<(const Sorted& o) const {
+      return std::tie(vertices, way, face) < std::tie(o.vertices, o.way, o.face);
+    }
+  };
+  std::vector<Sorted> sorted;
+  sorted.reserve(mesh.faces.size());
   for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
     const Triangle& t = mesh.faces[f];
     const int first = static_cast<int>(std::min_element(t.begin(), t.end()) - t.begin());
     const int b = t[(first + 1) % 3];
     const int c = t[(first + 2) % 3];
-    by_vertices[{t[first], std::min(b, c), std::max(b, c)}][b < c ? 0 : 1].push_back(f);
+    sorted.push_back({{t[first], std::min(b, c), std::max(b, c)}, b < c ? 0 : 1, f});
   }
+  std::sort(sorted.begin(), sorted.end());
   std::vector<bool> remove(mesh.faces.size(), false);
-  for (const auto& [vertices, ways] : by_vertices) {
-    const std::size_t pairs = std::min(ways[0].size(), ways[1].size());
-    for (std::size_t i = 0; i < pairs; ++i) remove[ways[0][i]] = remove[ways[1][i]] = true;
+  for (std::size_t start = 0, end = 0; start < sorted.size(); start = end) {
+    std::size_t split = start;  // the first face of the group that runs the other way
+    for (end = start; end < sorted.size() && sorted[end].vertices == sorted[start].vertices; ++end)
+      split += sorted[end].way == 0 ? 1 : 0;
+    const std::size_t pairs = std::min(split - start, end - split);
+    for (std::size_t i = 0; i < pairs; ++i)
+      remove[sorted[start + i].face] = remove[sorted[split + i].face] = true;
   }
   return remove_faces(mesh, remove);
 }

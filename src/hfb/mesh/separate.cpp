@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 #include <optional>
 
@@ -36,10 +37,14 @@ int apex_of(const Triangle& t, int p, int q) {
   return t[0];
 }
 
+// The edge's vertices, the smaller index first.
+std::pair<int, int> edge_ends(const topology::EdgeTable& edges, int edge) {
+  const std::uint64_t key = edges.uses[edges.group_starts[edge]].key;
+  return {static_cast<int>(key >> 32), static_cast<int>(key & 0xffffffffU)};
+}
+
 std::vector<Wing> wings_around(const Mesh& mesh, const topology::EdgeTable& edges, int edge) {
-  const auto key = edges.uses[edges.group_starts[edge]].key;
-  const int p = static_cast<int>(key >> 32);
-  const int q = static_cast<int>(key & 0xffffffffU);
+  const auto [p, q] = edge_ends(edges, edge);
   const Vec3 axis = (mesh.vertices[q] - mesh.vertices[p]).normalized();
   std::vector<Wing> wings;
   Vec3 reference = Vec3::Zero();
@@ -67,20 +72,25 @@ bool same_half_plane(const Mesh& mesh, int p, int q, int a, int b) {
 }
 
 // The wings sorted by angle, cut into runs that share a half-plane (cyclically: a run may wrap
-// from the last wings to the first). Per wing, the index of its run.
-std::vector<int> half_plane_runs(const Mesh& mesh, int p, int q, const std::vector<Wing>& wings,
-                                 int& run_count) {
+// from the last wings to the first).
+struct HalfPlaneRuns {
+  std::vector<int> of_wing;  ///< per wing, the index of its run
+  int count = 0;
+};
+
+HalfPlaneRuns half_plane_runs(const Mesh& mesh, int p, int q, const std::vector<Wing>& wings) {
   const int n = static_cast<int>(wings.size());
-  std::vector<int> run(n, 0);
+  HalfPlaneRuns runs{std::vector<int>(n, 0), 0};
+  std::vector<int>& run = runs.of_wing;
   for (int i = 1; i < n; ++i) {
     run[i] = run[i - 1] + (same_half_plane(mesh, p, q, wings[i - 1].apex, wings[i].apex) ? 0 : 1);
   }
-  run_count = run[n - 1] + 1;
-  if (run_count > 1 && same_half_plane(mesh, p, q, wings[n - 1].apex, wings[0].apex)) {
-    for (int i = n - 1; i >= 0 && run[i] == run_count - 1; --i) run[i] = 0;
-    --run_count;
+  runs.count = run[n - 1] + 1;
+  if (runs.count > 1 && same_half_plane(mesh, p, q, wings[n - 1].apex, wings[0].apex)) {
+    for (int i = n - 1; i >= 0 && run[i] == runs.count - 1; --i) run[i] = 0;
+    --runs.count;
   }
-  return run;
+  return runs;
 }
 
 // Pairs of faces (forward, backward) that bound one wedge of the solid around the edge, or
@@ -88,12 +98,9 @@ std::vector<int> half_plane_runs(const Mesh& mesh, int p, int q, const std::vect
 std::optional<std::vector<std::pair<int, int>>> pair_wings(const Mesh& mesh,
                                                            const topology::EdgeTable& edges,
                                                            int edge) {
-  const auto key = edges.uses[edges.group_starts[edge]].key;
-  const int p = static_cast<int>(key >> 32);
-  const int q = static_cast<int>(key & 0xffffffffU);
+  const auto [p, q] = edge_ends(edges, edge);
   const std::vector<Wing> wings = wings_around(mesh, edges, edge);
-  int run_count = 0;
-  const std::vector<int> run = half_plane_runs(mesh, p, q, wings, run_count);
+  const auto [run, run_count] = half_plane_runs(mesh, p, q, wings);
   if (run_count < 2) return std::nullopt;
   // The backward face of each run, which bounds the wedge between it and the run before.
   std::vector<int> backward(run_count, -1);
