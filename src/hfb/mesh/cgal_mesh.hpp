@@ -2,11 +2,11 @@
 // files: CGAL headers are heavy.
 #pragma once
 
+#include <vector>
+
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Surface_mesh.h>
-
-#include <vector>
 
 #include "hfb/mesh/mesh.hpp"
 
@@ -43,7 +43,9 @@ SurfaceMesh to_surface_mesh(const Mesh& mesh, int* skipped_faces = nullptr) {
 /// A coordinate as a double. Exact numbers are rounded from their exact value, so a point that
 /// lies exactly on a plane x = c with c a double gets exactly c (CGAL::to_double on a lazy
 /// exact number only rounds its interval approximation, which breaks that).
-inline double rounded(double x) { return x; }
+inline double rounded(double x) {
+  return x;
+}
 template <class FT>
 double rounded(const FT& x) {
   const std::pair<double, double> bounds = CGAL::to_interval(CGAL::exact(x));
@@ -66,7 +68,8 @@ Mesh from_surface_mesh(const SurfaceMesh& sm) {
   for (auto f : sm.faces()) {
     std::vector<int> loop;
     for (auto v : CGAL::vertices_around_face(sm.halfedge(f), sm)) loop.push_back(index[v.idx()]);
-    for (std::size_t i = 1; i + 1 < loop.size(); ++i) out.faces.push_back({loop[0], loop[i], loop[i + 1]});
+    for (std::size_t i = 1; i + 1 < loop.size(); ++i)
+      out.faces.push_back({loop[0], loop[i], loop[i + 1]});
   }
   return out;
 }
