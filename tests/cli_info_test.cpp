@@ -61,7 +61,8 @@ TEST(CliInfo, PartsThatPassThroughEachOtherAreUnitedAndSaidSo) {
       write_mesh_file("overlapping.obj", combined(cube(), cube(Vec3(0.5, 0.5, 0.5))));
   const test::CliResult text = test::run_cli({"info", path.string()});
   ASSERT_EQ(text.exit_code, 0) << text.err;
-  EXPECT_NE(text.out.find("2 touching or intersecting parts united"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("2 touching or intersecting parts united"), std::string::npos)
+      << text.out;
   EXPECT_NE(text.out.find("1.875 mm^3"), std::string::npos) << text.out;
   const test::CliResult json = test::run_cli({"info", "--json", path.string()});
   ASSERT_EQ(json.exit_code, 0) << json.err;

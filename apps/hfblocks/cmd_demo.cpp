@@ -23,7 +23,8 @@ struct DemoArguments {
 };
 
 void print_stage(const std::string& stage, const std::string& message, double seconds) {
-  if (!message.empty()) std::fprintf(stderr, "%-9s %7.2f s  %s\n", stage.c_str(), seconds, message.c_str());
+  if (!message.empty())
+    std::fprintf(stderr, "%-9s %7.2f s  %s\n", stage.c_str(), seconds, message.c_str());
 }
 
 void run_demo(const DemoArguments& args, int& exit_status) {

@@ -35,9 +35,11 @@ void inflate(Box& box, const std::vector<int>& axes, const Box& outer, Direction
     for (int axis : axes) {
       const double step = std::max(options.min_step, options.growth_rate * box.extent()[axis]);
       const double cap = limits.max_extent(box, axis, d);
-      const double up = std::min({outer.hi[axis], box.hi[axis] + step, within_cap(box.lo[axis], cap, +1)});
+      const double up =
+          std::min({outer.hi[axis], box.hi[axis] + step, within_cap(box.lo[axis], cap, +1)});
       moved = advance_face(box, axis, +1, std::max(up, box.hi[axis]), obstacles) || moved;
-      const double down = std::max({outer.lo[axis], box.lo[axis] - step, within_cap(box.hi[axis], cap, -1)});
+      const double down =
+          std::max({outer.lo[axis], box.lo[axis] - step, within_cap(box.hi[axis], cap, -1)});
       moved = advance_face(box, axis, -1, std::min(down, box.lo[axis]), obstacles) || moved;
     }
   }
