@@ -1,7 +1,6 @@
 #include "hfb/mesh/check.hpp"
 
 #include <algorithm>
-#include <cstdint>
 #include <limits>
 #include <memory>
 #include <numeric>
@@ -46,7 +45,8 @@ std::vector<bool> non_manifold_vertices(const Mesh& mesh, const EdgeTable& edges
     if (edges.group_size(e) != 2) continue;
     const topology::EdgeUse& a = edges.uses[edges.group_starts[e]];
     const topology::EdgeUse& b = edges.uses[edges.group_starts[e] + 1];
-    for (const int v : {static_cast<int>(a.key >> 32), static_cast<int>(a.key & 0xffffffffU)}) {
+    const auto [p, q] = edges.ends(e);
+    for (const int v : {p, q}) {
       const int ca = find_root(corner_parent, 3 * a.face + corner_of(mesh.faces[a.face], v));
       const int cb = find_root(corner_parent, 3 * b.face + corner_of(mesh.faces[b.face], v));
       corner_parent[std::max(ca, cb)] = std::min(ca, cb);
@@ -88,8 +88,8 @@ std::optional<Vec3> first_defect_point(const Mesh& mesh, const EdgeTable& edges,
                                        const std::vector<bool>& pinched) {
   for (int e = 0; e < edges.edge_count(); ++e) {
     if (edges.is_manifold_edge(e)) continue;
-    const std::uint64_t key = edges.uses[edges.group_starts[e]].key;
-    return (mesh.vertices[key >> 32] + mesh.vertices[key & 0xffffffffU]) / 2.0;
+    const auto [p, q] = edges.ends(e);
+    return (mesh.vertices[p] + mesh.vertices[q]) / 2.0;
   }
   const auto vertex = std::find(pinched.begin(), pinched.end(), true);
   if (vertex == pinched.end()) return std::nullopt;

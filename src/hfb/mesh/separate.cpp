@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <numeric>
 #include <optional>
 
@@ -37,14 +36,8 @@ int apex_of(const Triangle& t, int p, int q) {
   return t[0];
 }
 
-// The edge's vertices, the smaller index first.
-std::pair<int, int> edge_ends(const topology::EdgeTable& edges, int edge) {
-  const std::uint64_t key = edges.uses[edges.group_starts[edge]].key;
-  return {static_cast<int>(key >> 32), static_cast<int>(key & 0xffffffffU)};
-}
-
 std::vector<Wing> wings_around(const Mesh& mesh, const topology::EdgeTable& edges, int edge) {
-  const auto [p, q] = edge_ends(edges, edge);
+  const auto [p, q] = edges.ends(edge);
   const Vec3 axis = (mesh.vertices[q] - mesh.vertices[p]).normalized();
   std::vector<Wing> wings;
   Vec3 reference = Vec3::Zero();
@@ -98,7 +91,7 @@ HalfPlaneRuns half_plane_runs(const Mesh& mesh, int p, int q, const std::vector<
 std::optional<std::vector<std::pair<int, int>>> pair_wings(const Mesh& mesh,
                                                            const topology::EdgeTable& edges,
                                                            int edge) {
-  const auto [p, q] = edge_ends(edges, edge);
+  const auto [p, q] = edges.ends(edge);
   const std::vector<Wing> wings = wings_around(mesh, edges, edge);
   const auto [run, run_count] = half_plane_runs(mesh, p, q, wings);
   if (run_count < 2) return std::nullopt;

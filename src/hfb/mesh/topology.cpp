@@ -40,6 +40,11 @@ bool EdgeTable::is_manifold_edge(int edge) const {
   return group_size(edge) == 2 && uses[start].forward != uses[start + 1].forward;
 }
 
+std::pair<int, int> EdgeTable::ends(int edge) const {
+  const std::uint64_t key = uses[group_starts[edge]].key;
+  return {static_cast<int>(key >> 32), static_cast<int>(key & 0xffffffffU)};
+}
+
 EdgeTable build_edge_table(const Mesh& mesh) {
   EdgeTable table;
   table.uses.reserve(3 * mesh.faces.size());

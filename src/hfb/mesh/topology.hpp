@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "hfb/mesh/mesh.hpp"
@@ -36,6 +37,8 @@ struct EdgeTable {
   }
   /// Exactly two faces that run along the edge in opposite directions.
   [[nodiscard]] bool is_manifold_edge(int edge) const;
+  /// The edge's two vertices, the smaller index first.
+  [[nodiscard]] std::pair<int, int> ends(int edge) const;
 };
 
 EdgeTable build_edge_table(const Mesh& mesh);
