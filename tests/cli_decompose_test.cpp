@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hfb/mesh/io.hpp"
+#include "hfb/shapes/shapes.hpp"
 
 #include "support/meshes.hpp"
 #include "support/support.hpp"
@@ -38,7 +39,8 @@ fs::path generate(const std::string& shape, const fs::path& dir) {
 // Decomposes `input` into `outdir`, expects success, and checks the folder is what
 // decomposition.json says and that an independent `hfblocks validate` accepts it.
 json decompose_and_validate(const fs::path& input, const fs::path& outdir,
-                            const std::vector<std::string>& options) {
+                            const std::vector<std::string>& options,
+                            const std::vector<std::string>& validate_options = {}) {
   std::vector<std::string> args = {"decompose", input.string(), "-o", outdir.string(), "-q"};
   args.insert(args.end(), options.begin(), options.end());
   const auto result = run_cli(args);
@@ -55,7 +57,9 @@ json decompose_and_validate(const fs::path& input, const fs::path& outdir,
   EXPECT_EQ(files, static_cast<int>(blocks.size()));
   for (const json& b : blocks) EXPECT_TRUE(fs::exists(outdir / b["file"].get<std::string>()));
 
-  const auto check = run_cli({"validate", input.string(), outdir.string(), "--json"});
+  std::vector<std::string> validate = {"validate", input.string(), outdir.string(), "--json"};
+  validate.insert(validate.end(), validate_options.begin(), validate_options.end());
+  const auto check = run_cli(validate);
   EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
   const json report = json::parse(check.out);
   EXPECT_TRUE(report["valid"].get<bool>());
@@ -138,6 +142,36 @@ TEST(CliDecompose, AModelOfTouchingVoxelsIsDecomposedAsOneSolid) {
   for (const json& block : manifest["blocks"]) volume += block["volume"].get<double>();
   EXPECT_NEAR(volume, cells, 1e-9 * cells);
   EXPECT_LE(manifest["figures"]["blocks"].get<int>(), 6);
+}
+
+// A ball open at the bottom, as a scan often is: refused unless --fill-holes, which closes it
+// and says so; the validator reads the input the same way.
+TEST(CliDecompose, AnOpenModelIsDecomposedOnlyWithFillHoles) {
+  const fs::path dir = test::scratch_dir("cli_decompose_holes");
+  Mesh ball = shapes::sphere({10.0, 3});
+  std::erase_if(ball.faces, [&](const Triangle& t) {
+    return ball.vertices[t[0]].z() + ball.vertices[t[1]].z() + ball.vertices[t[2]].z() < -18.0;
+  });
+  const fs::path input = dir / "open-ball.stl";
+  write_mesh(ball, input);
+  const auto refused = run_cli({"decompose", input.string(), "-o", (dir / "no").string(), "-q"});
+  EXPECT_EQ(refused.exit_code, 3);
+  EXPECT_NE(refused.err.find("--fill-holes"), std::string::npos) << refused.err;
+  EXPECT_FALSE(fs::exists(dir / "no"));
+
+  const json manifest =
+      decompose_and_validate(input, dir / "out", {"--fill-holes"}, {"--fill-holes"});
+  EXPECT_EQ(manifest["input_repairs"]["holes_filled"], 1) << manifest["input_repairs"];
+  EXPECT_GT(manifest["input_repairs"]["hole_faces_added"].get<int>(), 10);
+  const auto again =
+      run_cli({"decompose", input.string(), "-o", (dir / "again").string(), "-q", "--fill-holes"});
+  EXPECT_NE(again.err.find("warning: 1 hole(s) of the input were closed by"), std::string::npos)
+      << again.err;
+  const auto unfilled = run_cli({"validate", input.string(), (dir / "out").string()});
+  EXPECT_EQ(unfilled.exit_code, 3) << unfilled.err;
+  const auto excluded = run_cli({"decompose", input.string(), "-o", (dir / "x").string(),
+                                 "--fill-holes", "--smooth-mesh", input.string()});
+  EXPECT_EQ(excluded.exit_code, 2) << excluded.err;
 }
 
 TEST(CliDecompose, ResultDoesNotDependOnTheThreadCount) {

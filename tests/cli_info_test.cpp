@@ -69,6 +69,21 @@ TEST(CliInfo, PartsThatPassThroughEachOtherAreUnitedAndSaidSo) {
   EXPECT_EQ(nlohmann::json::parse(json.out)["fixed"]["parts_united"], 2) << json.out;
 }
 
+TEST(CliInfo, HolesAreClosedWithFillHolesAndCounted) {
+  Mesh open = cube();
+  open.faces.resize(10);
+  const fs::path path = write_mesh_file("open.off", open);
+  const test::CliResult refused = test::run_cli({"info", path.string()});
+  EXPECT_EQ(refused.exit_code, 3);
+  EXPECT_NE(refused.err.find("(--fill-holes closes holes"), std::string::npos) << refused.err;
+  const test::CliResult json = test::run_cli({"info", "--json", "--fill-holes", path.string()});
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  const nlohmann::json fixed = nlohmann::json::parse(json.out)["fixed"];
+  EXPECT_EQ(fixed["holes_filled"], 1) << json.out;
+  EXPECT_EQ(fixed["hole_faces_added"], 2) << json.out;
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(json.out)["volume"].get<double>(), 1.0) << json.out;
+}
+
 TEST(CliInfo, JsonAndUnits) {
   const fs::path path = write_mesh_file("cube.ply", cube());
   const test::CliResult result = test::run_cli({"info", path.string(), "--unit", "in", "--json"});

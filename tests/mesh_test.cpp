@@ -18,6 +18,7 @@
 
 #include "hfb/core/error.hpp"
 #include "hfb/mesh/check.hpp"
+#include "hfb/mesh/holes.hpp"
 #include "hfb/mesh/info.hpp"
 #include "hfb/mesh/io.hpp"
 #include "hfb/mesh/load.hpp"
@@ -25,6 +26,7 @@
 #include "hfb/mesh/separate.hpp"
 #include "hfb/mesh/triangulate.hpp"
 #include "hfb/mesh/unite.hpp"
+#include "hfb/shapes/shapes.hpp"
 
 #include "support/meshes.hpp"
 #include "support/support.hpp"
@@ -1041,6 +1043,118 @@ TEST(LoadSolid, PolygonMeshIsTriangulated) {
   EXPECT_EQ(loaded.report.polygons_triangulated, 6);
   EXPECT_EQ(loaded.mesh.faces.size(), 12U);
   EXPECT_NEAR(signed_volume(loaded.mesh), 1.0, 1e-15);
+}
+
+// ---- holes ------------------------------------------------------------------------------
+
+// The mesh without the faces `drop` selects, with the vertices they alone used removed.
+template <class Drop>
+Mesh without_faces(Mesh mesh, Drop drop) {
+  std::erase_if(mesh.faces, [&](const Triangle& t) { return drop(mesh, t); });
+  remove_unreferenced_vertices(mesh);
+  return mesh;
+}
+
+Mesh cube_without_top() {
+  return without_faces(cube(), [](const Mesh& m, const Triangle& t) {
+    return std::all_of(t.begin(), t.end(), [&](int v) { return m.vertices[v].z() == 1.0; });
+  });
+}
+
+bool has_directed_edge(const Mesh& mesh, int from, int to) {
+  return std::any_of(mesh.faces.begin(), mesh.faces.end(), [&](const Triangle& t) {
+    for (int i = 0; i < 3; ++i) {
+      if (t[i] == from && t[(i + 1) % 3] == to) return true;
+    }
+    return false;
+  });
+}
+
+TEST(FillHoles, AnOpenTopIsClosedFlatWithTheCubesVolume) {
+  Mesh open = cube_without_top();
+  const std::vector<std::vector<int>> holes = simple_holes(open);
+  ASSERT_EQ(holes.size(), 1U);
+  ASSERT_EQ(holes[0].size(), 4U);
+  // Listed the way the closing faces run: against the faces along the boundary.
+  for (std::size_t i = 0; i < 4; ++i) {
+    const int from = holes[0][i];
+    const int to = holes[0][(i + 1) % 4];
+    EXPECT_TRUE(has_directed_edge(open, to, from)) << i;
+    EXPECT_FALSE(has_directed_edge(open, from, to)) << i;
+  }
+  const HoleFilling filling = fill_holes(open);
+  EXPECT_EQ(filling.holes_filled, 1);
+  EXPECT_EQ(filling.faces_added, 2);
+  EXPECT_EQ(filling.holes_left, 0);
+  EXPECT_TRUE(check_solid(open).usable()) << describe_problems(check_solid(open));
+  EXPECT_NEAR(signed_volume(open), 1.0, 1e-15);
+}
+
+// A sphere cut below its equator: faces with two edges on the jagged boundary hang into the
+// hole, and a triangulation of the boundary alone would put their third edge in a second face.
+TEST(FillHoles, AJaggedBoundaryIsClosedWithoutAddingAnEdgeTwice) {
+  for (const int subdivisions : {2, 4}) {
+    Mesh open =
+        without_faces(shapes::sphere({1.0, subdivisions}), [](const Mesh& m, const Triangle& t) {
+          const double z =
+              (m.vertices[t[0]].z() + m.vertices[t[1]].z() + m.vertices[t[2]].z()) / 3.0;
+          return z > -0.3;
+        });
+    const std::size_t vertices = open.vertices.size();
+    const std::vector<std::vector<int>> holes = simple_holes(open);
+    ASSERT_EQ(holes.size(), 1U);
+    const HoleFilling filling = fill_holes(open);
+    EXPECT_EQ(filling.holes_filled, 1);
+    EXPECT_EQ(filling.faces_added, static_cast<int>(holes[0].size()) - 2);
+    EXPECT_EQ(open.vertices.size(), vertices);  // no new vertex
+    const SolidCheck check = check_solid(open);
+    EXPECT_TRUE(check.usable()) << subdivisions << ": " << describe_problems(check);
+    EXPECT_GT(signed_volume(open), 0.0);
+  }
+}
+
+// Two triangles gone that share one corner: the boundary passes it twice, and which way each
+// loop turns there is not known, so neither is closed.
+TEST(FillHoles, HolesThatTouchAtACornerStayOpen) {
+  Mesh mesh = cube();
+  std::optional<std::pair<int, int>> pair;
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()) && !pair; ++f) {
+    for (int g = f + 1; g < static_cast<int>(mesh.faces.size()) && !pair; ++g) {
+      int shared = 0;
+      for (int v : mesh.faces[f])
+        shared += static_cast<int>(std::count(mesh.faces[g].begin(), mesh.faces[g].end(), v));
+      if (shared == 1) pair = std::pair{f, g};
+    }
+  }
+  ASSERT_TRUE(pair);
+  mesh.faces.erase(mesh.faces.begin() + pair->second);
+  mesh.faces.erase(mesh.faces.begin() + pair->first);
+  EXPECT_TRUE(simple_holes(mesh).empty());
+  const HoleFilling filling = fill_holes(mesh);
+  EXPECT_EQ(filling.holes_filled, 0);
+  EXPECT_EQ(mesh.faces.size(), 10U);
+  EXPECT_EQ(check_solid(mesh).boundary_edges, 6);
+}
+
+TEST(LoadSolid, HolesAreFilledOnlyWhenAskedAndSaidSo) {
+  const fs::path path = test::scratch_dir("mesh-load-holes") / "open.obj";
+  write_mesh(cube_without_top(), path);
+  const std::string refused = load_error(path);
+  EXPECT_NE(refused.find("4 boundary edges"), std::string::npos) << refused;
+  EXPECT_NE(refused.find("--fill-holes closes holes"), std::string::npos) << refused;
+
+  const LoadedMesh loaded = load_solid(path, {.fill_holes = true});
+  EXPECT_TRUE(loaded.check.usable());
+  EXPECT_EQ(loaded.report.holes_filled, 1);
+  EXPECT_EQ(loaded.report.hole_faces_added, 2);
+  EXPECT_NEAR(signed_volume(loaded.mesh), 1.0, 1e-15);
+  const std::string text = format_text(mesh_info(loaded, "open.obj", Unit::mm));
+  EXPECT_NE(text.find("1 hole filled, 2 faces added to fill them"), std::string::npos) << text;
+
+  // Strict mode fills nothing, and does not suggest it.
+  const std::string strict = load_error(path, {.repair = RepairMode::strict, .fill_holes = true});
+  EXPECT_NE(strict.find("4 boundary edges"), std::string::npos) << strict;
+  EXPECT_EQ(strict.find("--fill-holes"), std::string::npos) << strict;
 }
 
 TEST(MeshInfo, FiguresInModelUnitsAndMillimetres) {

@@ -33,4 +33,12 @@ void add_unit_option(CLI::App& command, Unit& unit) {
       ->default_str("mm");
 }
 
+CLI::Option* add_fill_holes_flag(CLI::App& command, bool& fill_holes) {
+  return command.add_flag(
+      "--fill-holes", fill_holes,
+      "Close each hole of an open model (a loop of edges with one face) with triangles on its "
+      "boundary, flat or spanned like a drum, instead of refusing the model; this adds "
+      "material the model does not have (docs/mesh.md, \"Filling holes\")");
+}
+
 }  // namespace hfb::cli

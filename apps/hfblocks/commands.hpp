@@ -3,8 +3,9 @@
 // Errors are thrown as hfb::Error and mapped to exit codes in main.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <string>
+
+#include <CLI/CLI.hpp>
 
 #include "hfb/core/units.hpp"
 
@@ -21,5 +22,7 @@ void add_registered_commands(CLI::App& root, int& exit_status);
 
 /// Adds `--unit mm|cm|m|in` (default mm) to a subcommand.
 void add_unit_option(CLI::App& command, Unit& unit);
+/// Adds `--fill-holes` (LoadOptions::fill_holes) to a subcommand that reads a model.
+CLI::Option* add_fill_holes_flag(CLI::App& command, bool& fill_holes);
 
 }  // namespace hfb::cli

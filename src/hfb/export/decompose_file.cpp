@@ -44,11 +44,22 @@ Decomposition decompose_and_write(const Mesh& mesh, const std::string& input_lab
 }
 
 std::string union_note(const LoadedMesh& loaded) {
+  if (loaded.report.parts_united == 0) return {};
   return std::to_string(loaded.report.parts_united) +
          " closed parts of the input touch or pass through each other: they were replaced by their "
          "exact "
          "union, and the blocks are those of the united solid (`hfblocks info` shows it; "
          "unite them yourself to choose otherwise)";
+}
+
+std::string hole_note(const LoadedMesh& loaded) {
+  if (loaded.report.holes_filled == 0) return {};
+  return std::to_string(loaded.report.holes_filled) + " hole(s) of the input were closed by " +
+         std::to_string(loaded.report.hole_faces_added) +
+         " triangles on their boundaries (--fill-holes): the blocks are those of the closed "
+         "solid, whose patches the input does not have (`hfblocks info --fill-holes` shows it; "
+         "validate with "
+         "--fill-holes too)";
 }
 
 }  // namespace
@@ -95,16 +106,21 @@ Decomposition decompose_to_folder(const Mesh& mesh, const std::string& input_lab
 
 Decomposition decompose_file(const fs::path& input, const fs::path& outdir,
                              const DecomposeOptions& options, const Progress& progress,
-                             WorkCounter* counter, const fs::path& smooth_mesh) {
-  // A smoothed copy must keep the input's faces: neither is united then.
-  const LoadedMesh loaded = load_solid(input, {.unite_parts = smooth_mesh.empty()});
+                             WorkCounter* counter, const fs::path& smooth_mesh,
+                             const LoadOptions& load) {
   if (smooth_mesh.empty()) {
+    const LoadedMesh loaded = load_solid(input, load);
     Decomposition d = decompose_and_write(loaded.mesh, input.string(), outdir, options, progress,
                                           counter, {input}, nullptr, loaded.report);
-    if (loaded.report.parts_united > 0) d.warnings.insert(d.warnings.begin(), union_note(loaded));
+    for (std::string note : {union_note(loaded), hole_note(loaded)}) {
+      if (!note.empty()) d.warnings.insert(d.warnings.begin(), std::move(note));
+    }
     return d;
   }
-  const LoadedMesh smoothed = load_solid(smooth_mesh, {.unite_parts = false});
+  // A smoothed copy must keep the input's faces: neither is united nor filled then.
+  const LoadOptions as_they_are{.repair = load.repair, .unite_parts = false, .fill_holes = false};
+  const LoadedMesh loaded = load_solid(input, as_they_are);
+  const LoadedMesh smoothed = load_solid(smooth_mesh, as_they_are);
   if (!same_connectivity(loaded.mesh, smoothed.mesh)) {
     throw InputError("--smooth-mesh '" + smooth_mesh.string() + "' has " +
                      std::to_string(smoothed.mesh.vertices.size()) + " vertices and " +

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "hfb/decompose.hpp"
+#include "hfb/mesh/load.hpp"
 
 namespace hfb {
 
@@ -13,11 +14,14 @@ namespace hfb {
 /// folder is written even when validation fails, so that the failure can be inspected; the
 /// returned Decomposition's validation says whether the blocks may be used. `smooth_mesh`,
 /// when not empty, is read the same way and decomposed instead of the input (paper 4.5; it
-/// must have the input's connectivity, InputError otherwise).
+/// must have the input's connectivity, InputError otherwise). `load` says how the input is
+/// read; with a smoothed copy its parts are never united nor its holes filled, so that the two
+/// keep the same faces.
 Decomposition decompose_file(const std::filesystem::path& input,
                              const std::filesystem::path& outdir, const DecomposeOptions& options,
                              const Progress& progress = {}, WorkCounter* counter = nullptr,
-                             const std::filesystem::path& smooth_mesh = {});
+                             const std::filesystem::path& smooth_mesh = {},
+                             const LoadOptions& load = {});
 
 /// A warning when the time limit stopped some candidate set's covering: then the blocks may
 /// differ on another run or machine. Empty otherwise.

@@ -52,6 +52,8 @@ std::string fixed_text(const RepairReport& fixed) {
   add(fixed.components_flipped, "inward component flipped", "inward components flipped");
   add(fixed.parts_united, "touching or intersecting part united",
       "touching or intersecting parts united");
+  add(fixed.holes_filled, "hole filled", "holes filled");
+  add(fixed.hole_faces_added, "face added to fill them", "faces added to fill them");
   return text;
 }
 
@@ -149,7 +151,9 @@ nlohmann::json to_json(const RepairReport& fixed) {
           {"degenerate_faces_removed", fixed.degenerate_faces_removed},
           {"opposite_faces_removed", fixed.opposite_faces_removed},
           {"components_flipped", fixed.components_flipped},
-          {"parts_united", fixed.parts_united}};
+          {"parts_united", fixed.parts_united},
+          {"holes_filled", fixed.holes_filled},
+          {"hole_faces_added", fixed.hole_faces_added}};
 }
 
 }  // namespace hfb

@@ -1,6 +1,9 @@
 #include "hfb/mesh/load.hpp"
 
+#include <string>
+
 #include "hfb/core/error.hpp"
+#include "hfb/mesh/holes.hpp"
 #include "hfb/mesh/io.hpp"
 #include "hfb/mesh/separate.hpp"
 #include "hfb/mesh/triangulate.hpp"
@@ -22,6 +25,28 @@ void separate_touching(Mesh& mesh, SolidCheck& check) {
   check = std::move(separated_check);
 }
 
+// Closes the holes and checks again; the faces added change nothing else that was repaired.
+void fill_holes_of(LoadedMesh& loaded) {
+  const HoleFilling filling = fill_holes(loaded.mesh);
+  loaded.report.holes_filled = filling.holes_filled;
+  loaded.report.hole_faces_added = filling.faces_added;
+  loaded.check = check_solid(loaded.mesh);
+}
+
+// What a refusal adds about holes: that they can be filled, or what filling did.
+std::string about_holes(const LoadedMesh& loaded, const LoadOptions& options) {
+  const int filled = loaded.report.holes_filled;
+  if (filled > 0) {
+    const int faces = loaded.report.hole_faces_added;
+    return " (after " + std::to_string(filled) + (filled == 1 ? " hole was" : " holes were") +
+           " closed by " + std::to_string(faces) + (faces == 1 ? " triangle)" : " triangles)");
+  }
+  if (loaded.check.boundary_edges == 0 || options.repair == RepairMode::strict) return {};
+  return options.fill_holes ? " (no hole could be closed: each boundary passes a vertex twice or "
+                              "the mesh is also non-manifold)"
+                            : " (--fill-holes closes holes with triangles on their boundaries)";
+}
+
 }  // namespace
 
 LoadedMesh load_solid(const std::filesystem::path& path, const LoadOptions& options) {
@@ -36,6 +61,10 @@ LoadedMesh load_solid(const std::filesystem::path& path, const LoadOptions& opti
   loaded.report = repair_solid(loaded.mesh, options.repair);
   loaded.report.polygons_triangulated = triangulated;
   loaded.check = check_solid(loaded.mesh);
+  if (options.fill_holes && options.repair == RepairMode::fix_harmless &&
+      loaded.check.boundary_edges > 0) {
+    fill_holes_of(loaded);
+  }
   const bool unite = options.repair == RepairMode::fix_harmless && options.unite_parts;
   if (!loaded.check.usable() && unite) {
     const SolidCheck as_read = loaded.check;
@@ -52,8 +81,10 @@ LoadedMesh load_solid(const std::filesystem::path& path, const LoadOptions& opti
       }
     }
   }
-  if (!loaded.check.usable())
-    throw InputError(path.string() + ": " + describe_problems(loaded.check));
+  if (!loaded.check.usable()) {
+    throw InputError(path.string() + ": " + describe_problems(loaded.check) +
+                     about_holes(loaded, options));
+  }
   return loaded;
 }
 

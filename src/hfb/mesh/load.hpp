@@ -17,6 +17,10 @@ struct LoadOptions {
   /// edges (separate.hpp), and nothing else wrong, are replaced by their exact union
   /// (unite.hpp) rather than refused.
   bool unite_parts = true;
+  /// With fix_harmless: holes (loops of edges with one face) are closed by triangles on their
+  /// boundary (holes.hpp) before the checks. This changes the solid, so it is off by default:
+  /// a hole may be an error of the model that its author should see.
+  bool fill_holes = false;
 };
 
 struct LoadedMesh {

@@ -29,6 +29,8 @@ struct RepairReport {
       0;                       ///< faces removed with their reverse (walls between touching parts)
   int components_flipped = 0;  ///< closed components turned from inward to outward
   int parts_united = 0;        ///< touching or intersecting components replaced by their union
+  int holes_filled = 0;        ///< holes closed (LoadOptions::fill_holes; changes the solid)
+  int hole_faces_added = 0;    ///< triangles that close them
 
   [[nodiscard]] bool nothing_fixed() const;
 };
