@@ -5,12 +5,16 @@
 #include <algorithm>
 #include <random>
 
+#include <CGAL/Polygon_mesh_processing/corefinement.h>
+#include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
 #include "hfb/blocks/merge.hpp"
 #include "hfb/blocks/region.hpp"
 #include "hfb/blocks/region_clip.hpp"
+#include "hfb/grow/contacts.hpp"
+#include "hfb/mesh/cgal_mesh.hpp"
 #include "hfb/mesh/check.hpp"
 #include "hfb/mesh/repair.hpp"
 #include "hfb/shapes/shapes.hpp"
@@ -285,6 +289,43 @@ TEST(BuildBlocks, DisconnectedRegionsGiveOneBlockPerPiece) {
   EXPECT_EQ(result.blocks[1].order, 1);
   EXPECT_EQ(result.blocks[2].order, 1);
   EXPECT_LT(result.blocks[1].mesh.vertices[0].x() * result.blocks[2].mesh.vertices[0].x(), 0.0);
+}
+
+// A cube with a groove cut into it from its +x face, its bottom edge lying in the plane x = 0
+// and ending inside the cube: the solid on the +x side of that plane touches itself along the
+// edge, and is one piece around the groove's ends.
+Mesh cube_with_groove_to_plane() {
+  Mesh prism;
+  prism.vertices = {{0, -0.5, 0},      {0, 0.5, 0},       {1.5, -0.5, -0.45},
+                    {1.5, 0.5, -0.45}, {1.5, -0.5, 0.45}, {1.5, 0.5, 0.45}};
+  prism.faces = {{0, 2, 4}, {1, 5, 3}, {0, 1, 3}, {0, 3, 2},
+                 {0, 4, 5}, {0, 5, 1}, {2, 3, 5}, {2, 5, 4}};
+  if (signed_volume(prism) < 0) prism = test::inverted(prism);
+  auto cube = cgal::to_surface_mesh<cgal::ExactMesh>(test::cube(Vec3(-1, -1, -1), 2));
+  auto groove = cgal::to_surface_mesh<cgal::ExactMesh>(prism);
+  cgal::ExactMesh grooved;
+  EXPECT_TRUE(
+      CGAL::Polygon_mesh_processing::corefine_and_compute_difference(cube, groove, grooved));
+  CGAL::Polygon_mesh_processing::triangulate_faces(grooved);
+  return cgal::from_surface_mesh(grooved);
+}
+
+// The box on the groove's side, bounded by the plane of its bottom edge, would be a block
+// pinched along that edge: its face there moves off by contact_clearance, and both blocks are
+// proper solids that hold the whole solid but that layer.
+TEST(BuildBlocks, ABoxWhoseSolidTouchesItselfInAFaceIsFreedOfThePinch) {
+  const Mesh solid = cube_with_groove_to_plane();
+  ASSERT_TRUE(check_solid(solid).usable());
+  std::vector<ResolvedBox> order = {{box(-1.1, -1.1, -1.1, 0, 1.1, 1.1), Direction::neg_x, 0},
+                                    {box(0, -1.1, -1.1, 1.1, 1.1, 1.1), Direction::pos_x, 1}};
+  const BlocksResult result = build_blocks(solid, order);
+  EXPECT_EQ(result.stats.unpinched_cells, 1);
+  ASSERT_EQ(result.blocks.size(), 2U);
+  for (const Block& b : result.blocks) expect_proper_solid(b.mesh, "block");
+  const double layer = contact_clearance * bounding_box(solid).diagonal() * 4.0;  // 2 x 2 face
+  EXPECT_NEAR(result.blocks[0].volume + result.blocks[1].volume, signed_volume(solid),
+              1.01 * layer);
+  EXPECT_GT(result.blocks[1].mesh.vertices.size(), 8U);  // the groove is in it
 }
 
 TEST(BuildBlocks, OneClipperServesSeveralOrdersOfTheSameSolid) {

@@ -589,9 +589,10 @@ void cut_set(CandidateSet& set, const GrowthInputs& in, Stages& stages) {
     set.blocks = build_blocks(in.surface->mesh, *in.clipper, set.resolve.order, stages.counter());
     set.cut_blocks = static_cast<int>(set.blocks.blocks.size());
     const BlocksStats& b = set.blocks.stats;
-    return concat(set.blocks.blocks.size(), " blocks cut, ", b.inner_pieces,
-                  " inner pieces dropped, ", b.films, " films dropped, ", b.partitioned_regions,
-                  " regions partitioned");
+    return concat(
+        set.blocks.blocks.size(), " blocks cut, ", b.inner_pieces, " inner pieces dropped, ",
+        b.films, " films dropped, ", b.partitioned_regions, " regions partitioned",
+        b.unpinched_cells > 0 ? concat(" (", b.unpinched_cells, " pinched boxes freed)") : "");
   });
 }
 

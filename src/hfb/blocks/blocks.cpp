@@ -12,6 +12,7 @@
 #include "hfb/blocks/region.hpp"
 #include "hfb/blocks/region_clip.hpp"
 #include "hfb/core/error.hpp"
+#include "hfb/grow/contacts.hpp"
 
 namespace hfb {
 namespace {
@@ -303,8 +304,33 @@ struct RegionResult {
 struct Cutting {
   const RegionClipper& clipper;
   const std::vector<ResolvedBox>& order;
-  double film;  ///< film_thickness in model units
+  double film;       ///< film_thickness in model units
+  double clearance;  ///< contact_clearance in model units
 };
+
+// A cell of a partitioned region whose solid touches itself in one of the cell's faces (the
+// bottom edge of a groove, the tip of a cavity, lying in a plane growth could not keep the
+// boxes off: docs/grow.md, "Touching points") is pinched there. Moving that face inwards by
+// the clearance frees the pinch; the layer left between the cell and its neighbour is far
+// thinner than the validator's coverage tolerance. The first face (x, y, z; low, high) whose
+// move leaves a proper mesh, with its clip; nullopt when none does.
+std::optional<std::pair<Box, ClippedSolid>> unpinched_cell(const Cutting& cutting,
+                                                           const Box& cell) {
+  for (int axis = 0; axis < 3; ++axis) {
+    for (const int side : {-1, 1}) {
+      Box moved = cell;
+      if (side < 0) {
+        moved.lo[axis] += cutting.clearance;
+      } else {
+        moved.hi[axis] -= cutting.clearance;
+      }
+      if (moved.lo[axis] >= moved.hi[axis]) continue;
+      ClippedSolid clip = cutting.clipper.clip(Region(moved, {}));
+      if (clip.defects.ok()) return std::pair{moved, std::move(clip)};
+    }
+  }
+  return std::nullopt;
+}
 
 // The pieces of a clip of `region` that carry input surface and are no film, as blocks of
 // `box`.
@@ -370,9 +396,16 @@ RegionResult region_blocks(const Cutting& cutting, int i) {
     }
   }
   ++out.stats.partitioned_regions;
-  for (const Box& part : region.box_partition()) {
+  for (Box part : region.box_partition()) {
+    ClippedSolid cell = cutting.clipper.clip(Region(part, {}));
+    if (!cell.defects.ok()) {
+      if (auto unpinched = unpinched_cell(cutting, part)) {
+        part = unpinched->first;
+        cell = std::move(unpinched->second);
+        ++out.stats.unpinched_cells;
+      }
+    }
     const Region box_region(part, {});
-    const ClippedSolid cell = cutting.clipper.clip(box_region);
     if (!cell.defects.cut_ok()) {
       throw SolverError("blocks: the solid inside a box of region " + std::to_string(i) +
                         " is not a 2-manifold (the solid touches itself along the box's " +
@@ -394,7 +427,8 @@ BlocksResult build_blocks(const Mesh& solid, const std::vector<ResolvedBox>& ord
 BlocksResult build_blocks(const Mesh& solid, const RegionClipper& clipper,
                           const std::vector<ResolvedBox>& order, WorkCounter* counter) {
   count_start(counter, static_cast<std::int64_t>(order.size()), "regions");
-  const Cutting cutting{clipper, order, film_thickness * bounding_box(solid).diagonal()};
+  const double diagonal = bounding_box(solid).diagonal();
+  const Cutting cutting{clipper, order, film_thickness * diagonal, contact_clearance * diagonal};
   std::vector<RegionResult> results(order.size());
   tbb::parallel_for(0, static_cast<int>(order.size()), [&](int i) {
     results[i] = region_blocks(cutting, i);
@@ -409,6 +443,7 @@ BlocksResult build_blocks(const Mesh& solid, const RegionClipper& clipper,
     result.stats.inner_volume += r.stats.inner_volume;
     result.stats.films += r.stats.films;
     result.stats.partitioned_regions += r.stats.partitioned_regions;
+    result.stats.unpinched_cells += r.stats.unpinched_cells;
   }
   return result;
 }

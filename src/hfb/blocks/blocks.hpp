@@ -42,6 +42,9 @@ struct BlocksStats {
   /// faces lying nearly in it: nothing to mill, their surface lies on a neighbour's), dropped.
   int films = 0;
   int partitioned_regions = 0;  ///< regions cut into boxes because they were no valid block
+  /// Boxes of such a partition whose solid touched itself in a face, which was moved inwards
+  /// by contact_clearance (grow/contacts.hpp) to free it.
+  int unpinched_cells = 0;
   int merged = 0;               ///< blocks fewer after merging (merge.hpp)
 };
 

@@ -132,6 +132,7 @@ json figures_json(const Decomposition& d) {
       {"inner_volume", d.blocks.stats.inner_volume},
       {"films", d.blocks.stats.films},
       {"partitioned_regions", d.blocks.stats.partitioned_regions},
+      {"unpinched_cells", d.blocks.stats.unpinched_cells},
       {"merged_pairs", d.blocks.stats.merged},
       {"orientation_objective_before", d.objective_before},
       {"orientation_objective_after", d.objective_after},
