@@ -45,7 +45,7 @@ struct BlocksStats {
   /// Boxes of such a partition whose solid touched itself in a face, which was moved inwards
   /// by contact_clearance (grow/contacts.hpp) to free it.
   int unpinched_cells = 0;
-  int merged = 0;               ///< blocks fewer after merging (merge.hpp)
+  int merged = 0;  ///< blocks fewer after merging (merge.hpp)
 };
 
 struct BlocksResult {
