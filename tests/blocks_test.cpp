@@ -5,7 +5,11 @@
 #include <algorithm>
 #include <random>
 
+// GCC 12 reports a false -Wmaybe-uninitialized inside CGAL's corefinement with Epeck.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
+#pragma GCC diagnostic pop
 #include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
