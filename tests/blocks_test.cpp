@@ -314,22 +314,32 @@ Mesh cube_with_groove_to_plane() {
   return cgal::from_surface_mesh(grooved);
 }
 
-// The box on the groove's side, bounded by the plane of its bottom edge, would be a block
-// pinched along that edge: its face there moves off by contact_clearance, and both blocks are
-// proper solids that hold the whole solid but that layer.
-TEST(BuildBlocks, ABoxWhoseSolidTouchesItselfInAFaceIsFreedOfThePinch) {
+// The box on the groove's side, bounded by the plane of its bottom edge, is cut into a block
+// pinched along that edge; cut again with its face there moved off by contact_clearance, both
+// blocks are proper solids that hold the whole solid but that layer.
+TEST(BuildBlocks, APinchedBlockIsCutAgainWithItsFaceMovedOffThePinch) {
   const Mesh solid = cube_with_groove_to_plane();
   ASSERT_TRUE(check_solid(solid).usable());
-  std::vector<ResolvedBox> order = {{box(-1.1, -1.1, -1.1, 0, 1.1, 1.1), Direction::neg_x, 0},
-                                    {box(0, -1.1, -1.1, 1.1, 1.1, 1.1), Direction::pos_x, 1}};
-  const BlocksResult result = build_blocks(solid, order);
+  // The second box is partitioned (its clip is pinched), into itself.
+  const std::vector<ResolvedBox> order = {{box(-1.1, -1.1, -1.1, 0, 1.1, 1.1), Direction::neg_x, 0},
+                                          {box(0, -1.1, -1.1, 1.1, 1.1, 1.1), Direction::pos_x, 1}};
+  const RegionClipper clipper(solid);
+  BlocksResult result = build_blocks(solid, clipper, order);
+  ASSERT_EQ(result.blocks.size(), 2U);
+  EXPECT_EQ(result.stats.partitioned_regions, 1);
+  EXPECT_FALSE(is_closed_manifold(result.blocks[1].mesh));
+
+  EXPECT_EQ(free_pinched_blocks(solid, clipper, result), 1);
   EXPECT_EQ(result.stats.unpinched_cells, 1);
   ASSERT_EQ(result.blocks.size(), 2U);
   for (const Block& b : result.blocks) expect_proper_solid(b.mesh, "block");
+  EXPECT_EQ(result.blocks[1].order, 1);
+  EXPECT_EQ(result.blocks[1].direction, Direction::pos_x);
   const double layer = contact_clearance * bounding_box(solid).diagonal() * 4.0;  // 2 x 2 face
   EXPECT_NEAR(result.blocks[0].volume + result.blocks[1].volume, signed_volume(solid),
               1.01 * layer);
-  EXPECT_GT(result.blocks[1].mesh.vertices.size(), 8U);  // the groove is in it
+  EXPECT_GT(result.blocks[1].mesh.vertices.size(), 8U);       // the groove is in it
+  EXPECT_EQ(free_pinched_blocks(solid, clipper, result), 0);  // nothing left to free
 }
 
 TEST(BuildBlocks, OneClipperServesSeveralOrdersOfTheSameSolid) {

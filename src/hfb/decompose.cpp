@@ -183,11 +183,13 @@ void merge_cut_blocks(const Mesh& solid, BlocksResult& blocks, const DecomposeOp
   blocks.stats.merged = merge_blocks(blocks.blocks, rules, &solid).removed();
 }
 
-// The blocks of the regions in `order`, merged unless merging is off.
+// The blocks of the regions in `order`, merged unless merging is off, pinched ones freed.
 BlocksResult cut_blocks(const Mesh& solid, const std::vector<ResolvedBox>& order,
                         const DecomposeOptions& options) {
-  BlocksResult blocks = build_blocks(solid, order);
+  const RegionClipper clipper(solid);
+  BlocksResult blocks = build_blocks(solid, clipper, order);
   if (options.merge_blocks) merge_cut_blocks(solid, blocks, options);
+  free_pinched_blocks(solid, clipper, blocks);
   return blocks;
 }
 
@@ -589,10 +591,9 @@ void cut_set(CandidateSet& set, const GrowthInputs& in, Stages& stages) {
     set.blocks = build_blocks(in.surface->mesh, *in.clipper, set.resolve.order, stages.counter());
     set.cut_blocks = static_cast<int>(set.blocks.blocks.size());
     const BlocksStats& b = set.blocks.stats;
-    return concat(
-        set.blocks.blocks.size(), " blocks cut, ", b.inner_pieces, " inner pieces dropped, ",
-        b.films, " films dropped, ", b.partitioned_regions, " regions partitioned",
-        b.unpinched_cells > 0 ? concat(" (", b.unpinched_cells, " pinched boxes freed)") : "");
+    return concat(set.blocks.blocks.size(), " blocks cut, ", b.inner_pieces,
+                  " inner pieces dropped, ", b.films, " films dropped, ", b.partitioned_regions,
+                  " regions partitioned");
   });
 }
 
@@ -858,6 +859,8 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
       Stages stages_of_set = set_stages(k);
       cut_set(runs[k], inputs, stages_of_set);
     }
+    // After merging, which may unite a pinched block with a neighbour across the pinch.
+    const int freed = free_pinched_blocks(surface->mesh, *inputs.clipper, runs[k].blocks);
     adopt(runs[k], surface->mesh, solid, d);
     d.chosen_candidate_set = k;
     // With smoothing, the blocks of the smoothed surface are validated first: restoration only
@@ -869,7 +872,8 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
           validate_blocks(d.solid, d.blocks, d.input_frame_blocks, options, d.rotation, counter);
       return concat(d.validation->valid ? "valid" : "INVALID", ": ", d.validation->block_count,
                     " blocks, ", d.validation->failures.size(), " failures", which,
-                    sets > 1 ? concat(" (candidate set ", k + 1, ")") : "");
+                    sets > 1 ? concat(" (candidate set ", k + 1, ")") : "",
+                    freed > 0 ? concat("; ", freed, " pinched block(s) cut again") : "");
     };
     stages.run("validate", [&] { return validate(smoothing ? " of the smoothed surface" : ""); });
     if (smoothing && d.validation->valid) {

@@ -13,6 +13,7 @@
 #include "hfb/blocks/region_clip.hpp"
 #include "hfb/core/error.hpp"
 #include "hfb/grow/contacts.hpp"
+#include "hfb/mesh/check.hpp"
 
 namespace hfb {
 namespace {
@@ -304,33 +305,8 @@ struct RegionResult {
 struct Cutting {
   const RegionClipper& clipper;
   const std::vector<ResolvedBox>& order;
-  double film;       ///< film_thickness in model units
-  double clearance;  ///< contact_clearance in model units
+  double film;  ///< film_thickness in model units
 };
-
-// A cell of a partitioned region whose solid touches itself in one of the cell's faces (the
-// bottom edge of a groove, the tip of a cavity, lying in a plane growth could not keep the
-// boxes off: docs/grow.md, "Touching points") is pinched there. Moving that face inwards by
-// the clearance frees the pinch; the layer left between the cell and its neighbour is far
-// thinner than the validator's coverage tolerance. The first face (x, y, z; low, high) whose
-// move leaves a proper mesh, with its clip; nullopt when none does.
-std::optional<std::pair<Box, ClippedSolid>> unpinched_cell(const Cutting& cutting,
-                                                           const Box& cell) {
-  for (int axis = 0; axis < 3; ++axis) {
-    for (const int side : {-1, 1}) {
-      Box moved = cell;
-      if (side < 0) {
-        moved.lo[axis] += cutting.clearance;
-      } else {
-        moved.hi[axis] -= cutting.clearance;
-      }
-      if (moved.lo[axis] >= moved.hi[axis]) continue;
-      ClippedSolid clip = cutting.clipper.clip(Region(moved, {}));
-      if (clip.defects.ok()) return std::pair{moved, std::move(clip)};
-    }
-  }
-  return std::nullopt;
-}
 
 // The pieces of a clip of `region` that carry input surface and are no film, as blocks of
 // `box`.
@@ -396,16 +372,9 @@ RegionResult region_blocks(const Cutting& cutting, int i) {
     }
   }
   ++out.stats.partitioned_regions;
-  for (Box part : region.box_partition()) {
-    ClippedSolid cell = cutting.clipper.clip(Region(part, {}));
-    if (!cell.defects.ok()) {
-      if (auto unpinched = unpinched_cell(cutting, part)) {
-        part = unpinched->first;
-        cell = std::move(unpinched->second);
-        ++out.stats.unpinched_cells;
-      }
-    }
+  for (const Box& part : region.box_partition()) {
     const Region box_region(part, {});
+    const ClippedSolid cell = cutting.clipper.clip(box_region);
     if (!cell.defects.cut_ok()) {
       throw SolverError("blocks: the solid inside a box of region " + std::to_string(i) +
                         " is not a 2-manifold (the solid touches itself along the box's " +
@@ -427,8 +396,7 @@ BlocksResult build_blocks(const Mesh& solid, const std::vector<ResolvedBox>& ord
 BlocksResult build_blocks(const Mesh& solid, const RegionClipper& clipper,
                           const std::vector<ResolvedBox>& order, WorkCounter* counter) {
   count_start(counter, static_cast<std::int64_t>(order.size()), "regions");
-  const double diagonal = bounding_box(solid).diagonal();
-  const Cutting cutting{clipper, order, film_thickness * diagonal, contact_clearance * diagonal};
+  const Cutting cutting{clipper, order, film_thickness * bounding_box(solid).diagonal()};
   std::vector<RegionResult> results(order.size());
   tbb::parallel_for(0, static_cast<int>(order.size()), [&](int i) {
     results[i] = region_blocks(cutting, i);
@@ -443,9 +411,70 @@ BlocksResult build_blocks(const Mesh& solid, const RegionClipper& clipper,
     result.stats.inner_volume += r.stats.inner_volume;
     result.stats.films += r.stats.films;
     result.stats.partitioned_regions += r.stats.partitioned_regions;
-    result.stats.unpinched_cells += r.stats.unpinched_cells;
   }
   return result;
+}
+
+namespace {
+
+// The box of a pinched block with the first of its faces (x, y, z; low, then high) whose move
+// inwards by `clearance` leaves a proper clip, and that clip; nullopt when none does.
+std::optional<std::pair<Box, ClippedSolid>> unpinched_cell(const RegionClipper& clipper,
+                                                           const Box& cell, double clearance) {
+  for (int axis = 0; axis < 3; ++axis) {
+    for (const int side : {-1, 1}) {
+      Box moved = cell;
+      if (side < 0) {
+        moved.lo[axis] += clearance;
+      } else {
+        moved.hi[axis] -= clearance;
+      }
+      if (moved.lo[axis] >= moved.hi[axis]) continue;
+      ClippedSolid clip = clipper.clip(Region(moved, {}));
+      if (clip.defects.ok()) return std::pair{moved, std::move(clip)};
+    }
+  }
+  return std::nullopt;
+}
+
+// The blocks that replace a pinched block cut from the one box `cells` holds, or nothing.
+std::optional<RegionResult> unpinched(const Block& block, const RegionClipper& clipper, double film,
+                                      double clearance) {
+  if (block.cells.size() != 1 || is_closed_manifold(block.mesh)) return std::nullopt;
+  const auto freed = unpinched_cell(clipper, block.cells[0], clearance);
+  if (!freed) return std::nullopt;
+  RegionResult out;
+  const Region region(freed->first, {});
+  const ResolvedBox box{block.box, block.direction, block.source};
+  add_pieces(region, freed->second, split_pieces(freed->second), box, block.order, film, out);
+  return out;
+}
+
+}  // namespace
+
+int free_pinched_blocks(const Mesh& solid, const RegionClipper& clipper, BlocksResult& blocks) {
+  const double diagonal = bounding_box(solid).diagonal();
+  std::vector<std::optional<RegionResult>> freed(blocks.blocks.size());
+  tbb::parallel_for(0, static_cast<int>(blocks.blocks.size()), [&](int i) {
+    freed[i] = unpinched(blocks.blocks[i], clipper, film_thickness * diagonal,
+                         contact_clearance * diagonal);
+  });
+  std::vector<Block> kept;
+  int count = 0;
+  for (std::size_t i = 0; i < blocks.blocks.size(); ++i) {
+    if (!freed[i]) {
+      kept.push_back(std::move(blocks.blocks[i]));
+      continue;
+    }
+    ++count;
+    for (Block& b : freed[i]->blocks) kept.push_back(std::move(b));
+    blocks.stats.inner_pieces += freed[i]->stats.inner_pieces;
+    blocks.stats.inner_volume += freed[i]->stats.inner_volume;
+    blocks.stats.films += freed[i]->stats.films;
+  }
+  blocks.blocks = std::move(kept);
+  blocks.stats.unpinched_cells += count;
+  return count;
 }
 
 }  // namespace hfb

@@ -42,8 +42,8 @@ struct BlocksStats {
   /// faces lying nearly in it: nothing to mill, their surface lies on a neighbour's), dropped.
   int films = 0;
   int partitioned_regions = 0;  ///< regions cut into boxes because they were no valid block
-  /// Boxes of such a partition whose solid touched itself in a face, which was moved inwards
-  /// by contact_clearance (grow/contacts.hpp) to free it.
+  /// Pinched blocks cut again from their box with a face moved off the pinch
+  /// (free_pinched_blocks).
   int unpinched_cells = 0;
   int merged = 0;  ///< blocks fewer after merging (merge.hpp)
 };
@@ -66,5 +66,16 @@ BlocksResult build_blocks(const Mesh& solid, const std::vector<ResolvedBox>& ord
 /// once for several orders of the same solid.
 BlocksResult build_blocks(const Mesh& solid, const RegionClipper& clipper,
                           const std::vector<ResolvedBox>& order, WorkCounter* counter = nullptr);
+
+/// Cuts again every block that is no closed 2-manifold and was cut from one box (Block::cells
+/// holds one box: a box of a partitioned region, not merged), with the first of the box's faces
+/// (x, y, z; low, then high) whose move inwards by contact_clearance (grow/contacts.hpp) leaves
+/// a proper mesh moved: the solid touched itself in that face (the bottom edge of a groove or
+/// the tip of a cavity in a plane growth could not keep the boxes off), and the layer left
+/// between the block and its neighbour is far thinner than the validator's coverage tolerance.
+/// Run after merging, which may unite such a block with a neighbour across the pinch instead.
+/// `clipper` is a RegionClipper of `solid`, which the blocks were cut from. Returns how many
+/// blocks were cut again; the stats count them (unpinched_cells) and their pieces.
+int free_pinched_blocks(const Mesh& solid, const RegionClipper& clipper, BlocksResult& blocks);
 
 }  // namespace hfb
