@@ -444,9 +444,10 @@ struct CandidateSet {
   ResolveResult resolve;
   double snap_distance = 0.0;  // of the resolution kept, model units
   BlocksResult blocks;
-  bool cut = false;     // its blocks were cut (as one of the most promising, or on demand)
-  int cut_blocks = 0;   // before merging
-  bool merged = false;  // merge_fewest merged its blocks
+  bool cut = false;       // its blocks were cut (as one of the most promising, or on demand)
+  int cut_blocks = 0;     // before merging
+  bool merged = false;    // merge_fewest merged its blocks
+  int freed_blocks = -1;  // pinched blocks cut again (free_pinched_blocks); -1: not yet run
 };
 
 double smallest_volume(const BlocksResult& blocks) {
@@ -595,6 +596,16 @@ void cut_set(CandidateSet& set, const GrowthInputs& in, Stages& stages) {
                   " inner pieces dropped, ", b.films, " films dropped, ", b.partitioned_regions,
                   " regions partitioned");
   });
+}
+
+// Blocks merging left pinched cut again (after merging, which may unite a pinched block with a
+// neighbour across the pinch), in every cut set where that has not run yet: the sets are then
+// ranked by the blocks they will be validated with.
+void free_pinched(std::vector<CandidateSet>& runs, const GrowthInputs& in) {
+  for (CandidateSet& set : runs) {
+    if (!set.cut || set.freed_blocks >= 0) continue;
+    set.freed_blocks = free_pinched_blocks(in.surface->mesh, *in.clipper, set.blocks);
+  }
 }
 
 // Two resolutions with the same boxes in the same order cut into the same blocks.
@@ -844,6 +855,7 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
     cut_set(runs[promise[i]], inputs, stages_of_set);
   }
   if (options.merge_blocks) merge_fewest(runs, surface->mesh, options, d, progress, counter);
+  free_pinched(runs, inputs);
   const Mesh solid = smoothing ? to_input_frame(working, d.rotation) : input;
 
   // Validated (after restoration, with smoothing) best first; the first valid one is kept
@@ -858,9 +870,9 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
     if (!runs[k].cut) {
       Stages stages_of_set = set_stages(k);
       cut_set(runs[k], inputs, stages_of_set);
+      free_pinched(runs, inputs);
     }
-    // After merging, which may unite a pinched block with a neighbour across the pinch.
-    const int freed = free_pinched_blocks(surface->mesh, *inputs.clipper, runs[k].blocks);
+    const int freed = runs[k].freed_blocks;
     adopt(runs[k], surface->mesh, solid, d);
     d.chosen_candidate_set = k;
     // With smoothing, the blocks of the smoothed surface are validated first: restoration only
