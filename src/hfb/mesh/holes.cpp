@@ -1,6 +1,5 @@
 #include "hfb/mesh/holes.hpp"
 
-#include <algorithm>
 #include <iterator>
 
 #include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
