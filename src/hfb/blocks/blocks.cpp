@@ -301,6 +301,16 @@ struct RegionResult {
   BlocksStats stats;
 };
 
+// Adds the counts of cutting some regions to those of others (merged and unpinched_cells are
+// counted where merging and freeing happen).
+void add_counts(BlocksStats& total, const BlocksStats& more) {
+  total.empty_regions += more.empty_regions;
+  total.inner_pieces += more.inner_pieces;
+  total.inner_volume += more.inner_volume;
+  total.films += more.films;
+  total.partitioned_regions += more.partitioned_regions;
+}
+
 // What a region's blocks are cut from.
 struct Cutting {
   const RegionClipper& clipper;
@@ -406,11 +416,7 @@ BlocksResult build_blocks(const Mesh& solid, const RegionClipper& clipper,
   for (RegionResult& r : results) {
     result.region_blocks.push_back(static_cast<int>(r.blocks.size()));
     for (Block& b : r.blocks) result.blocks.push_back(std::move(b));
-    result.stats.empty_regions += r.stats.empty_regions;
-    result.stats.inner_pieces += r.stats.inner_pieces;
-    result.stats.inner_volume += r.stats.inner_volume;
-    result.stats.films += r.stats.films;
-    result.stats.partitioned_regions += r.stats.partitioned_regions;
+    add_counts(result.stats, r.stats);
   }
   return result;
 }
@@ -468,9 +474,7 @@ int free_pinched_blocks(const Mesh& solid, const RegionClipper& clipper, BlocksR
     }
     ++count;
     for (Block& b : freed[i]->blocks) kept.push_back(std::move(b));
-    blocks.stats.inner_pieces += freed[i]->stats.inner_pieces;
-    blocks.stats.inner_volume += freed[i]->stats.inner_volume;
-    blocks.stats.films += freed[i]->stats.films;
+    add_counts(blocks.stats, freed[i]->stats);
   }
   blocks.blocks = std::move(kept);
   blocks.stats.unpinched_cells += count;

@@ -58,8 +58,7 @@ std::string hole_note(const LoadedMesh& loaded) {
          std::to_string(loaded.report.hole_faces_added) +
          " triangles on their boundaries (--fill-holes): the blocks are those of the closed "
          "solid, whose patches the input does not have (`hfblocks info --fill-holes` shows it; "
-         "validate with "
-         "--fill-holes too)";
+         "validate with --fill-holes too)";
 }
 
 }  // namespace
