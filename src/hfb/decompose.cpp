@@ -905,13 +905,17 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
   return d;
 }
 
-// The centres of `boxes` (milling frame) in the input's frame.
-std::vector<Vec3> centres_in_input_frame(const std::vector<Box>& boxes,
-                                         const Eigen::Matrix3d& rotation) {
+// The vertices of `mesh` (input frame) around the faces whose bounding boxes (milling frame)
+// growth named, and `rings` rings around them. The boxes are matched in the milling frame: the
+// centre of a thin, slanted triangle's box lies off the triangle, and once turned back into the
+// input's frame, outside the triangle's box there.
+std::vector<char> vertices_around(const Mesh& mesh, const std::vector<Box>& face_boxes,
+                                  const Eigen::Matrix3d& rotation, int rings) {
   std::vector<Vec3> centres;
-  centres.reserve(boxes.size());
-  for (const Box& b : boxes) centres.push_back(rotation.transpose() * b.center());
-  return centres;
+  centres.reserve(face_boxes.size());
+  for (const Box& b : face_boxes) centres.push_back(b.center());
+  const Mesh turned = is_identity(rotation) ? mesh : apply_rotation(mesh, rotation);
+  return vertices_near(turned, centres, 1e-9 * bounding_box_diagonal(turned), rings);
 }
 
 // What blunting starts from, in the input's frame: the smoothed copy given, the Taubin-smoothed
@@ -965,9 +969,8 @@ Decomposition decompose_blunting_folds(const Mesh& input, const Orientation& ori
       }
       if (!start) start = blunting_start(input, smoothed_input, options);
       const Mesh& from = blunted ? *blunted : *start;
-      const std::vector<char> moving =
-          vertices_near(from, centres_in_input_frame(error.face_boxes(), orientation.rotation),
-                        1e-9 * bounding_box_diagonal(from), blunt_rings(options.blunt, round));
+      const std::vector<char> moving = vertices_around(
+          from, error.face_boxes(), orientation.rotation, blunt_rings(options.blunt, round));
       Mesh next = blunt(from, moving, blunt_steps(options.blunt, round));
       smoothed.blunting.rounds = round + 1;
       if (round == 0) smoothed.blunting.folded_faces = folded;
