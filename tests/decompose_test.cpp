@@ -578,21 +578,74 @@ TEST(Blunting, TiltedWallsAreNotBlunted) {
 
 // A fold one round of blunting does not round (a thin ear whose triangles are larger than its
 // thickness, bench case "turned 14", which the second round rounds): with one round allowed,
-// the first refusal is thrown with what was tried.
+// and no smoothing or one Taubin iteration to try after it, the first refusal is thrown with
+// what was tried.
 TEST(Blunting, AFoldThatStaysIsRefusedSayingWhatBluntingDid) {
   const Mesh turned = apply_rotation(shapes::blob({0.16, 12, 7130}), parse_rotation("237,324,119"));
+  for (const std::vector<int>& smoothing : {std::vector<int>{}, std::vector<int>{1}}) {
+    DecomposeOptions options;
+    options.candidate_sets = 2;
+    options.blunt.rounds = 1;
+    options.blunt.smooth_iterations = smoothing;
+    try {
+      decompose(turned, options);
+      ADD_FAILURE() << "expected an UnseedableFacesError";
+    } catch (const UnseedableFacesError& error) {
+      const std::string message = error.what();
+      EXPECT_NE(message.find("; blunting the folds (1 round(s), "), std::string::npos) << message;
+      EXPECT_NE(message.find("did not help"), std::string::npos) << message;
+      const bool smoothed = message.find(
+                                "; nor after smoothing the whole surface by 1 Taubin "
+                                "iterations first") != std::string::npos;
+      EXPECT_EQ(smoothed, !smoothing.empty()) << message;
+      EXPECT_FALSE(error.face_boxes().empty());
+    }
+  }
+}
+
+// A blob of thickness 0.12 and resolution 12 from `seed`, turned by `angles`.
+Mesh thin_blob(unsigned seed, const char* angles) {
+  return apply_rotation(shapes::blob({0.12, 12, seed}), parse_rotation(angles));
+}
+
+// Whether `d` is valid and records how its surface was changed (the reason when not).
+testing::AssertionResult valid_with_faithfulness(const Decomposition& d) {
+  if (!d.validation) return testing::AssertionFailure() << "not validated";
+  if (!d.validation->valid) return testing::AssertionFailure() << to_text(*d.validation);
+  if (!d.faithfulness) return testing::AssertionFailure() << "no faithfulness record";
+  return testing::AssertionSuccess();
+}
+
+// A thin blob whose rim blunting thins rather than rounds (6 rounds leave it): the whole
+// surface is smoothed first, 2 iterations leaving the fold, 10 letting blunting hold it, and
+// the record says so.
+TEST(Blunting, AFoldBluntingAloneLeavesIsHeldAfterSmoothingTheSurface) {
+  const Mesh turned = thin_blob(2369, "161,349,187");
   DecomposeOptions options;
   options.candidate_sets = 2;
-  options.blunt.rounds = 1;
-  try {
-    decompose(turned, options);
-    ADD_FAILURE() << "expected an UnseedableFacesError";
-  } catch (const UnseedableFacesError& error) {
-    const std::string message = error.what();
-    EXPECT_NE(message.find("; blunting the folds (1 round(s), "), std::string::npos) << message;
-    EXPECT_NE(message.find("did not help"), std::string::npos) << message;
-    EXPECT_FALSE(error.face_boxes().empty());
-  }
+  const Decomposition d = decompose(turned, options);
+  ASSERT_TRUE(valid_with_faithfulness(d));
+  EXPECT_EQ(d.faithfulness->source, "taubin+blunted");
+  const Blunting& b = d.faithfulness->blunting;
+  EXPECT_EQ(b.smooth_iterations, 10);
+  EXPECT_GE(b.rounds, 1);
+  EXPECT_GE(b.folded_faces, 1);
+  EXPECT_LE(d.faithfulness->deviation.max_relative, 0.05);
+
+  options.blunt.smooth_iterations.clear();
+  EXPECT_THROW(decompose(turned, options), UnseedableFacesError);
+}
+
+// Where the smoothing alone holds the fold, nothing is blunted after it.
+TEST(Blunting, AFoldTheSmoothingAloneHoldsIsNotBluntedAfterIt) {
+  DecomposeOptions options;
+  options.candidate_sets = 2;
+  const Decomposition d = decompose(thin_blob(3664, "216,144,72"), options);
+  ASSERT_TRUE(valid_with_faithfulness(d));
+  EXPECT_EQ(d.faithfulness->source, "taubin");
+  EXPECT_EQ(d.faithfulness->blunting.smooth_iterations, 2);
+  EXPECT_EQ(d.faithfulness->blunting.rounds, 0);
+  EXPECT_TRUE(d.faithfulness->blunting.applied());
 }
 
 TEST(Blunting, RejectsOptionsOutOfRange) {
@@ -601,6 +654,11 @@ TEST(Blunting, RejectsOptionsOutOfRange) {
   EXPECT_THROW(decompose(shapes::box(), options), UsageError);
   options.blunt = BluntOptions{};
   options.blunt.steps = 0;
+  EXPECT_THROW(decompose(shapes::box(), options), UsageError);
+  options.blunt = BluntOptions{};
+  options.blunt.smooth_iterations = {2, 0};
+  EXPECT_THROW(decompose(shapes::box(), options), UsageError);
+  options.blunt.smooth_iterations = {1, 2, 3, 4, 5, 6};
   EXPECT_THROW(decompose(shapes::box(), options), UsageError);
 }
 

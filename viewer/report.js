@@ -329,6 +329,9 @@ function faithfulnessRows(manifest) {
     rows.push(['sharp folds blunted', `${b.folded_faces} triangles; ${b.moved_vertices} ` +
         `vertices moved by up to ${fmt(b.largest_move)} ${manifest.unit}`]);
   }
+  if (b && b.smooth_iterations > 0) {
+    rows.push(['surface smoothed for the folds', `${b.smooth_iterations} Taubin iterations`]);
+  }
   return rows;
 }
 

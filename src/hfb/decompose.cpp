@@ -951,9 +951,9 @@ UnseedableFacesError refusal(const UnseedableFacesError& first, const Blunting& 
 // blunted surface would cross itself, or at once when all the faces are walls that rounding
 // tilted (an overhang of 1e-6 degrees holds those); the first refusal is then thrown, saying
 // what blunting did.
-Decomposition decompose_blunting_folds(const Mesh& input, const Orientation& orientation,
-                                       const DecomposeOptions& options, const Progress& progress,
-                                       WorkCounter* counter, const Mesh* smoothed_input) {
+Decomposition blunt_folds_in_frame(const Mesh& input, const Orientation& orientation,
+                                   const DecomposeOptions& options, const Progress& progress,
+                                   WorkCounter* counter, const Mesh* smoothed_input) {
   check_options(options.blunt);
   SmoothedInput smoothed{smoothed_input, smoothed_input != nullptr, {}};
   std::optional<Mesh> start, blunted;
@@ -992,13 +992,62 @@ Decomposition decompose_blunting_folds(const Mesh& input, const Orientation& ori
   }
 }
 
+// Whether smoothing the whole surface may hold the folds blunting alone left: the surface is
+// the input as it is (nothing smoothed, none given), blunting ran, and the faces named are not
+// all walls that rounding tilted.
+bool smoothing_may_help(const UnseedableFacesError& refused, const DecomposeOptions& options,
+                        const Mesh* smoothed_input) {
+  return smoothed_input == nullptr && options.smooth.iterations == 0 && options.blunt.rounds > 0 &&
+         refused.leaning() < static_cast<int>(refused.face_boxes().size());
+}
+
+// The pipeline in one frame, blunting its folds; when blunting alone does not round them (a
+// thin sheet whose triangles span its thickness is thinned by it instead), the whole surface
+// is Taubin-smoothed first, by each count of options.blunt.smooth_iterations in turn, as
+// --smooth would, and its folds blunted again. The first refusal is thrown when none helps.
+Decomposition decompose_blunting_folds(const Mesh& input, const Orientation& orientation,
+                                       const DecomposeOptions& options, const Progress& progress,
+                                       WorkCounter* counter, const Mesh* smoothed_input) {
+  try {
+    return blunt_folds_in_frame(input, orientation, options, progress, counter, smoothed_input);
+  } catch (const UnseedableFacesError& refused) {
+    if (!smoothing_may_help(refused, options, smoothed_input)) throw;
+    for (const int iterations : options.blunt.smooth_iterations) {
+      DecomposeOptions smoothing = options;
+      smoothing.smooth.iterations = iterations;
+      if (progress) {
+        progress("smooth",
+                 concat("blunting alone did not round the folds: the whole surface smoothed by ",
+                        iterations, " Taubin iterations first"),
+                 0.0);
+      }
+      try {
+        Decomposition d =
+            blunt_folds_in_frame(input, orientation, smoothing, progress, counter, nullptr);
+        d.faithfulness->blunting.smooth_iterations = iterations;
+        d.faithfulness->blunting.folded_faces = static_cast<int>(refused.face_boxes().size());
+        return d;
+      } catch (const InputError&) {  // folds left, or the smoothed surface crosses itself
+        continue;
+      }
+    }
+    if (options.blunt.smooth_iterations.empty()) throw;
+    std::vector<std::string> counts;
+    for (const int iterations : options.blunt.smooth_iterations)
+      counts.push_back(std::to_string(iterations));
+    throw UnseedableFacesError(concat(refused.what(), "; nor after smoothing the whole surface by ",
+                                      join(counts, " or "), " Taubin iterations first"),
+                               refused.face_boxes(), refused.leaning());
+  }
+}
+
 OrientationTrial summarise(const Orientation& orientation, const Decomposition& d, double seconds) {
   OrientationTrial trial;
   trial.rotation = orientation.rotation;
   trial.objective = orientation.objective;
   trial.completed = true;
   trial.valid = d.validation && d.validation->valid;
-  trial.blunted = d.faithfulness && d.faithfulness->blunting.rounds > 0;
+  trial.blunted = d.faithfulness && d.faithfulness->blunting.applied();
   trial.blocks = static_cast<int>(d.blocks.blocks.size());
   if (d.validation) trial.smallest_block_relative = d.validation->smallest_block_relative;
   trial.seconds = seconds;

@@ -163,6 +163,11 @@ struct Blunting {
   int folded_faces = 0;       ///< triangles no valid box covered before the first round
   int moved_vertices = 0;     ///< vertices moved, over all rounds
   double largest_move = 0.0;  ///< the largest distance a vertex moved, model units
+  /// Taubin iterations the whole surface was smoothed by first, because blunting the input's
+  /// folds alone did not round them (BluntOptions::smooth_iterations); 0: not smoothed.
+  int smooth_iterations = 0;
+  /// Whether the surface decomposed was changed to hold the folds.
+  [[nodiscard]] bool applied() const { return rounds > 0 || smooth_iterations > 0; }
 };
 
 /// What smoothing and restoration did (paper 4.5).

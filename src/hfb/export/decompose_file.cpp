@@ -78,17 +78,24 @@ std::string covering_time_warning(const Decomposition& d, const DecomposeOptions
 }
 
 std::string blunting_warning(const Decomposition& d, const DecomposeOptions& options) {
-  if (!d.faithfulness || d.faithfulness->blunting.rounds == 0) return {};
+  if (!d.faithfulness || !d.faithfulness->blunting.applied()) return {};
   const Blunting& b = d.faithfulness->blunting;
   const Deviation& deviation = d.faithfulness->deviation;
   const double mm = millimetres_per_unit(options.unit);
   std::ostringstream text;
   text << b.folded_faces
        << " triangle(s) lay on sharp folds no milling axis sees both sides of, which no strict "
-          "block can hold: "
-       << b.moved_vertices << " vertices around them were blunted (moved by up to "
-       << b.largest_move * mm << " mm, " << b.rounds
-       << " round(s)) and the details restored where the blocks allow; the blocks' surface "
+          "block can hold: ";
+  if (b.smooth_iterations > 0) {
+    text << "the whole surface was smoothed first (" << b.smooth_iterations
+         << " Taubin iterations, as --smooth " << b.smooth_iterations
+         << " would), since blunting them alone did not hold them; ";
+  }
+  if (b.rounds > 0) {
+    text << b.moved_vertices << " vertices around them were blunted (moved by up to "
+         << b.largest_move * mm << " mm, " << b.rounds << " round(s)); ";
+  }
+  text << "the details were restored where the blocks allow; the blocks' surface "
           "(restored.obj) deviates from the input by up to "
        << deviation.max_relative * deviation.diagonal * mm << " mm (" << deviation.max_relative
        << " of the diagonal; decomposition.json: faithfulness); "

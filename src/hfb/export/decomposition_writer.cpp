@@ -85,8 +85,10 @@ json options_json(const DecomposeOptions& o) {
     options["smooth"] = {
         {"iterations", o.smooth.iterations}, {"lambda", o.smooth.lambda}, {"mu", o.smooth.mu}};
   }
-  options["blunt"] = {
-      {"rounds", o.blunt.rounds}, {"rings", o.blunt.rings}, {"steps", o.blunt.steps}};
+  options["blunt"] = {{"rounds", o.blunt.rounds},
+                      {"rings", o.blunt.rings},
+                      {"steps", o.blunt.steps},
+                      {"smooth_iterations", o.blunt.smooth_iterations}};
   return options;
 }
 
@@ -204,7 +206,8 @@ json faithfulness_json(const Faithfulness& f) {
            {{"rounds", b.rounds},
             {"folded_faces", b.folded_faces},
             {"moved_vertices", b.moved_vertices},
-            {"largest_move", b.largest_move}}},
+            {"largest_move", b.largest_move},
+            {"smooth_iterations", b.smooth_iterations}}},
           {"smoothed_blocks", f.smoothed_blocks},
           {"restored", f.restored},
           {"restore_rounds", f.rounds},

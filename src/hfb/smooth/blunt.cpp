@@ -22,6 +22,12 @@ void check_options(const BluntOptions& options) {
   check_range("rounds", options.rounds, 0, 10);
   check_range("rings", options.rings, 0, 10);
   check_range("steps", options.steps, 1, 100);
+  if (options.smooth_iterations.size() > 5) {
+    throw UsageError("blunt: smooth_iterations lists " +
+                     std::to_string(options.smooth_iterations.size()) + " counts; give at most 5");
+  }
+  for (const int iterations : options.smooth_iterations)
+    check_range("smooth_iterations", iterations, 1, 1000);
 }
 
 int blunt_rings(const BluntOptions& options, int round) {

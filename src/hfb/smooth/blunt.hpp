@@ -28,6 +28,12 @@ struct BluntOptions {
   /// Umbrella steps v += (mean of its neighbours - v) / 2 in the first round; [1, 100],
   /// default 5.
   int steps = 5;
+  /// When the rounds do not round the folds of a surface nobody smoothed, it is smoothed as a
+  /// whole by this many Taubin iterations (SmoothOptions' factors; each count in [1, 1000],
+  /// tried in turn, at most 5) and its folds blunted again: thin sheets such as a scanned
+  /// bunny's ears, whose triangles span their thickness, are thinned by blunting alone instead
+  /// of rounded. Empty: refuse the model instead. Default {2, 10}.
+  std::vector<int> smooth_iterations = {2, 10};
 };
 
 /// Rings moved in round r: rings + r / 3.
