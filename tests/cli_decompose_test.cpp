@@ -146,32 +146,49 @@ TEST(CliDecompose, AModelOfTouchingVoxelsIsDecomposedAsOneSolid) {
 
 // A ball open at the bottom, as a scan often is: refused unless --fill-holes, which closes it
 // and says so; the validator reads the input the same way.
+// INPUT, which has a defect `flag` repairs (a load option that changes the solid), is refused
+// naming the flag, decomposed into valid blocks with it (validated with it too) and a warning
+// starting with `warning`, and refused by validate without it; `flag` excludes --smooth-mesh.
+// Returns the manifest.
+json expect_decomposed_only_with(const fs::path& input, const std::string& flag,
+                                 const std::string& warning) {
+  const fs::path dir = input.parent_path();
+  const auto refused = run_cli({"decompose", input.string(), "-o", (dir / "no").string(), "-q"});
+  EXPECT_EQ(refused.exit_code, 3);
+  EXPECT_NE(refused.err.find(flag), std::string::npos) << refused.err;
+  EXPECT_FALSE(fs::exists(dir / "no"));
+  const json manifest = decompose_and_validate(input, dir / "out", {flag}, {flag});
+  const auto again =
+      run_cli({"decompose", input.string(), "-o", (dir / "again").string(), "-q", flag});
+  EXPECT_NE(again.err.find("warning: " + warning), std::string::npos) << again.err;
+  const auto unrepaired = run_cli({"validate", input.string(), (dir / "out").string()});
+  EXPECT_EQ(unrepaired.exit_code, 3) << unrepaired.err;
+  const auto excluded = run_cli({"decompose", input.string(), "-o", (dir / "x").string(), flag,
+                                 "--smooth-mesh", input.string()});
+  EXPECT_EQ(excluded.exit_code, 2) << excluded.err;
+  return manifest;
+}
+
 TEST(CliDecompose, AnOpenModelIsDecomposedOnlyWithFillHoles) {
-  const fs::path dir = test::scratch_dir("cli_decompose_holes");
   Mesh ball = shapes::sphere({10.0, 3});
   std::erase_if(ball.faces, [&](const Triangle& t) {
     return ball.vertices[t[0]].z() + ball.vertices[t[1]].z() + ball.vertices[t[2]].z() < -18.0;
   });
-  const fs::path input = dir / "open-ball.stl";
+  const fs::path input = test::scratch_dir("cli_decompose_holes") / "open-ball.stl";
   write_mesh(ball, input);
-  const auto refused = run_cli({"decompose", input.string(), "-o", (dir / "no").string(), "-q"});
-  EXPECT_EQ(refused.exit_code, 3);
-  EXPECT_NE(refused.err.find("--fill-holes"), std::string::npos) << refused.err;
-  EXPECT_FALSE(fs::exists(dir / "no"));
-
   const json manifest =
-      decompose_and_validate(input, dir / "out", {"--fill-holes"}, {"--fill-holes"});
+      expect_decomposed_only_with(input, "--fill-holes", "1 hole(s) of the input were closed by");
   EXPECT_EQ(manifest["input_repairs"]["holes_filled"], 1) << manifest["input_repairs"];
   EXPECT_GT(manifest["input_repairs"]["hole_faces_added"].get<int>(), 10);
-  const auto again =
-      run_cli({"decompose", input.string(), "-o", (dir / "again").string(), "-q", "--fill-holes"});
-  EXPECT_NE(again.err.find("warning: 1 hole(s) of the input were closed by"), std::string::npos)
-      << again.err;
-  const auto unfilled = run_cli({"validate", input.string(), (dir / "out").string()});
-  EXPECT_EQ(unfilled.exit_code, 3) << unfilled.err;
-  const auto excluded = run_cli({"decompose", input.string(), "-o", (dir / "x").string(),
-                                 "--fill-holes", "--smooth-mesh", input.string()});
-  EXPECT_EQ(excluded.exit_code, 2) << excluded.err;
+}
+
+TEST(CliDecompose, AScanWithDefectsIsDecomposedOnlyWithRepairScan) {
+  const fs::path input = test::scratch_dir("cli_decompose_scan") / "scan.obj";
+  write_mesh(test::scan_with_defects(), input);
+  const json manifest = expect_decomposed_only_with(
+      input, "--repair-scan", "1 speck(s) of the input (12 faces) were removed");
+  EXPECT_EQ(manifest["input_repairs"]["specks_removed"], 1) << manifest["input_repairs"];
+  EXPECT_EQ(manifest["input_repairs"]["self_intersections_removed"], 10);
 }
 
 TEST(CliDecompose, ResultDoesNotDependOnTheThreadCount) {

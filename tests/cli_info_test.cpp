@@ -69,19 +69,36 @@ TEST(CliInfo, PartsThatPassThroughEachOtherAreUnitedAndSaidSo) {
   EXPECT_EQ(nlohmann::json::parse(json.out)["fixed"]["parts_united"], 2) << json.out;
 }
 
+// `info PATH` exits 3 with `hint` in its message; with `flag` it succeeds: its JSON output.
+nlohmann::json info_only_with(const fs::path& path, const std::string& flag,
+                              const std::string& hint) {
+  const test::CliResult refused = test::run_cli({"info", path.string()});
+  EXPECT_EQ(refused.exit_code, 3);
+  EXPECT_NE(refused.err.find(hint), std::string::npos) << refused.err;
+  const test::CliResult json = test::run_cli({"info", "--json", flag, path.string()});
+  EXPECT_EQ(json.exit_code, 0) << json.err;
+  return json.exit_code == 0 ? nlohmann::json::parse(json.out) : nlohmann::json{};
+}
+
 TEST(CliInfo, HolesAreClosedWithFillHolesAndCounted) {
   Mesh open = cube();
   open.faces.resize(10);
-  const fs::path path = write_mesh_file("open.off", open);
-  const test::CliResult refused = test::run_cli({"info", path.string()});
-  EXPECT_EQ(refused.exit_code, 3);
-  EXPECT_NE(refused.err.find("(--fill-holes closes holes"), std::string::npos) << refused.err;
-  const test::CliResult json = test::run_cli({"info", "--json", "--fill-holes", path.string()});
-  ASSERT_EQ(json.exit_code, 0) << json.err;
-  const nlohmann::json fixed = nlohmann::json::parse(json.out)["fixed"];
-  EXPECT_EQ(fixed["holes_filled"], 1) << json.out;
-  EXPECT_EQ(fixed["hole_faces_added"], 2) << json.out;
-  EXPECT_DOUBLE_EQ(nlohmann::json::parse(json.out)["volume"].get<double>(), 1.0) << json.out;
+  const nlohmann::json info = info_only_with(write_mesh_file("open.off", open), "--fill-holes",
+                                             "(--fill-holes closes holes");
+  ASSERT_FALSE(info.is_null());
+  EXPECT_EQ(info["fixed"]["holes_filled"], 1) << info;
+  EXPECT_EQ(info["fixed"]["hole_faces_added"], 2) << info;
+  EXPECT_DOUBLE_EQ(info["volume"].get<double>(), 1.0) << info;
+}
+
+TEST(CliInfo, ScanDefectsAreRepairedWithRepairScanAndCounted) {
+  const nlohmann::json info = info_only_with(write_mesh_file("scan.obj", test::scan_with_defects()),
+                                             "--repair-scan", "(--repair-scan remeshes");
+  ASSERT_FALSE(info.is_null());
+  EXPECT_EQ(info["fixed"]["specks_removed"], 1) << info;
+  EXPECT_EQ(info["fixed"]["speck_faces_removed"], 12) << info;
+  EXPECT_EQ(info["fixed"]["self_intersections_removed"], 10) << info;
+  EXPECT_EQ(info["components"].size(), 1U) << info;
 }
 
 TEST(CliInfo, JsonAndUnits) {

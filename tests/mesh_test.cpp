@@ -23,6 +23,7 @@
 #include "hfb/mesh/io.hpp"
 #include "hfb/mesh/load.hpp"
 #include "hfb/mesh/repair.hpp"
+#include "hfb/mesh/scan_repair.hpp"
 #include "hfb/mesh/separate.hpp"
 #include "hfb/mesh/triangulate.hpp"
 #include "hfb/mesh/unite.hpp"
@@ -1177,6 +1178,50 @@ TEST(MeshInfo, FiguresInModelUnitsAndMillimetres) {
   EXPECT_EQ(json["size_mm"][0], 40.0);
   EXPECT_DOUBLE_EQ(json["components"][1]["volume"].get<double>(), 8.0);
   EXPECT_EQ(json["fixed"]["unreferenced_vertices_removed"], 3);
+}
+
+TEST(ScanRepair, SpecksBelowTheFractionAreRemovedWithTheirVertices) {
+  Mesh mesh = combined(combined(cube(), cube(Vec3(3, 0, 0), 0.01)), cube(Vec3(5, 0, 0), 0.1));
+  const SpeckRemoval removal = remove_specks(mesh, 1e-5);  // 1e-6 and 1e-3 of the unit cube
+  EXPECT_EQ(removal.specks_removed, 1);
+  EXPECT_EQ(removal.faces_removed, 12);
+  EXPECT_EQ(mesh.faces.size(), 24U);
+  EXPECT_EQ(mesh.vertices.size(), 16U);
+  EXPECT_NEAR(signed_volume(mesh), 1.001, 1e-12);
+  EXPECT_EQ(remove_specks(mesh, 1e-5).specks_removed, 0);
+}
+
+TEST(ScanRepair, ASpikeThroughTheSurfaceIsRemeshedAway) {
+  Mesh pierced = shapes::sphere({1.0, 3});
+  pierced.vertices[0] *= -1.2;
+  ASSERT_GT(check_solid(pierced).intersecting_face_pairs_within_components, 0);
+  ASSERT_TRUE(remove_self_intersections(pierced));
+  const SolidCheck check = check_solid(pierced);
+  EXPECT_TRUE(check.usable()) << describe_problems(check);
+  EXPECT_NEAR(signed_volume(pierced), signed_volume(shapes::sphere({1.0, 3})), 0.05);
+}
+
+TEST(LoadSolid, ScanDefectsAreRepairedOnlyWhenAskedAndSaidSo) {
+  const fs::path path = test::scratch_dir("mesh-load-scan") / "scan.obj";
+  write_mesh(test::scan_with_defects(), path);
+  const std::string refused = load_error(path);
+  EXPECT_NE(refused.find("self-intersecting"), std::string::npos) << refused;
+  EXPECT_NE(refused.find("--repair-scan remeshes"), std::string::npos) << refused;
+
+  const LoadedMesh loaded = load_solid(path, {.repair_scan = true});
+  EXPECT_TRUE(loaded.check.usable()) << describe_problems(loaded.check);
+  EXPECT_EQ(loaded.check.components.size(), 1U);
+  EXPECT_EQ(loaded.report.specks_removed, 1);
+  EXPECT_EQ(loaded.report.speck_faces_removed, 12);
+  EXPECT_EQ(loaded.report.self_intersections_removed, 10);
+  const std::string text = format_text(mesh_info(loaded, "scan.obj", Unit::mm));
+  EXPECT_NE(text.find("10 self-intersections removed by remeshing, 1 speck removed"),
+            std::string::npos)
+      << text;
+
+  // Strict mode repairs nothing, and does not suggest it.
+  const std::string strict = load_error(path, {.repair = RepairMode::strict, .repair_scan = true});
+  EXPECT_EQ(strict.find("--repair-scan"), std::string::npos) << strict;
 }
 
 }  // namespace

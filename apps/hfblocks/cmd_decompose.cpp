@@ -35,7 +35,7 @@ struct DecomposeArguments {
   bool no_blunt = false;
   std::string stop_after;
   std::string smooth_mesh;
-  bool fill_holes = false;
+  LoadOptions load;
   int threads = 0;
   bool quiet = false;
 };
@@ -87,9 +87,9 @@ void run_decompose(DecomposeArguments& args, int& exit_status) {
   }
   std::optional<ProgressDisplay> display;
   if (!args.quiet) display.emplace(isatty(fileno(stderr)) != 0);
-  const Decomposition d = decompose_file(
-      args.input, args.outdir, options, display ? display->callback() : Progress{},
-      display ? &display->counter() : nullptr, args.smooth_mesh, {.fill_holes = args.fill_holes});
+  const Decomposition d =
+      decompose_file(args.input, args.outdir, options, display ? display->callback() : Progress{},
+                     display ? &display->counter() : nullptr, args.smooth_mesh, args.load);
   display.reset();
   if (options.stop_after_boxes) {
     std::cout << "wrote " << d.candidates.boxes.size() << " candidate boxes to " << args.outdir
@@ -134,7 +134,8 @@ void add_smooth_options(CLI::App& command, DecomposeArguments& args) {
                   "Decompose this smoothed copy of INPUT instead (same vertices in the same "
                   "order and same faces, e.g. a *-smooth.obj), then restore the details")
       ->excludes(smooth)
-      ->excludes(command.get_option("--fill-holes"));
+      ->excludes(command.get_option("--fill-holes"))
+      ->excludes(command.get_option("--repair-scan"));
   command.add_flag("--no-blunt", args.no_blunt,
                    "Refuse a model with a sharp fold no milling axis sees both sides of (exit 3); "
                    "by default the vertices around such a fold are blunted and the details "
@@ -268,7 +269,7 @@ void add_decompose_command(CLI::App& root, int& exit_status) {
                    "boxes: stop after growing the candidate boxes and write OUTDIR/boxes.json "
                    "and OUTDIR/boxes.obj (their outlines) to look at")
       ->check(CLI::IsMember({"boxes"}));
-  add_fill_holes_flag(*command, args->fill_holes);
+  add_repair_flags(*command, args->load);
   add_smooth_options(*command, *args);
   command->add_option("--threads", args->threads, "Worker threads (default: all cores)")
       ->check(CLI::Range(1, 1024));

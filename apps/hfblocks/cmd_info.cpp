@@ -17,7 +17,7 @@ struct InfoArguments {
   std::string input;
   Unit unit = Unit::mm;
   bool json = false;
-  bool fill_holes = false;
+  LoadOptions load;
 };
 
 void add_info_command(CLI::App& root, int& exit_status) {
@@ -28,14 +28,15 @@ void add_info_command(CLI::App& root, int& exit_status) {
       "through each other are united) and print faces, vertices, components, genus, bounding box, "
       "area, "
       "volume and what was fixed. Exits 3 when the mesh does not bound a usable solid (open, "
-      "non-manifold, self-intersecting, nested...); --fill-holes closes the holes of an open one.");
+      "non-manifold, self-intersecting, nested...); --fill-holes closes the holes of an open one, "
+      "--repair-scan removes a scan's specks and self-intersections.");
   auto arguments = std::make_shared<InfoArguments>();
   command->add_option("INPUT", arguments->input, "Mesh file: .obj, .off, .stl or .ply")->required();
   add_unit_option(*command, arguments->unit);
   command->add_flag("--json", arguments->json, "Print JSON instead of text (default: text)");
-  add_fill_holes_flag(*command, arguments->fill_holes);
+  add_repair_flags(*command, arguments->load);
   command->callback([arguments, &exit_status] {
-    const LoadedMesh loaded = load_solid(arguments->input, {.fill_holes = arguments->fill_holes});
+    const LoadedMesh loaded = load_solid(arguments->input, arguments->load);
     const MeshInfo info = mesh_info(loaded, arguments->input, arguments->unit);
     if (arguments->json) {
       std::cout << to_json(info).dump(2) << '\n';

@@ -26,7 +26,7 @@ struct ValidateArguments {
   bool json = false;
   double angle_tolerance_deg = 0.0;
   Unit unit = Unit::mm;
-  bool fill_holes = false;
+  LoadOptions load;
 };
 
 std::vector<std::optional<Direction>> parse_directions(const std::string& list, std::size_t count) {
@@ -59,7 +59,7 @@ void run_validate(const ValidateArguments& args, bool unit_given, int& exit_stat
   if (!args.directions.empty() && args.block_files.empty())
     throw UsageError("validate: --dirs goes with --blocks");
 
-  const LoadedMesh solid = load_solid(args.input, {.fill_holes = args.fill_holes});
+  const LoadedMesh solid = load_solid(args.input, args.load);
   ValidateOptions options;
   options.angle_tolerance_deg = args.angle_tolerance_deg;
   options.unit = args.unit;
@@ -121,7 +121,7 @@ void add_validate_command(CLI::App& root, int& exit_status) {
                    "0: strict)")
       ->check(CLI::Range(0.0, 89.999999));
   add_unit_option(*command, args->unit);
-  add_fill_holes_flag(*command, args->fill_holes);
+  add_repair_flags(*command, args->load);
   command->callback([command, args, &exit_status] {
     run_validate(*args, command->count("--unit") > 0, exit_status);
   });

@@ -33,12 +33,18 @@ void add_unit_option(CLI::App& command, Unit& unit) {
       ->default_str("mm");
 }
 
-CLI::Option* add_fill_holes_flag(CLI::App& command, bool& fill_holes) {
-  return command.add_flag(
-      "--fill-holes", fill_holes,
+void add_repair_flags(CLI::App& command, LoadOptions& load) {
+  command.add_flag(
+      "--fill-holes", load.fill_holes,
       "Close each hole of an open model (a loop of edges with one face) with triangles on its "
       "boundary, flat or spanned like a drum, instead of refusing the model; this adds "
       "material the model does not have (docs/mesh.md, \"Filling holes\")");
+  command.add_flag(
+      "--repair-scan", load.repair_scan,
+      "Repair what raw scans have instead of refusing the model: remove specks (parts enclosing "
+      "under 1e-5 of the largest part's volume) and remesh the faces around places where a part "
+      "passes through itself; this changes the surface there (docs/mesh.md, \"Repairing "
+      "scans\")");
 }
 
 }  // namespace hfb::cli

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "hfb/core/units.hpp"
+#include "hfb/mesh/load.hpp"
 
 namespace hfb::cli {
 
@@ -22,7 +23,8 @@ void add_registered_commands(CLI::App& root, int& exit_status);
 
 /// Adds `--unit mm|cm|m|in` (default mm) to a subcommand.
 void add_unit_option(CLI::App& command, Unit& unit);
-/// Adds `--fill-holes` (LoadOptions::fill_holes) to a subcommand that reads a model.
-CLI::Option* add_fill_holes_flag(CLI::App& command, bool& fill_holes);
+/// Adds `--fill-holes` and `--repair-scan` (LoadOptions::fill_holes, repair_scan) to a subcommand
+/// that reads a model.
+void add_repair_flags(CLI::App& command, LoadOptions& load);
 
 }  // namespace hfb::cli

@@ -50,6 +50,15 @@ inline Mesh combined(Mesh a, const Mesh& b) {
   return a;
 }
 
+/// What a raw scan can have: a sphere (radius 1, 3 subdivisions) whose vertex 0 is pulled through
+/// the far side, a spike through its own surface (10 pairs of faces cross), and a speck inside
+/// it, a cube of side 0.01 facing outward (1/4000000 of the sphere's volume).
+inline Mesh scan_with_defects() {
+  Mesh pierced = shapes::sphere({1.0, 3});
+  pierced.vertices[0] *= -1.2;
+  return combined(pierced, cube(Vec3(0.5, 0.0, 0.0), 0.01));
+}
+
 /// A coarse blob turned at random (bench case "turned 78") with one sharp fold no axis sees
 /// from both sides: refused without blunting, blunted in a round or two.
 inline Mesh folded_blob() {

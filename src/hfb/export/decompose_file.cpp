@@ -61,6 +61,17 @@ std::string hole_note(const LoadedMesh& loaded) {
          "validate with --fill-holes too)";
 }
 
+std::string scan_note(const LoadedMesh& loaded) {
+  const RepairReport& r = loaded.report;
+  if (r.specks_removed == 0 && r.self_intersections_removed == 0) return {};
+  return std::to_string(r.specks_removed) + " speck(s) of the input (" +
+         std::to_string(r.speck_faces_removed) + " faces) were removed and " +
+         std::to_string(r.self_intersections_removed) +
+         " self-intersection(s) remeshed apart (--repair-scan): the blocks are those of the "
+         "repaired solid (`hfblocks info --repair-scan` shows it; validate with --repair-scan "
+         "too)";
+}
+
 }  // namespace
 
 std::string covering_time_warning(const Decomposition& d, const DecomposeOptions& options) {
@@ -118,7 +129,7 @@ Decomposition decompose_file(const fs::path& input, const fs::path& outdir,
     const LoadedMesh loaded = load_solid(input, load);
     Decomposition d = decompose_and_write(loaded.mesh, input.string(), outdir, options, progress,
                                           counter, {input}, nullptr, loaded.report);
-    for (std::string note : {union_note(loaded), hole_note(loaded)}) {
+    for (std::string note : {union_note(loaded), hole_note(loaded), scan_note(loaded)}) {
       if (!note.empty()) d.warnings.insert(d.warnings.begin(), std::move(note));
     }
     return d;

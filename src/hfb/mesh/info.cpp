@@ -54,6 +54,10 @@ std::string fixed_text(const RepairReport& fixed) {
       "touching or intersecting parts united");
   add(fixed.holes_filled, "hole filled", "holes filled");
   add(fixed.hole_faces_added, "face added to fill them", "faces added to fill them");
+  add(fixed.self_intersections_removed, "self-intersection removed by remeshing",
+      "self-intersections removed by remeshing");
+  add(fixed.specks_removed, "speck removed", "specks removed");
+  add(fixed.speck_faces_removed, "speck face removed", "speck faces removed");
   return text;
 }
 
@@ -153,7 +157,10 @@ nlohmann::json to_json(const RepairReport& fixed) {
           {"components_flipped", fixed.components_flipped},
           {"parts_united", fixed.parts_united},
           {"holes_filled", fixed.holes_filled},
-          {"hole_faces_added", fixed.hole_faces_added}};
+          {"hole_faces_added", fixed.hole_faces_added},
+          {"self_intersections_removed", fixed.self_intersections_removed},
+          {"specks_removed", fixed.specks_removed},
+          {"speck_faces_removed", fixed.speck_faces_removed}};
 }
 
 }  // namespace hfb

@@ -5,6 +5,7 @@
 #include "hfb/core/error.hpp"
 #include "hfb/mesh/holes.hpp"
 #include "hfb/mesh/io.hpp"
+#include "hfb/mesh/scan_repair.hpp"
 #include "hfb/mesh/separate.hpp"
 #include "hfb/mesh/triangulate.hpp"
 #include "hfb/mesh/unite.hpp"
@@ -33,6 +34,27 @@ void fill_holes_of(LoadedMesh& loaded) {
   loaded.check = check_solid(loaded.mesh);
 }
 
+// Removes specks, then remeshes faces of one part that cross each other apart (which can
+// leave new specks), and checks again.
+void repair_scan_of(LoadedMesh& loaded, double speck_fraction) {
+  const auto add_specks = [&] {
+    const SpeckRemoval specks = remove_specks(loaded.mesh, speck_fraction);
+    loaded.report.specks_removed += specks.specks_removed;
+    loaded.report.speck_faces_removed += specks.faces_removed;
+  };
+  add_specks();
+  loaded.check = check_solid(loaded.mesh);
+  const int crossing = loaded.check.intersecting_face_pairs_within_components;
+  if (crossing == 0) return;
+  Mesh repaired = loaded.mesh;
+  if (!remove_self_intersections(repaired)) return;
+  loaded.mesh = std::move(repaired);
+  add_specks();
+  loaded.check = check_solid(loaded.mesh);
+  loaded.report.self_intersections_removed =
+      crossing - loaded.check.intersecting_face_pairs_within_components;
+}
+
 // What a refusal adds about holes: that they can be filled, or what filling did.
 std::string about_holes(const LoadedMesh& loaded, const LoadOptions& options) {
   const int filled = loaded.report.holes_filled;
@@ -45,6 +67,21 @@ std::string about_holes(const LoadedMesh& loaded, const LoadOptions& options) {
   return options.fill_holes ? " (no hole could be closed: each boundary passes a vertex twice or "
                               "the mesh is also non-manifold)"
                             : " (--fill-holes closes holes with triangles on their boundaries)";
+}
+
+// What a refusal adds about the repairs for scans: that they may help, or what they did.
+std::string about_scan(const LoadedMesh& loaded, const LoadOptions& options) {
+  const SolidCheck& check = loaded.check;
+  const bool scan_defects =
+      check.intersecting_face_pairs_within_components > 0 || !check.nested_components.empty();
+  if (!scan_defects || options.repair == RepairMode::strict) return {};
+  if (!options.repair_scan) {
+    return " (--repair-scan remeshes a part that passes through itself and removes specks, as "
+           "raw scans have)";
+  }
+  return " (after --repair-scan removed " + std::to_string(loaded.report.specks_removed) +
+         " speck(s) and " + std::to_string(loaded.report.self_intersections_removed) +
+         " self-intersection(s))";
 }
 
 }  // namespace
@@ -65,6 +102,9 @@ LoadedMesh load_solid(const std::filesystem::path& path, const LoadOptions& opti
       loaded.check.boundary_edges > 0) {
     fill_holes_of(loaded);
   }
+  if (options.repair_scan && options.repair == RepairMode::fix_harmless) {
+    repair_scan_of(loaded, options.speck_fraction);
+  }
   const bool unite = options.repair == RepairMode::fix_harmless && options.unite_parts;
   if (!loaded.check.usable() && unite) {
     const SolidCheck as_read = loaded.check;
@@ -83,7 +123,7 @@ LoadedMesh load_solid(const std::filesystem::path& path, const LoadOptions& opti
   }
   if (!loaded.check.usable()) {
     throw InputError(path.string() + ": " + describe_problems(loaded.check) +
-                     about_holes(loaded, options));
+                     about_holes(loaded, options) + about_scan(loaded, options));
   }
   return loaded;
 }

@@ -21,6 +21,13 @@ struct LoadOptions {
   /// boundary (holes.hpp) before the checks. This changes the solid, so it is off by default:
   /// a hole may be an error of the model that its author should see.
   bool fill_holes = false;
+  /// With fix_harmless: the defects of raw scans are repaired before the checks (scan_repair.hpp):
+  /// components enclosing under `speck_fraction` of the largest one's volume are removed, and
+  /// faces of one part that pass through each other are remeshed apart. This changes the solid,
+  /// so it is off by default.
+  bool repair_scan = false;
+  /// Specks: volume below this fraction of the largest component's, in [0, 1); default 1e-5.
+  double speck_fraction = 1e-5;
 };
 
 struct LoadedMesh {

@@ -31,6 +31,11 @@ struct RepairReport {
   int parts_united = 0;        ///< touching or intersecting components replaced by their union
   int holes_filled = 0;        ///< holes closed (LoadOptions::fill_holes; changes the solid)
   int hole_faces_added = 0;    ///< triangles that close them
+  /// Intersecting pairs of faces within one part removed by local remeshing
+  /// (LoadOptions::repair_scan; changes the solid)
+  int self_intersections_removed = 0;
+  int specks_removed = 0;       ///< tiny components removed (LoadOptions::repair_scan)
+  int speck_faces_removed = 0;  ///< their faces
 
   [[nodiscard]] bool nothing_fixed() const;
 };
