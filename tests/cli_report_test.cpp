@@ -79,13 +79,13 @@ TEST(CliReport, PageWorksInAHeadlessBrowser) {
   std::cout << run.out;
 }
 
-// A blob with a sharp fold (bench case "turned 78") is decomposed from a blunted copy: the page
+// `mesh`, decomposed with 2 candidate sets from a changed copy whose source is `source`: the page
 // says so and shows the deviation from the input.
-TEST(CliReport, ABluntedDecompositionShowsItsDeviation) {
-  if (!test::in_path("node")) GTEST_SKIP() << "node is not installed (scripts/setup installs it)";
-  const fs::path dir = test::scratch_dir("cli-report-blunted");
-  const fs::path input = dir / "folded.obj";
-  write_mesh(test::folded_blob(), input);
+void expect_page_shows_deviation(const Mesh& mesh, const std::string& name,
+                                 const std::string& source) {
+  const fs::path dir = test::scratch_dir("cli-report-" + name);
+  const fs::path input = dir / (name + ".obj");
+  write_mesh(mesh, input);
   const fs::path outdir = dir / "out";
   const test::CliResult run = test::run_cli(
       {"decompose", input.string(), "-o", outdir.string(), "--candidate-sets", "2", "--quiet"});
@@ -94,8 +94,24 @@ TEST(CliReport, ABluntedDecompositionShowsItsDeviation) {
   const test::CliResult page = test::run_program({"node", script.string(), outdir.string()});
   if (page.exit_code == 77) GTEST_SKIP() << page.out;
   EXPECT_EQ(page.exit_code, 0) << page.out << page.err;
-  EXPECT_NE(page.out.find("ok   the deviation from the input is shown: blunted"), std::string::npos)
+  EXPECT_NE(page.out.find("ok   the deviation from the input is shown: " + source),
+            std::string::npos)
       << page.out;
+}
+
+// A blob with a sharp fold (bench case "turned 78") is decomposed from a blunted copy.
+TEST(CliReport, ABluntedDecompositionShowsItsDeviation) {
+  if (!test::in_path("node")) GTEST_SKIP() << "node is not installed (scripts/setup installs it)";
+  expect_page_shows_deviation(test::folded_blob(), "blunted", "blunted");
+}
+
+// A thin blob whose fold blunting alone leaves is decomposed from a surface smoothed first
+// (decompose_test: 10 Taubin iterations, then blunted), which the page names too.
+TEST(CliReport, ADecompositionSmoothedFirstShowsIt) {
+  if (!test::in_path("node")) GTEST_SKIP() << "node is not installed (scripts/setup installs it)";
+  expect_page_shows_deviation(
+      apply_rotation(shapes::blob({0.12, 12, 2369}), parse_rotation("161,349,187")), "smoothed",
+      "taubin+blunted");
 }
 
 }  // namespace

@@ -129,11 +129,14 @@ try {
 
   if (manifest.faithfulness) {
     const summary = await page.textContent('#summary');
-    const blunted = manifest.faithfulness.blunting && manifest.faithfulness.blunting.rounds > 0;
+    const blunting = manifest.faithfulness.blunting;
+    const blunted = blunting && blunting.rounds > 0;
+    const smoothedFirst = blunting && blunting.smooth_iterations > 0;
     check('the deviation from the input is shown',
         summary.includes('deviation from the input') &&
             summary.includes(manifest.faithfulness.smoothed_mesh) &&
-            (!blunted || summary.includes('sharp folds blunted')),
+            (!blunted || summary.includes('sharp folds blunted')) &&
+            (!smoothedFirst || summary.includes('surface smoothed for the folds')),
         manifest.faithfulness.smoothed_mesh);
   }
 
