@@ -993,11 +993,12 @@ Decomposition blunt_folds_in_frame(const Mesh& input, const Orientation& orienta
 }
 
 // Whether smoothing the whole surface may hold the folds blunting alone left: the surface is
-// the input as it is (nothing smoothed, none given), blunting ran, and the faces named are not
-// all walls that rounding tilted.
+// the input as it is (nothing smoothed, none given), blunting ran, smoothing counts are given, and
+// the faces named are not all walls that rounding tilted.
 bool smoothing_may_help(const UnseedableFacesError& refused, const DecomposeOptions& options,
                         const Mesh* smoothed_input) {
   return smoothed_input == nullptr && options.smooth.iterations == 0 && options.blunt.rounds > 0 &&
+         !options.blunt.smooth_iterations.empty() &&
          refused.leaning() < static_cast<int>(refused.face_boxes().size());
 }
 
@@ -1031,7 +1032,6 @@ Decomposition decompose_blunting_folds(const Mesh& input, const Orientation& ori
         continue;
       }
     }
-    if (options.blunt.smooth_iterations.empty()) throw;
     std::vector<std::string> counts;
     for (const int iterations : options.blunt.smooth_iterations)
       counts.push_back(std::to_string(iterations));

@@ -37,19 +37,19 @@ void fill_holes_of(LoadedMesh& loaded) {
 // Removes specks, then remeshes faces of one part that cross each other apart (which can
 // leave new specks), and checks again.
 void repair_scan_of(LoadedMesh& loaded, double speck_fraction) {
-  const auto add_specks = [&] {
+  const auto remove_and_count_specks = [&] {
     const SpeckRemoval specks = remove_specks(loaded.mesh, speck_fraction);
     loaded.report.specks_removed += specks.specks_removed;
     loaded.report.speck_faces_removed += specks.faces_removed;
+    return specks.specks_removed > 0;
   };
-  add_specks();
-  loaded.check = check_solid(loaded.mesh);
+  if (remove_and_count_specks()) loaded.check = check_solid(loaded.mesh);
   const int crossing = loaded.check.intersecting_face_pairs_within_components;
   if (crossing == 0) return;
   Mesh repaired = loaded.mesh;
   if (!remove_self_intersections(repaired)) return;
   loaded.mesh = std::move(repaired);
-  add_specks();
+  remove_and_count_specks();
   loaded.check = check_solid(loaded.mesh);
   loaded.report.self_intersections_removed =
       crossing - loaded.check.intersecting_face_pairs_within_components;
@@ -73,7 +73,7 @@ std::string about_holes(const LoadedMesh& loaded, const LoadOptions& options) {
 std::string about_scan(const LoadedMesh& loaded, const LoadOptions& options) {
   const SolidCheck& check = loaded.check;
   const bool scan_defects =
-      check.intersecting_face_pairs_within_components > 0 || !check.nested_components.empty();
+      check.intersecting_face_pairs_within_components > 0 || check.misoriented_components() > 0;
   if (!scan_defects || options.repair == RepairMode::strict) return {};
   if (!options.repair_scan) {
     return " (--repair-scan remeshes a part that passes through itself and removes specks, as "

@@ -36,14 +36,16 @@ SpeckRemoval remove_specks(Mesh& mesh, double fraction) {
   std::vector<double> volume = component_volumes(mesh, components);
   for (double& v : volume) v = std::abs(v);
   const double largest = *std::max_element(volume.begin(), volume.end());
+  std::vector<char> speck(volume.size());
+  for (std::size_t c = 0; c < volume.size(); ++c) speck[c] = volume[c] < fraction * largest ? 1 : 0;
   SpeckRemoval removal;
-  for (const double v : volume) removal.specks_removed += v < fraction * largest ? 1 : 0;
+  removal.specks_removed = static_cast<int>(std::count(speck.begin(), speck.end(), 1));
   if (removal.specks_removed == 0) return removal;
   std::vector<Triangle> kept;
   kept.reserve(mesh.faces.size());
   for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
     const int c = components.of_face[f];
-    if (c >= 0 && volume[c] < fraction * largest) {
+    if (c >= 0 && speck[c] != 0) {
       ++removal.faces_removed;
     } else {
       kept.push_back(mesh.faces[f]);

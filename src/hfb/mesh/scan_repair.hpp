@@ -1,8 +1,8 @@
 // Repairs for raw scans that change the solid a little, so they are asked for
 // (LoadOptions::repair_scan), never done on their own: a surface that folds through itself
 // where the reconstruction went wrong, and specks, tiny closed shells of noise left inside or
-// beside the model (the Stanford dragon has 206 intersecting pairs of faces and dozens of
-// specks).
+// beside the model (the Stanford dragon has 206 intersecting pairs of faces within its one part,
+// and specks inside it).
 #pragma once
 
 #include "hfb/mesh/mesh.hpp"
