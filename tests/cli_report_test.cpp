@@ -109,9 +109,7 @@ TEST(CliReport, ABluntedDecompositionShowsItsDeviation) {
 // (decompose_test: 10 Taubin iterations, then blunted), which the page names too.
 TEST(CliReport, ADecompositionSmoothedFirstShowsIt) {
   if (!test::in_path("node")) GTEST_SKIP() << "node is not installed (scripts/setup installs it)";
-  expect_page_shows_deviation(
-      apply_rotation(shapes::blob({0.12, 12, 2369}), parse_rotation("161,349,187")), "smoothed",
-      "taubin+blunted");
+  expect_page_shows_deviation(test::thin_blob(2369, "161,349,187"), "smoothed", "taubin+blunted");
 }
 
 }  // namespace

@@ -603,11 +603,6 @@ TEST(Blunting, AFoldThatStaysIsRefusedSayingWhatBluntingDid) {
   }
 }
 
-// A blob of thickness 0.12 and resolution 12 from `seed`, turned by `angles`.
-Mesh thin_blob(unsigned seed, const char* angles) {
-  return apply_rotation(shapes::blob({0.12, 12, seed}), parse_rotation(angles));
-}
-
 // Whether `d` is valid and records how its surface was changed (the reason when not).
 testing::AssertionResult valid_with_faithfulness(const Decomposition& d) {
   if (!d.validation) return testing::AssertionFailure() << "not validated";
@@ -620,7 +615,7 @@ testing::AssertionResult valid_with_faithfulness(const Decomposition& d) {
 // surface is smoothed first, 2 iterations leaving the fold, 10 letting blunting hold it, and
 // the record says so.
 TEST(Blunting, AFoldBluntingAloneLeavesIsHeldAfterSmoothingTheSurface) {
-  const Mesh turned = thin_blob(2369, "161,349,187");
+  const Mesh turned = test::thin_blob(2369, "161,349,187");
   DecomposeOptions options;
   options.candidate_sets = 2;
   const Decomposition d = decompose(turned, options);
@@ -640,7 +635,7 @@ TEST(Blunting, AFoldBluntingAloneLeavesIsHeldAfterSmoothingTheSurface) {
 TEST(Blunting, AFoldTheSmoothingAloneHoldsIsNotBluntedAfterIt) {
   DecomposeOptions options;
   options.candidate_sets = 2;
-  const Decomposition d = decompose(thin_blob(3664, "216,144,72"), options);
+  const Decomposition d = decompose(test::thin_blob(3664, "216,144,72"), options);
   ASSERT_TRUE(valid_with_faithfulness(d));
   EXPECT_EQ(d.faithfulness->source, "taubin");
   EXPECT_EQ(d.faithfulness->blunting.smooth_iterations, 2);

@@ -1192,8 +1192,7 @@ TEST(ScanRepair, SpecksBelowTheFractionAreRemovedWithTheirVertices) {
 }
 
 TEST(ScanRepair, ASpikeThroughTheSurfaceIsRemeshedAway) {
-  Mesh pierced = shapes::sphere({1.0, 3});
-  pierced.vertices[0] *= -1.2;
+  Mesh pierced = test::pierced_sphere();
   ASSERT_GT(check_solid(pierced).intersecting_face_pairs_within_components, 0);
   ASSERT_TRUE(remove_self_intersections(pierced));
   const SolidCheck check = check_solid(pierced);

@@ -50,13 +50,24 @@ inline Mesh combined(Mesh a, const Mesh& b) {
   return a;
 }
 
-/// What a raw scan can have: a sphere (radius 1, 3 subdivisions) whose vertex 0 is pulled through
-/// the far side, a spike through its own surface (10 pairs of faces cross), and a speck inside
-/// it, a cube of side 0.01 facing outward (1/4000000 of the sphere's volume).
-inline Mesh scan_with_defects() {
+/// A sphere (radius 1, 3 subdivisions) whose vertex 0 is pulled through the far side: a spike
+/// through its own surface (10 pairs of faces cross).
+inline Mesh pierced_sphere() {
   Mesh pierced = shapes::sphere({1.0, 3});
   pierced.vertices[0] *= -1.2;
-  return combined(pierced, cube(Vec3(0.5, 0.0, 0.0), 0.01));
+  return pierced;
+}
+
+/// What a raw scan can have: pierced_sphere() and a speck inside it, a cube of side 0.01 facing
+/// outward (1/4000000 of the sphere's volume).
+inline Mesh scan_with_defects() {
+  return combined(pierced_sphere(), cube(Vec3(0.5, 0.0, 0.0), 0.01));
+}
+
+/// A blob of thickness 0.12 and resolution 12 from `seed`, turned by `angles`: thin enough that
+/// blunting alone may thin a rim rather than round it (seeds 2369 and 3664 in the tests).
+inline Mesh thin_blob(unsigned seed, const char* angles) {
+  return apply_rotation(shapes::blob({0.12, 12, seed}), parse_rotation(angles));
 }
 
 /// A coarse blob turned at random (bench case "turned 78") with one sharp fold no axis sees
