@@ -186,9 +186,19 @@ TEST(CliDecompose, AScanWithDefectsIsDecomposedOnlyWithRepairScan) {
   const fs::path input = test::scratch_dir("cli_decompose_scan") / "scan.obj";
   write_mesh(test::scan_with_defects(), input);
   const json manifest = expect_decomposed_only_with(
-      input, "--repair-scan", "1 speck(s) of the input (12 faces) were removed");
+      input, "--repair-scan",
+      "1 speck(s) of the input (12 faces) removed, 10 self-intersection(s) remeshed apart");
   EXPECT_EQ(manifest["input_repairs"]["specks_removed"], 1) << manifest["input_repairs"];
   EXPECT_EQ(manifest["input_repairs"]["self_intersections_removed"], 10);
+}
+
+TEST(CliDecompose, ADecimatedScanWithAFinIsDecomposedOnlyWithRepairScan) {
+  const fs::path input = test::scratch_dir("cli_decompose_fin") / "finned.stl";
+  write_mesh(test::finned_sphere(), input);
+  const json manifest = expect_decomposed_only_with(
+      input, "--repair-scan", "1 non-manifold edge(s) and vertices cut out of the input");
+  EXPECT_EQ(manifest["input_repairs"]["non_manifold_cut"], 1) << manifest["input_repairs"];
+  EXPECT_GT(manifest["input_repairs"]["cut_faces_added"].get<int>(), 0);
 }
 
 TEST(CliDecompose, ResultDoesNotDependOnTheThreadCount) {

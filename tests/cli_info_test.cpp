@@ -92,8 +92,9 @@ TEST(CliInfo, HolesAreClosedWithFillHolesAndCounted) {
 }
 
 TEST(CliInfo, ScanDefectsAreRepairedWithRepairScanAndCounted) {
-  const nlohmann::json info = info_only_with(write_mesh_file("scan.obj", test::scan_with_defects()),
-                                             "--repair-scan", "(--repair-scan remeshes");
+  const nlohmann::json info =
+      info_only_with(write_mesh_file("scan.obj", test::scan_with_defects()), "--repair-scan",
+                     "remeshes a part that passes through itself");
   ASSERT_FALSE(info.is_null());
   EXPECT_EQ(info["fixed"]["specks_removed"], 1) << info;
   EXPECT_EQ(info["fixed"]["speck_faces_removed"], 12) << info;

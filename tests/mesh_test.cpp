@@ -970,6 +970,11 @@ TEST(LoadSolid, PartsThatTouchFaceToFaceAreUnitedAndAnEdgeContactIsRefused) {
       << message;
   EXPECT_NE(load_error(dir / "square.obj", {.repair = RepairMode::strict}).find("non-manifold"),
             std::string::npos);
+  // Where parts touch, the scan repair cuts nothing: they are united as they are.
+  const LoadedMesh scan = load_solid(dir / "square.obj", {.repair_scan = true});
+  EXPECT_EQ(scan.report.parts_united, 4);
+  EXPECT_EQ(scan.report.non_manifold_cut, 0);
+  EXPECT_NEAR(signed_volume(scan.mesh), 4.0, 1e-12);
 }
 
 TEST(UniteParts, EachGroupOfIntersectingPartsBecomesOneAndTheOthersStay) {
@@ -1093,6 +1098,32 @@ TEST(FillHoles, AnOpenTopIsClosedFlatWithTheCubesVolume) {
 
 // A sphere cut below its equator: faces with two edges on the jagged boundary hang into the
 // hole, and a triangulation of the boundary alone would put their third edge in a second face.
+// A cap cut off a sphere: the flat patch loses the cap's volume, the faired one continues the
+// sphere over the hole with new vertices.
+TEST(FillHoles, AFairedPatchContinuesTheCurvedSurface) {
+  const Mesh ball = shapes::sphere({1.0, 3});
+  Mesh capless = ball;
+  std::erase_if(capless.faces, [&](const Triangle& t) {
+    return capless.vertices[t[0]].z() + capless.vertices[t[1]].z() + capless.vertices[t[2]].z() >
+           3 * 0.8;
+  });
+  const double sphere = signed_volume(ball);
+  Mesh flat = capless;
+  ASSERT_EQ(fill_holes(flat).holes_filled, 1);
+  EXPECT_EQ(flat.vertices.size(), ball.vertices.size());
+  const HoleFilling faired = fill_holes(capless, HolePatch::faired);
+  EXPECT_EQ(faired.holes_filled, 1);
+  EXPECT_GT(capless.vertices.size(), ball.vertices.size());
+  EXPECT_TRUE(check_solid(capless).usable()) << describe_problems(check_solid(capless));
+  EXPECT_LT(std::abs(signed_volume(capless) - sphere), 0.2 * (sphere - signed_volume(flat)));
+  // A hole the selection turns down stays open.
+  Mesh unselected = ball;
+  unselected.faces.pop_back();
+  EXPECT_EQ(fill_holes(unselected, HolePatch::faired, [](const std::vector<int>&) { return false; })
+                .holes_filled,
+            0);
+}
+
 TEST(FillHoles, AJaggedBoundaryIsClosedWithoutAddingAnEdgeTwice) {
   for (const int subdivisions : {2, 4}) {
     Mesh open =
@@ -1200,12 +1231,48 @@ TEST(ScanRepair, ASpikeThroughTheSurfaceIsRemeshedAway) {
   EXPECT_NEAR(signed_volume(pierced), signed_volume(shapes::sphere({1.0, 3})), 0.05);
 }
 
+TEST(ScanRepair, AFinIsCutOutAndTheCutClosedLeavingOtherHolesOpen) {
+  Mesh mesh = test::finned_sphere();
+  const Vec3 far_side = -mesh.vertices[mesh.faces[0][0]];
+  const auto far_face = std::find_if(mesh.faces.begin(), mesh.faces.end(), [&](const Triangle& t) {
+    return (mesh.vertices[t[0]] - far_side).norm() < 1e-9;
+  });
+  ASSERT_NE(far_face, mesh.faces.end());
+  mesh.faces.erase(far_face);  // a hole the cut does not reach
+  ASSERT_EQ(check_solid(mesh).non_manifold_edges, 1);
+
+  const NonManifoldCut cut = cut_out_non_manifold(mesh);
+  EXPECT_EQ(cut.edges, 1);
+  EXPECT_EQ(cut.vertices, 0);
+  EXPECT_GE(cut.faces_removed, 10);  // the fin and the fans of its two corners on the sphere
+  EXPECT_EQ(cut.holes_filled, 1);
+  EXPECT_GT(cut.faces_added, 0);
+  EXPECT_EQ(cut.pockets_removed, 0);
+  EXPECT_TRUE(cut.complete);
+  const SolidCheck check = check_solid(mesh);
+  EXPECT_EQ(check.boundary_edges, 3) << describe_problems(check);
+  EXPECT_EQ(check.non_manifold_edges + check.non_manifold_vertices, 0);
+  EXPECT_EQ(check.intersecting_face_pairs, 0);
+  EXPECT_EQ(mesh.vertices.size(), mesh.faces.size() / 2 + 2 + 1);  // a sphere with a hole
+}
+
+TEST(ScanRepair, TheCutOfAFinKeepsTheSphere) {
+  Mesh mesh = test::finned_sphere();
+  const double volume = signed_volume(shapes::sphere({1.0, 3}));
+  ASSERT_TRUE(cut_out_non_manifold(mesh).complete);
+  const SolidCheck check = check_solid(mesh);
+  ASSERT_TRUE(check.usable()) << describe_problems(check);
+  EXPECT_EQ(check.components[0].genus(), 0);
+  EXPECT_NEAR(signed_volume(mesh), volume, 0.01 * volume);  // the faired patch follows the sphere
+}
+
 TEST(LoadSolid, ScanDefectsAreRepairedOnlyWhenAskedAndSaidSo) {
   const fs::path path = test::scratch_dir("mesh-load-scan") / "scan.obj";
   write_mesh(test::scan_with_defects(), path);
   const std::string refused = load_error(path);
   EXPECT_NE(refused.find("self-intersecting"), std::string::npos) << refused;
-  EXPECT_NE(refused.find("--repair-scan remeshes"), std::string::npos) << refused;
+  EXPECT_NE(refused.find("--repair-scan cuts out non-manifold spots"), std::string::npos)
+      << refused;
 
   const LoadedMesh loaded = load_solid(path, {.repair_scan = true});
   EXPECT_TRUE(loaded.check.usable()) << describe_problems(loaded.check);
@@ -1221,6 +1288,23 @@ TEST(LoadSolid, ScanDefectsAreRepairedOnlyWhenAskedAndSaidSo) {
   // Strict mode repairs nothing, and does not suggest it.
   const std::string strict = load_error(path, {.repair = RepairMode::strict, .repair_scan = true});
   EXPECT_EQ(strict.find("--repair-scan"), std::string::npos) << strict;
+}
+
+TEST(LoadSolid, NonManifoldSpotsWithinAPartAreCutOutOnlyWhenAsked) {
+  const fs::path path = test::scratch_dir("mesh-load-fin") / "finned.obj";
+  write_mesh(test::finned_sphere(), path);
+  const std::string refused = load_error(path);
+  EXPECT_NE(refused.find("1 non-manifold edge"), std::string::npos) << refused;
+  EXPECT_NE(refused.find("--repair-scan cuts out non-manifold spots"), std::string::npos)
+      << refused;
+
+  const LoadedMesh loaded = load_solid(path, {.repair_scan = true});
+  EXPECT_TRUE(loaded.check.usable()) << describe_problems(loaded.check);
+  EXPECT_EQ(loaded.report.non_manifold_cut, 1);
+  EXPECT_GE(loaded.report.cut_faces_removed, 10);
+  EXPECT_GT(loaded.report.cut_faces_added, 0);
+  const std::string text = format_text(mesh_info(loaded, "finned.obj", Unit::mm));
+  EXPECT_NE(text.find("1 non-manifold edge or vertex cut out"), std::string::npos) << text;
 }
 
 }  // namespace

@@ -29,7 +29,8 @@ void add_info_command(CLI::App& root, int& exit_status) {
       "area, "
       "volume and what was fixed. Exits 3 when the mesh does not bound a usable solid (open, "
       "non-manifold, self-intersecting, nested...); --fill-holes closes the holes of an open one, "
-      "--repair-scan removes a scan's specks and self-intersections.");
+      "--repair-scan cuts out a scan's non-manifold spots and removes its specks and "
+      "self-intersections.");
   auto arguments = std::make_shared<InfoArguments>();
   command->add_option("INPUT", arguments->input, "Mesh file: .obj, .off, .stl or .ply")->required();
   add_unit_option(*command, arguments->unit);

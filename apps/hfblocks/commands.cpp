@@ -41,10 +41,11 @@ void add_repair_flags(CLI::App& command, LoadOptions& load) {
       "material the model does not have (docs/mesh.md, \"Filling holes\")");
   command.add_flag(
       "--repair-scan", load.repair_scan,
-      "Repair what raw scans have instead of refusing the model: remove specks (parts enclosing "
-      "under 1e-5 of the largest part's volume) and remesh the faces around places where a part "
-      "passes through itself; this changes the surface there (docs/mesh.md, \"Repairing "
-      "scans\")");
+      "Repair what raw and decimated scans have instead of refusing the model: cut out the "
+      "faces around non-manifold edges and vertices within a part and close the cut with faired "
+      "patches, remove specks (parts enclosing under 1e-5 of the largest part's volume) and "
+      "remesh the faces around places where a part passes through itself; this changes the "
+      "surface there (docs/mesh.md, \"Repairing scans\")");
 }
 
 }  // namespace hfb::cli

@@ -64,6 +64,17 @@ inline Mesh scan_with_defects() {
   return combined(pierced_sphere(), cube(Vec3(0.5, 0.0, 0.0), 0.01));
 }
 
+/// A sphere (radius 1, 3 subdivisions) with a fin: a triangle standing out on the edge of its
+/// first face, which then has three faces, as decimated scans have (a non-manifold edge within
+/// one part).
+inline Mesh finned_sphere() {
+  Mesh finned = shapes::sphere({1.0, 3});
+  const Triangle base = finned.faces[0];
+  finned.vertices.push_back(0.65 * (finned.vertices[base[0]] + finned.vertices[base[1]]));
+  finned.faces.push_back({base[1], base[0], static_cast<int>(finned.vertices.size()) - 1});
+  return finned;
+}
+
 /// A blob of thickness 0.12 and resolution 12 from `seed`, turned by `angles`: thin enough that
 /// blunting alone may thin a rim rather than round it (seeds 2369 and 3664 in the tests).
 inline Mesh thin_blob(unsigned seed, const char* angles) {

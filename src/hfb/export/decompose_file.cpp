@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <sstream>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "hfb/core/error.hpp"
 #include "hfb/core/units.hpp"
@@ -63,13 +65,27 @@ std::string hole_note(const LoadedMesh& loaded) {
 
 std::string scan_note(const LoadedMesh& loaded) {
   const RepairReport& r = loaded.report;
-  if (r.specks_removed == 0 && r.self_intersections_removed == 0) return {};
-  return std::to_string(r.specks_removed) + " speck(s) of the input (" +
-         std::to_string(r.speck_faces_removed) + " faces) were removed and " +
-         std::to_string(r.self_intersections_removed) +
-         " self-intersection(s) remeshed apart (--repair-scan): the blocks are those of the "
-         "repaired solid (`hfblocks info --repair-scan` shows it; validate with --repair-scan "
-         "too)";
+  std::vector<std::string> done;
+  if (r.non_manifold_cut > 0) {
+    done.push_back(std::to_string(r.non_manifold_cut) +
+                   " non-manifold edge(s) and vertices cut out of the input (" +
+                   std::to_string(r.cut_faces_removed) + " faces) and closed again (" +
+                   std::to_string(r.cut_faces_added) + " faces)");
+  }
+  if (r.specks_removed > 0) {
+    done.push_back(std::to_string(r.specks_removed) + " speck(s) of the input (" +
+                   std::to_string(r.speck_faces_removed) + " faces) removed");
+  }
+  if (r.self_intersections_removed > 0) {
+    done.push_back(std::to_string(r.self_intersections_removed) +
+                   " self-intersection(s) remeshed apart");
+  }
+  if (done.empty()) return {};
+  std::string note;
+  for (const std::string& part : done) note += (note.empty() ? "" : ", ") + part;
+  return note +
+         " (--repair-scan): the blocks are those of the repaired solid (`hfblocks info "
+         "--repair-scan` shows it; validate with --repair-scan too)";
 }
 
 }  // namespace

@@ -18,7 +18,6 @@ namespace hfb {
 namespace {
 
 using topology::EdgeTable;
-using topology::find_root;
 
 // The distance of a face's corner from the line through its longest edge (0 for a face
 // without area).
@@ -30,40 +29,6 @@ double height_over_longest_edge(const Mesh& mesh, const Triangle& t) {
     if (k == 0) twice_area = edge.cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]).norm();
   }
   return longest > 0.0 ? twice_area / longest : 0.0;
-}
-
-int corner_of(const Triangle& t, int vertex) {
-  return t[0] == vertex ? 0 : (t[1] == vertex ? 1 : 2);
-}
-
-/// Marks vertices whose incident faces, linked through edges with two faces, form more than
-/// one fan.
-std::vector<bool> non_manifold_vertices(const Mesh& mesh, const EdgeTable& edges) {
-  std::vector<int> corner_parent(3 * mesh.faces.size());
-  std::iota(corner_parent.begin(), corner_parent.end(), 0);
-  for (int e = 0; e < edges.edge_count(); ++e) {
-    if (edges.group_size(e) != 2) continue;
-    const topology::EdgeUse& a = edges.uses[edges.group_starts[e]];
-    const topology::EdgeUse& b = edges.uses[edges.group_starts[e] + 1];
-    const auto [p, q] = edges.ends(e);
-    for (const int v : {p, q}) {
-      const int ca = find_root(corner_parent, 3 * a.face + corner_of(mesh.faces[a.face], v));
-      const int cb = find_root(corner_parent, 3 * b.face + corner_of(mesh.faces[b.face], v));
-      corner_parent[std::max(ca, cb)] = std::min(ca, cb);
-    }
-  }
-  std::vector<int> fan(mesh.vertices.size(), -1);
-  std::vector<bool> non_manifold(mesh.vertices.size(), false);
-  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
-    if (topology::has_repeated_index(mesh.faces[f])) continue;
-    for (int i = 0; i < 3; ++i) {
-      const int v = mesh.faces[f][i];
-      const int root = find_root(corner_parent, 3 * f + i);
-      if (fan[v] < 0) fan[v] = root;
-      if (fan[v] != root) non_manifold[v] = true;
-    }
-  }
-  return non_manifold;
 }
 
 ManifoldDefects defects_of(const EdgeTable& edges, const std::vector<bool>& pinched) {
@@ -266,7 +231,7 @@ bool SolidCheck::usable() const {
 
 ManifoldDefects count_manifold_defects(const Mesh& mesh) {
   const EdgeTable edges = topology::build_edge_table(mesh);
-  return defects_of(edges, non_manifold_vertices(mesh, edges));
+  return defects_of(edges, topology::pinched_vertices(mesh, edges));
 }
 
 bool is_closed_manifold(const Mesh& mesh) {
@@ -289,7 +254,7 @@ SolidCheck check_solid(const Mesh& mesh) {
   check.components.resize(components.count);
   std::vector<bool> component_closed(components.count, true);
   count_component_edges(edges, components, check, component_closed);
-  const std::vector<bool> pinched = non_manifold_vertices(mesh, edges);
+  const std::vector<bool> pinched = topology::pinched_vertices(mesh, edges);
   static_cast<ManifoldDefects&>(check) = defects_of(edges, pinched);
   check.first_defect_at = first_defect_point(mesh, edges, pinched);
   for (int f = 0; f < check.faces; ++f) {

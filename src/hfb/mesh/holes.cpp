@@ -1,7 +1,12 @@
 #include "hfb/mesh/holes.hpp"
 
 #include <iterator>
+#include <tuple>
 
+// Fairing solves a sparse system; CGAL uses Eigen for it only when told.
+#ifndef CGAL_EIGEN3_ENABLED
+#define CGAL_EIGEN3_ENABLED
+#endif
 #include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
 
 #include "hfb/mesh/cgal_mesh.hpp"
@@ -81,9 +86,11 @@ std::vector<std::vector<int>> simple_holes(const Mesh& mesh) {
   return loops;
 }
 
-HoleFilling fill_holes(Mesh& mesh) {
+HoleFilling fill_holes(Mesh& mesh, HolePatch patch,
+                       const std::function<bool(const std::vector<int>&)>& select) {
   HoleFilling filling;
-  const std::vector<std::vector<int>> holes = simple_holes(mesh);
+  std::vector<std::vector<int>> holes = simple_holes(mesh);
+  if (select) std::erase_if(holes, [&](const std::vector<int>& loop) { return !select(loop); });
   if (holes.empty()) return filling;
   int skipped = 0;
   auto surface = cgal::to_surface_mesh<cgal::InexactMesh>(mesh, &skipped);
@@ -93,24 +100,36 @@ HoleFilling fill_holes(Mesh& mesh) {
     return filling;
   }
   using VertexIndex = cgal::InexactMesh::Vertex_index;
+  std::vector<cgal::InexactMesh::Face_index> added;
   for (const std::vector<int>& loop : holes) {
     const auto border = CGAL::halfedge(VertexIndex(loop[0]), VertexIndex(loop[1]), surface);
-    std::vector<cgal::InexactMesh::Face_index> patch;
+    const std::size_t before = added.size();
     if (border.second && surface.is_border(border.first)) {
       // The search among all triangulations, when the Delaunay one finds none, takes time cubic
       // in the boundary's length: 7 s at 784 edges, so minutes beyond a thousand.
-      CGAL::Polygon_mesh_processing::triangulate_hole(
-          surface, border.first, std::back_inserter(patch),
-          CGAL::parameters::do_not_use_cubic_algorithm(loop.size() > max_edges_for_full_search));
+      const auto np =
+          CGAL::parameters::do_not_use_cubic_algorithm(loop.size() > max_edges_for_full_search);
+      namespace PMP = CGAL::Polygon_mesh_processing;
+      if (patch == HolePatch::faired) {
+        std::ignore = PMP::triangulate_refine_and_fair_hole(
+            surface, border.first, std::back_inserter(added), CGAL::Emptyset_iterator(), np);
+      } else {
+        PMP::triangulate_hole(surface, border.first, std::back_inserter(added), np);
+      }
     }
-    if (patch.empty()) {
+    if (added.size() == before) {
       ++filling.holes_left;
       continue;
     }
-    for (const auto f : patch) mesh.faces.push_back(corners(surface, f));
     ++filling.holes_filled;
-    filling.faces_added += static_cast<int>(patch.size());
+    filling.faces_added += static_cast<int>(added.size() - before);
   }
+  // New vertices (refinement's) come after the mesh's, which keep their indices.
+  for (std::size_t v = mesh.vertices.size(); v < surface.num_vertices(); ++v) {
+    const auto& p = surface.point(VertexIndex(static_cast<cgal::InexactMesh::size_type>(v)));
+    mesh.vertices.emplace_back(p.x(), p.y(), p.z());
+  }
+  for (const auto f : added) mesh.faces.push_back(corners(surface, f));
   return filling;
 }
 

@@ -3,6 +3,7 @@
 // (LoadOptions::fill_holes), never done on its own.
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "hfb/mesh/mesh.hpp"
@@ -22,14 +23,28 @@ struct HoleFilling {
   int holes_left = 0;    ///< simple holes no triangulation found closes (collinear corners, say)
 };
 
-/// Closes every hole simple_holes lists by a triangulation of its boundary that uses no new
-/// vertex, adds no edge the mesh has already, and minimises the largest dihedral angle, then
-/// the area (Liepa; CGAL triangulate_hole: the 3D Delaunay triangulation of the boundary is
-/// searched first, then, for holes of up to 1000 edges, every triangulation), oriented as the
-/// faces around it. The patch is flat for a planar boundary and spans a curved one like a drum.
-/// Nothing is checked: a patch may cross the surface, which check_solid then reports as a
-/// self-intersection. Holes whose boundary passes a vertex twice stay open, as do all holes of
-/// a mesh the halfedge structure cannot hold (non-manifold).
-HoleFilling fill_holes(Mesh& mesh);
+/// How fill_holes closes a hole.
+enum class HolePatch {
+  /// Triangles on the boundary's vertices only: flat for a planar boundary, spanning a curved
+  /// one like a drum. For holes in a model (an open base, a missing patch).
+  spanning,
+  /// The same triangles refined to the size of the faces around them, then faired (CGAL
+  /// triangulate_refine_and_fair_hole: the new vertices minimise a bi-Laplacian energy, so the
+  /// patch continues the surface's curvature across the hole). For holes cut out of a curved
+  /// surface; when fairing fails the refined patch is kept as it is.
+  faired,
+};
+
+/// Closes every hole simple_holes lists that `select` accepts (all when it is empty; it is
+/// given the hole's boundary vertices) by a triangulation of its boundary that adds no edge the
+/// mesh has already and minimises the largest dihedral angle, then the area (Liepa; CGAL
+/// triangulate_hole: the 3D Delaunay triangulation of the boundary is searched first, then, for
+/// holes of up to 1000 edges, every triangulation), oriented as the faces around it, and shaped
+/// as `patch` says (new vertices are appended). Nothing is checked: a patch may cross the
+/// surface, which check_solid then reports as a self-intersection. Holes whose boundary passes
+/// a vertex twice stay open, as do all holes of a mesh the halfedge structure cannot hold
+/// (non-manifold).
+HoleFilling fill_holes(Mesh& mesh, HolePatch patch = HolePatch::spanning,
+                       const std::function<bool(const std::vector<int>&)>& select = {});
 
 }  // namespace hfb

@@ -58,6 +58,10 @@ std::string fixed_text(const RepairReport& fixed) {
       "self-intersections removed by remeshing");
   add(fixed.specks_removed, "speck removed", "specks removed");
   add(fixed.speck_faces_removed, "speck face removed", "speck faces removed");
+  add(fixed.non_manifold_cut, "non-manifold edge or vertex cut out",
+      "non-manifold edges and vertices cut out");
+  add(fixed.cut_faces_removed, "face cut out", "faces cut out");
+  add(fixed.cut_faces_added, "face added to close the cut", "faces added to close the cut");
   return text;
 }
 
@@ -160,7 +164,10 @@ nlohmann::json to_json(const RepairReport& fixed) {
           {"hole_faces_added", fixed.hole_faces_added},
           {"self_intersections_removed", fixed.self_intersections_removed},
           {"specks_removed", fixed.specks_removed},
-          {"speck_faces_removed", fixed.speck_faces_removed}};
+          {"speck_faces_removed", fixed.speck_faces_removed},
+          {"non_manifold_cut", fixed.non_manifold_cut},
+          {"cut_faces_removed", fixed.cut_faces_removed},
+          {"cut_faces_added", fixed.cut_faces_added}};
 }
 
 }  // namespace hfb

@@ -29,14 +29,34 @@ void separate_touching(Mesh& mesh, SolidCheck& check) {
 // Closes the holes and checks again; the faces added change nothing else that was repaired.
 void fill_holes_of(LoadedMesh& loaded) {
   const HoleFilling filling = fill_holes(loaded.mesh);
-  loaded.report.holes_filled = filling.holes_filled;
-  loaded.report.hole_faces_added = filling.faces_added;
+  loaded.report.holes_filled += filling.holes_filled;
+  loaded.report.hole_faces_added += filling.faces_added;
   loaded.check = check_solid(loaded.mesh);
 }
 
-// Removes specks, then remeshes faces of one part that cross each other apart (which can
-// leave new specks), and checks again.
-void repair_scan_of(LoadedMesh& loaded, double speck_fraction) {
+// Cuts out the non-manifold spots within parts (those between parts that touch are left to
+// uniting) and closes the cut, then the holes the cut reached if they are to be filled.
+void cut_non_manifold_of(LoadedMesh& loaded, const LoadOptions& options) {
+  const auto spots = [&] {
+    const SolidCheck& check = loaded.check;
+    return check.non_manifold_edges + check.misoriented_edges + check.non_manifold_vertices;
+  };
+  if (spots() == 0) return;
+  if (options.unite_parts) separate_touching(loaded.mesh, loaded.check);
+  if (spots() == 0) return;
+  const NonManifoldCut cut = cut_out_non_manifold(loaded.mesh);
+  loaded.report.non_manifold_cut = cut.edges + cut.vertices;
+  loaded.report.cut_faces_removed = cut.faces_removed;
+  loaded.report.cut_faces_added = cut.faces_added;
+  loaded.check = check_solid(loaded.mesh);
+  if (options.fill_holes && loaded.check.boundary_edges > 0) fill_holes_of(loaded);
+}
+
+// Cuts out non-manifold spots, removes specks, then remeshes faces of one part that cross each
+// other apart (which can leave new specks), and checks again.
+void repair_scan_of(LoadedMesh& loaded, const LoadOptions& options) {
+  cut_non_manifold_of(loaded, options);
+  const double speck_fraction = options.speck_fraction;
   const auto remove_and_count_specks = [&] {
     const SpeckRemoval specks = remove_specks(loaded.mesh, speck_fraction);
     loaded.report.specks_removed += specks.specks_removed;
@@ -72,16 +92,19 @@ std::string about_holes(const LoadedMesh& loaded, const LoadOptions& options) {
 // What a refusal adds about the repairs for scans: that they may help, or what they did.
 std::string about_scan(const LoadedMesh& loaded, const LoadOptions& options) {
   const SolidCheck& check = loaded.check;
-  const bool scan_defects =
-      check.intersecting_face_pairs_within_components > 0 || check.misoriented_components() > 0;
+  const bool scan_defects = check.intersecting_face_pairs_within_components > 0 ||
+                            check.misoriented_components() > 0 || check.non_manifold_edges > 0 ||
+                            check.misoriented_edges > 0 || check.non_manifold_vertices > 0;
   if (!scan_defects || options.repair == RepairMode::strict) return {};
   if (!options.repair_scan) {
-    return " (--repair-scan remeshes a part that passes through itself and removes specks, as "
-           "raw scans have)";
+    return " (--repair-scan cuts out non-manifold spots within a part and closes them again, "
+           "remeshes a part that passes through itself and removes specks, as raw and decimated "
+           "scans have)";
   }
-  return " (after --repair-scan removed " + std::to_string(loaded.report.specks_removed) +
-         " speck(s) and " + std::to_string(loaded.report.self_intersections_removed) +
-         " self-intersection(s))";
+  const RepairReport& r = loaded.report;
+  return " (after --repair-scan cut out " + std::to_string(r.non_manifold_cut) +
+         " non-manifold edge(s) and vertices, removed " + std::to_string(r.specks_removed) +
+         " speck(s) and " + std::to_string(r.self_intersections_removed) + " self-intersection(s))";
 }
 
 }  // namespace
@@ -103,7 +126,7 @@ LoadedMesh load_solid(const std::filesystem::path& path, const LoadOptions& opti
     fill_holes_of(loaded);
   }
   if (options.repair_scan && options.repair == RepairMode::fix_harmless) {
-    repair_scan_of(loaded, options.speck_fraction);
+    repair_scan_of(loaded, options);
   }
   const bool unite = options.repair == RepairMode::fix_harmless && options.unite_parts;
   if (!loaded.check.usable() && unite) {

@@ -81,7 +81,8 @@ bool RepairReport::nothing_fixed() const {
   return polygons_triangulated == 0 && unreferenced_vertices_removed == 0 &&
          duplicate_vertices_merged == 0 && degenerate_faces_removed == 0 &&
          opposite_faces_removed == 0 && components_flipped == 0 && parts_united == 0 &&
-         holes_filled == 0 && self_intersections_removed == 0 && specks_removed == 0;
+         holes_filled == 0 && self_intersections_removed == 0 && specks_removed == 0 &&
+         non_manifold_cut == 0;
 }
 
 int remove_unreferenced_vertices(Mesh& mesh) {

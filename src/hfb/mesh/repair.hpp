@@ -36,6 +36,11 @@ struct RepairReport {
   int self_intersections_removed = 0;
   int specks_removed = 0;       ///< tiny components removed (LoadOptions::repair_scan)
   int speck_faces_removed = 0;  ///< their faces
+  /// Non-manifold edges and vertices whose faces were cut out and the holes closed again
+  /// (LoadOptions::repair_scan; changes the solid)
+  int non_manifold_cut = 0;
+  int cut_faces_removed = 0;  ///< faces cut out, and those of the pockets the cut freed
+  int cut_faces_added = 0;    ///< triangles that close the cut
 
   [[nodiscard]] bool nothing_fixed() const;
 };

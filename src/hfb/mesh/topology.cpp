@@ -6,6 +6,13 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 namespace hfb::topology {
+namespace {
+
+int corner_of(const Triangle& t, int vertex) {
+  return t[0] == vertex ? 0 : (t[1] == vertex ? 1 : 2);
+}
+
+}  // namespace
 
 int find_root(std::vector<int>& parent, int x) {
   while (parent[x] != x) {
@@ -89,6 +96,34 @@ Components face_components(const Mesh& mesh, const EdgeTable& edges) {
     components.of_face[f] = label[root];
   }
   return components;
+}
+
+std::vector<bool> pinched_vertices(const Mesh& mesh, const EdgeTable& edges) {
+  std::vector<int> corner_parent(3 * mesh.faces.size());
+  std::iota(corner_parent.begin(), corner_parent.end(), 0);
+  for (int e = 0; e < edges.edge_count(); ++e) {
+    if (edges.group_size(e) != 2) continue;
+    const EdgeUse& a = edges.uses[edges.group_starts[e]];
+    const EdgeUse& b = edges.uses[edges.group_starts[e] + 1];
+    const auto [p, q] = edges.ends(e);
+    for (const int v : {p, q}) {
+      const int ca = find_root(corner_parent, 3 * a.face + corner_of(mesh.faces[a.face], v));
+      const int cb = find_root(corner_parent, 3 * b.face + corner_of(mesh.faces[b.face], v));
+      corner_parent[std::max(ca, cb)] = std::min(ca, cb);
+    }
+  }
+  std::vector<int> fan(mesh.vertices.size(), -1);
+  std::vector<bool> non_manifold(mesh.vertices.size(), false);
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+    if (has_repeated_index(mesh.faces[f])) continue;
+    for (int i = 0; i < 3; ++i) {
+      const int v = mesh.faces[f][i];
+      const int root = find_root(corner_parent, 3 * f + i);
+      if (fan[v] < 0) fan[v] = root;
+      if (fan[v] != root) non_manifold[v] = true;
+    }
+  }
+  return non_manifold;
 }
 
 }  // namespace hfb::topology

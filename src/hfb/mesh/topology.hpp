@@ -44,6 +44,10 @@ struct EdgeTable {
 EdgeTable build_edge_table(const Mesh& mesh);
 std::uint64_t edge_key(int a, int b);
 
+/// Vertices whose incident faces, linked through edges with exactly two faces, form more than one
+/// fan (a pinch, or two holes meeting at a corner), indexed by vertex.
+std::vector<bool> pinched_vertices(const Mesh& mesh, const EdgeTable& edges);
+
 /// Faces grouped by shared edges. Components are numbered in the order of their first face;
 /// faces with a repeated index belong to none (-1).
 struct Components {
