@@ -106,10 +106,16 @@ TEST(CliReport, ABluntedDecompositionShowsItsDeviation) {
 }
 
 // A thin blob whose fold blunting alone leaves is decomposed from a surface smoothed first
-// (decompose_test: 10 Taubin iterations, then blunted), which the page names too.
+// (decompose_test: 2 Taubin iterations hold it), which the page names too.
 TEST(CliReport, ADecompositionSmoothedFirstShowsIt) {
   if (!test::in_path("node")) GTEST_SKIP() << "node is not installed (scripts/setup installs it)";
-  expect_page_shows_deviation(test::thin_blob(2369, "161,349,187"), "smoothed", "taubin+blunted");
+  expect_page_shows_deviation(test::thin_blob(3664, "216,144,72"), "smoothed", "taubin");
+}
+
+// A blob whose fold only splitting its triangles first lets blunting hold: the page says so.
+TEST(CliReport, ADecompositionSplitForTheFoldsShowsIt) {
+  if (!test::in_path("node")) GTEST_SKIP() << "node is not installed (scripts/setup installs it)";
+  expect_page_shows_deviation(test::coarse_eared_blob(), "split", "blunted");
 }
 
 }  // namespace

@@ -587,6 +587,7 @@ TEST(Blunting, AFoldThatStaysIsRefusedSayingWhatBluntingDid) {
     options.candidate_sets = 2;
     options.blunt.rounds = 1;
     options.blunt.smooth_iterations = smoothing;
+    options.blunt.refine_levels = 0;
     try {
       decompose(turned, options);
       ADD_FAILURE() << "expected an UnseedableFacesError";
@@ -618,6 +619,7 @@ TEST(Blunting, AFoldBluntingAloneLeavesIsHeldAfterSmoothingTheSurface) {
   const Mesh turned = test::thin_blob(2369, "161,349,187");
   DecomposeOptions options;
   options.candidate_sets = 2;
+  options.blunt.refine_levels = 0;  // no split: its result in another frame may have fewer blocks
   const Decomposition d = decompose(turned, options);
   ASSERT_TRUE(valid_with_faithfulness(d));
   EXPECT_EQ(d.faithfulness->source, "taubin+blunted");
@@ -643,6 +645,48 @@ TEST(Blunting, AFoldTheSmoothingAloneHoldsIsNotBluntedAfterIt) {
   EXPECT_TRUE(d.faithfulness->blunting.applied());
 }
 
+// A thin blob, turned, whose ear folds over its large triangles: blunting them thins the ear,
+// smoothing the surface does not round the fold either; split first, the finer triangles round
+// it where it is.
+TEST(Blunting, AFoldBetweenLargeTrianglesIsHeldAfterSplittingThem) {
+  const Mesh turned = test::coarse_eared_blob();
+  DecomposeOptions options;
+  options.candidate_sets = 2;
+  const Decomposition d = decompose(turned, options);
+  ASSERT_TRUE(valid_with_faithfulness(d));
+  const Blunting& b = d.faithfulness->blunting;
+  EXPECT_GT(b.refined_faces, 0);
+  EXPECT_EQ(b.smooth_iterations, 0);
+  EXPECT_GE(b.rounds, 1);
+  EXPECT_EQ(d.faithfulness->source, "blunted");
+  EXPECT_LE(d.faithfulness->deviation.max_relative, options.blunt.refined_max_deviation);
+  const nlohmann::json json = decomposition_json(d, options, "blob.obj");
+  EXPECT_EQ(json["faithfulness"]["blunting"]["refined_faces"], b.refined_faces);
+  EXPECT_EQ(json["options"]["blunt"]["refine_levels"], 2);
+
+  // Without the split, or with its blocks held to a deviation they do not reach, the refusal
+  // says what was tried (in the frame chosen, so that no other frame is tried).
+  options.orientation = OrientationMode::given;
+  options.rotation = d.rotation;
+  for (const auto& [levels, deviation] : {std::pair{0, 0.02}, std::pair{2, 1e-6}}) {
+    options.blunt.refine_levels = levels;
+    options.blunt.refined_max_deviation = deviation;
+    try {
+      decompose(turned, options);
+      ADD_FAILURE() << "expected an UnseedableFacesError, " << levels << " levels";
+    } catch (const UnseedableFacesError& error) {
+      const std::string message = error.what();
+      EXPECT_NE(message.find("; nor after smoothing the whole surface by 2 or 10"),
+                std::string::npos)
+          << message;
+      const bool split = message.find(
+                             "; nor after splitting the triangles around them 1-to-4 2 "
+                             "times first") != std::string::npos;
+      EXPECT_EQ(split, levels > 0) << message;
+    }
+  }
+}
+
 TEST(Blunting, RejectsOptionsOutOfRange) {
   DecomposeOptions options;
   options.blunt.rounds = 11;
@@ -654,6 +698,15 @@ TEST(Blunting, RejectsOptionsOutOfRange) {
   options.blunt.smooth_iterations = {2, 0};
   EXPECT_THROW(decompose(shapes::box(), options), UsageError);
   options.blunt.smooth_iterations = {1, 2, 3, 4, 5, 6};
+  EXPECT_THROW(decompose(shapes::box(), options), UsageError);
+  options.blunt = BluntOptions{};
+  options.blunt.refine_levels = 4;
+  EXPECT_THROW(decompose(shapes::box(), options), UsageError);
+  options.blunt = BluntOptions{};
+  options.blunt.refined_rounds = 0;
+  EXPECT_THROW(decompose(shapes::box(), options), UsageError);
+  options.blunt = BluntOptions{};
+  options.blunt.refined_max_deviation = 0.0;
   EXPECT_THROW(decompose(shapes::box(), options), UsageError);
 }
 

@@ -332,6 +332,9 @@ function faithfulnessRows(manifest) {
   if (b && b.smooth_iterations > 0) {
     rows.push(['surface smoothed for the folds', `${b.smooth_iterations} Taubin iterations`]);
   }
+  if (b && b.refined_faces > 0) {
+    rows.push(['triangles split for the folds', `${b.refined_faces} triangles more`]);
+  }
   return rows;
 }
 

@@ -15,6 +15,7 @@
 #include "hfb/core/text.hpp"
 #include "hfb/cover/cover.hpp"
 #include "hfb/field/depth.hpp"
+#include "hfb/grow/refine.hpp"
 #include "hfb/mesh/check.hpp"
 #include "hfb/mesh/repair.hpp"
 #include "hfb/orient/rotation.hpp"
@@ -1002,41 +1003,129 @@ bool smoothing_may_help(const UnseedableFacesError& refused, const DecomposeOpti
          refused.leaning() < static_cast<int>(refused.face_boxes().size());
 }
 
-// The pipeline in one frame, blunting its folds; when blunting alone does not round them (a
-// thin sheet whose triangles span its thickness is thinned by it instead), the whole surface
-// is Taubin-smoothed first, by each count of options.blunt.smooth_iterations in turn, as
-// --smooth would, and its folds blunted again. The first refusal is thrown when none helps.
+// Whether splitting the triangles around the folds may let blunting hold them: blunting is
+// asked for and may split, the surface is not one the user gave (its connectivity is the
+// input's), and the faces named are not all walls that rounding tilted.
+bool refining_may_help(const UnseedableFacesError& refused, const DecomposeOptions& options,
+                       const Mesh* smoothed_input) {
+  return smoothed_input == nullptr && options.blunt.rounds > 0 && options.blunt.refine_levels > 0 &&
+         refused.leaning() < static_cast<int>(refused.face_boxes().size());
+}
+
+// `mesh` with the triangles around the faces growth named (bounding boxes in the milling frame)
+// and a ring of faces beyond them split 1-to-4, `levels` times around the same places: the same
+// solid over finer triangles there.
+Mesh refined_around(const Mesh& mesh, const std::vector<Box>& face_boxes,
+                    const Eigen::Matrix3d& rotation, int levels) {
+  Mesh refined = mesh;
+  for (int level = 0; level < levels; ++level) {
+    const std::vector<char> near = vertices_around(refined, face_boxes, rotation, 1);
+    std::vector<int> selected;
+    for (int f = 0; f < static_cast<int>(refined.faces.size()); ++f) {
+      const Triangle& t = refined.faces[f];
+      if (near[t[0]] != 0 || near[t[1]] != 0 || near[t[2]] != 0) selected.push_back(f);
+    }
+    refined = refine_faces(refined, selected).mesh;
+  }
+  return refined;
+}
+
+// Blunting again after the whole surface is smoothed by each count of
+// options.blunt.smooth_iterations in turn, as --smooth would; nothing when none holds the folds.
+std::optional<Decomposition> smoothed_then_blunted(const Mesh& input,
+                                                   const UnseedableFacesError& refused,
+                                                   const Orientation& orientation,
+                                                   const DecomposeOptions& options,
+                                                   const Progress& progress, WorkCounter* counter) {
+  for (const int iterations : options.blunt.smooth_iterations) {
+    DecomposeOptions smoothing = options;
+    smoothing.smooth.iterations = iterations;
+    if (progress) {
+      progress("smooth",
+               concat("blunting alone did not round the folds: the whole surface smoothed by ",
+                      iterations, " Taubin iterations first"),
+               0.0);
+    }
+    try {
+      Decomposition d =
+          blunt_folds_in_frame(input, orientation, smoothing, progress, counter, nullptr);
+      d.faithfulness->blunting.smooth_iterations = iterations;
+      d.faithfulness->blunting.folded_faces = static_cast<int>(refused.face_boxes().size());
+      return d;
+    } catch (const InputError&) {  // folds left, or the smoothed surface crosses itself
+      continue;
+    }
+  }
+  return std::nullopt;
+}
+
+// Blunting again, for options.blunt.refined_rounds rounds, after the triangles around the folds
+// are split (refined_around); nothing when that does not hold them either.
+std::optional<Decomposition> refined_then_blunted(const Mesh& input,
+                                                  const UnseedableFacesError& refused,
+                                                  const Orientation& orientation,
+                                                  const DecomposeOptions& options,
+                                                  const Progress& progress, WorkCounter* counter) {
+  const Mesh refined = refined_around(input, refused.face_boxes(), orientation.rotation,
+                                      options.blunt.refine_levels);
+  const int added = static_cast<int>(refined.faces.size() - input.faces.size());
+  if (progress) {
+    progress("smooth",
+             concat("blunting did not round the folds: the triangles around them split 1-to-4 ",
+                    options.blunt.refine_levels, " times first (", added, " triangles more)"),
+             0.0);
+  }
+  DecomposeOptions finer = options;
+  finer.blunt.rounds = options.blunt.refined_rounds;
+  try {
+    Decomposition d = blunt_folds_in_frame(refined, orientation, finer, progress, counter, nullptr);
+    const double deviation = d.faithfulness->deviation.max_relative;
+    if (deviation > options.blunt.refined_max_deviation) {
+      if (progress) {
+        progress("smooth",
+                 concat("the blocks of the split and blunted surface deviate from the input by ",
+                        deviation, " of the diagonal, over ", options.blunt.refined_max_deviation,
+                        ": not kept"),
+                 0.0);
+      }
+      return std::nullopt;
+    }
+    d.faithfulness->blunting.refined_faces = added;
+    d.faithfulness->blunting.folded_faces = static_cast<int>(refused.face_boxes().size());
+    return d;
+  } catch (const InputError&) {  // folds left, or the blunted surface crosses itself
+    return std::nullopt;
+  }
+}
+
+// The pipeline in one frame, blunting its folds. When blunting alone does not round them, the
+// whole surface is smoothed first (a thin sheet whose triangles span its thickness is thinned
+// by blunting instead), then the triangles around the folds are split first (a crease between
+// large triangles); the first refusal is thrown, saying what was tried, when nothing helps.
 Decomposition decompose_blunting_folds(const Mesh& input, const Orientation& orientation,
                                        const DecomposeOptions& options, const Progress& progress,
                                        WorkCounter* counter, const Mesh* smoothed_input) {
   try {
     return blunt_folds_in_frame(input, orientation, options, progress, counter, smoothed_input);
   } catch (const UnseedableFacesError& refused) {
-    if (!smoothing_may_help(refused, options, smoothed_input)) throw;
-    for (const int iterations : options.blunt.smooth_iterations) {
-      DecomposeOptions smoothing = options;
-      smoothing.smooth.iterations = iterations;
-      if (progress) {
-        progress("smooth",
-                 concat("blunting alone did not round the folds: the whole surface smoothed by ",
-                        iterations, " Taubin iterations first"),
-                 0.0);
-      }
-      try {
-        Decomposition d =
-            blunt_folds_in_frame(input, orientation, smoothing, progress, counter, nullptr);
-        d.faithfulness->blunting.smooth_iterations = iterations;
-        d.faithfulness->blunting.folded_faces = static_cast<int>(refused.face_boxes().size());
-        return d;
-      } catch (const InputError&) {  // folds left, or the smoothed surface crosses itself
-        continue;
-      }
+    std::vector<std::string> tried;
+    if (smoothing_may_help(refused, options, smoothed_input)) {
+      if (auto d = smoothed_then_blunted(input, refused, orientation, options, progress, counter))
+        return std::move(*d);
+      std::vector<std::string> counts;
+      for (const int iterations : options.blunt.smooth_iterations)
+        counts.push_back(std::to_string(iterations));
+      tried.push_back(concat("nor after smoothing the whole surface by ", join(counts, " or "),
+                             " Taubin iterations first"));
     }
-    std::vector<std::string> counts;
-    for (const int iterations : options.blunt.smooth_iterations)
-      counts.push_back(std::to_string(iterations));
-    throw UnseedableFacesError(concat(refused.what(), "; nor after smoothing the whole surface by ",
-                                      join(counts, " or "), " Taubin iterations first"),
+    if (refining_may_help(refused, options, smoothed_input)) {
+      if (auto d = refined_then_blunted(input, refused, orientation, options, progress, counter))
+        return std::move(*d);
+      tried.push_back(concat("nor after splitting the triangles around them 1-to-4 ",
+                             options.blunt.refine_levels, " times first"));
+    }
+    if (tried.empty()) throw;
+    throw UnseedableFacesError(concat(refused.what(), "; ", join(tried, "; ")),
                                refused.face_boxes(), refused.leaning());
   }
 }

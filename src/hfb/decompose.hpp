@@ -166,6 +166,9 @@ struct Blunting {
   /// Taubin iterations the whole surface was smoothed by first, because blunting the input's
   /// folds alone did not round them (BluntOptions::smooth_iterations); 0: not smoothed.
   int smooth_iterations = 0;
+  /// Triangles added by splitting those around the folds 1-to-4 before blunting them, because
+  /// blunting the input's triangles did not round them (BluntOptions::refine_levels); 0: none.
+  int refined_faces = 0;
   /// Whether the surface decomposed was changed to hold the folds.
   [[nodiscard]] bool applied() const { return rounds > 0 || smooth_iterations > 0; }
 };

@@ -81,6 +81,13 @@ inline Mesh thin_blob(unsigned seed, const char* angles) {
   return apply_rotation(shapes::blob({0.12, 12, seed}), parse_rotation(angles));
 }
 
+/// A thin blob (thickness 0.1, resolution 12), turned, whose ear folds over triangles larger
+/// than its thickness: neither blunting nor smoothing the surface holds the fold, splitting the
+/// triangles around it first does.
+inline Mesh coarse_eared_blob() {
+  return apply_rotation(shapes::blob({0.1, 12, 1592}), parse_rotation("128,112,256"));
+}
+
 /// A coarse blob turned at random (bench case "turned 78") with one sharp fold no axis sees
 /// from both sides: refused without blunting, blunted in a round or two.
 inline Mesh folded_blob() {

@@ -118,6 +118,11 @@ std::string blunting_warning(const Decomposition& d, const DecomposeOptions& opt
          << " Taubin iterations, as --smooth " << b.smooth_iterations
          << " would), since blunting them alone did not hold them; ";
   }
+  if (b.refined_faces > 0) {
+    text << "the triangles around them were split 1-to-4 first (" << b.refined_faces
+         << " triangles more, the same solid), since blunting the input's triangles did not "
+            "hold them; ";
+  }
   if (b.rounds > 0) {
     text << b.moved_vertices << " vertices around them were blunted (moved by up to "
          << b.largest_move * mm << " mm, " << b.rounds << " round(s)); ";

@@ -88,7 +88,9 @@ json options_json(const DecomposeOptions& o) {
   options["blunt"] = {{"rounds", o.blunt.rounds},
                       {"rings", o.blunt.rings},
                       {"steps", o.blunt.steps},
-                      {"smooth_iterations", o.blunt.smooth_iterations}};
+                      {"smooth_iterations", o.blunt.smooth_iterations},
+                      {"refine_levels", o.blunt.refine_levels},
+                      {"refined_rounds", o.blunt.refined_rounds}};
   return options;
 }
 
@@ -207,7 +209,8 @@ json faithfulness_json(const Faithfulness& f) {
             {"folded_faces", b.folded_faces},
             {"moved_vertices", b.moved_vertices},
             {"largest_move", b.largest_move},
-            {"smooth_iterations", b.smooth_iterations}}},
+            {"smooth_iterations", b.smooth_iterations},
+            {"refined_faces", b.refined_faces}}},
           {"smoothed_blocks", f.smoothed_blocks},
           {"restored", f.restored},
           {"restore_rounds", f.rounds},

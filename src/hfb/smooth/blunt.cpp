@@ -22,6 +22,12 @@ void check_options(const BluntOptions& options) {
   check_range("rounds", options.rounds, 0, 10);
   check_range("rings", options.rings, 0, 10);
   check_range("steps", options.steps, 1, 100);
+  check_range("refine_levels", options.refine_levels, 0, 3);
+  check_range("refined_rounds", options.refined_rounds, 1, 10);
+  if (!(options.refined_max_deviation > 0.0 && options.refined_max_deviation <= 1.0)) {
+    throw UsageError("blunt: refined_max_deviation = " +
+                     std::to_string(options.refined_max_deviation) + " is outside (0, 1]");
+  }
   if (options.smooth_iterations.size() > 5) {
     throw UsageError("blunt: smooth_iterations lists " +
                      std::to_string(options.smooth_iterations.size()) + " counts; give at most 5");

@@ -34,6 +34,20 @@ struct BluntOptions {
   /// bunny's ears, whose triangles span their thickness, are thinned by blunting alone instead
   /// of rounded. Empty: refuse the model instead. Default {2, 10}.
   std::vector<int> smooth_iterations = {2, 10};
+  /// When neither holds the folds, the triangles around them (a ring of faces beyond the
+  /// folds' own) are split 1-to-4 this many times, each time around the same places, and the
+  /// folds of the finer surface are blunted again, for `refined_rounds` rounds. The split
+  /// leaves the solid as it is; blunting a crease between large triangles tilts them into new
+  /// folds or through the surface, finer ones round it where it is (a union of parts meeting
+  /// at a narrow angle, the claws of a decimated scan). [0, 3], default 2; 0: never.
+  int refine_levels = 2;
+  /// Rounds of blunting on the refined surface; [1, 10], default 10.
+  int refined_rounds = 10;
+  /// The blocks of the refined surface are kept only when their surface, restored, lies within
+  /// this fraction of the bounding-box diagonal of the input everywhere (Faithfulness::
+  /// deviation.max_relative): many rounds on a few coarse triangles can move them far, and
+  /// valid blocks of a different shape are no answer. (0, 1], default 0.02.
+  double refined_max_deviation = 0.02;
 };
 
 /// Rings moved in round r: rings + r / 3.
