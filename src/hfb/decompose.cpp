@@ -1282,6 +1282,12 @@ DecomposeOptions without_blunting(const DecomposeOptions& options) {
   return unblunted;
 }
 
+DecomposeOptions without_splitting(const DecomposeOptions& options) {
+  DecomposeOptions unsplit = options;
+  unsplit.blunt.refine_levels = 0;
+  return unsplit;
+}
+
 }  // namespace
 
 Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
@@ -1309,7 +1315,8 @@ Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
   // frame it ranks lower may see both sides of a crease the best cannot (two parts meeting at
   // an angle). So the input as it is comes first, in every orientation planned, then in the
   // fallbacks until one is valid (a frame that needs blunting fails at once, in growth); only
-  // when none is valid are the frames that stopped at a fold tried again, blunting it.
+  // when none is valid are the frames that stopped at a fold tried again, blunting it; and
+  // only when blunting holds it in none of them is it split first (the slowest of the three).
   OrientationSearch search(input, counter, smoothed_input, orient_record.timings);
   const DecomposeOptions unblunted = without_blunting(options);
   const std::vector<bool> tried_folds = search.run_all(plan.tried, unblunted, progress);
@@ -1317,8 +1324,16 @@ Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
       search.run_until_valid(plan.fallbacks, unblunted, progress);
   if (!search.found_valid() && options.blunt.rounds > 0) {
     search.report_next_error();
-    search.run_all(plan.tried, options, progress, tried_folds);
-    search.run_until_valid(plan.fallbacks, options, progress, fallback_folds);
+    const DecomposeOptions unsplit = without_splitting(options);
+    const std::vector<bool> tried_still =
+        search.run_all(plan.tried, unsplit, progress, tried_folds);
+    const std::vector<bool> fallback_still =
+        search.run_until_valid(plan.fallbacks, unsplit, progress, fallback_folds);
+    if (!search.found_valid() && options.blunt.refine_levels > 0) {
+      search.report_next_error();
+      search.run_all(plan.tried, options, progress, tried_still);
+      search.run_until_valid(plan.fallbacks, options, progress, fallback_still);
+    }
   }
   return std::move(search).result(orient_record.objective_before);
 }
