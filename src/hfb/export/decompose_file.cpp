@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "hfb/core/error.hpp"
+#include "hfb/core/text.hpp"
 #include "hfb/core/units.hpp"
 #include "hfb/export/decomposition_writer.hpp"
 #include "hfb/mesh/load.hpp"
@@ -81,9 +82,7 @@ std::string scan_note(const LoadedMesh& loaded) {
                    " self-intersection(s) remeshed apart");
   }
   if (done.empty()) return {};
-  std::string note;
-  for (const std::string& part : done) note += (note.empty() ? "" : ", ") + part;
-  return note +
+  return join(done, ", ") +
          " (--repair-scan): the blocks are those of the repaired solid (`hfblocks info "
          "--repair-scan` shows it; validate with --repair-scan too)";
 }
