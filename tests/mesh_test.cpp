@@ -4,6 +4,7 @@
 #include <cstring>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <numeric>
 #include <optional>
@@ -22,6 +23,7 @@
 #include "hfb/mesh/info.hpp"
 #include "hfb/mesh/io.hpp"
 #include "hfb/mesh/load.hpp"
+#include "hfb/mesh/remesh.hpp"
 #include "hfb/mesh/repair.hpp"
 #include "hfb/mesh/scan_repair.hpp"
 #include "hfb/mesh/separate.hpp"
@@ -29,6 +31,7 @@
 #include "hfb/mesh/unite.hpp"
 #include "hfb/shapes/shapes.hpp"
 
+#include "support/decimated.hpp"
 #include "support/meshes.hpp"
 #include "support/support.hpp"
 
@@ -1305,6 +1308,66 @@ TEST(LoadSolid, NonManifoldSpotsWithinAPartAreCutOutOnlyWhenAsked) {
   EXPECT_GT(loaded.report.cut_faces_added, 0);
   const std::string text = format_text(mesh_info(loaded, "finned.obj", Unit::mm));
   EXPECT_NE(text.find("1 non-manifold edge or vertex cut out"), std::string::npos) << text;
+}
+
+// Edges whose two faces turn by more than `degrees` against each other (a crumple folds them
+// back).
+int sharp_edges(const Mesh& mesh, double degrees) {
+  std::map<std::pair<int, int>, std::vector<int>> faces_of_edge;
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+    for (int i = 0; i < 3; ++i) {
+      const int a = mesh.faces[f][i], b = mesh.faces[f][(i + 1) % 3];
+      faces_of_edge[{std::min(a, b), std::max(a, b)}].push_back(f);
+    }
+  }
+  const double cosine = std::cos(degrees * std::numbers::pi / 180.0);
+  int sharp = 0;
+  for (const auto& [edge, faces] : faces_of_edge) {
+    if (faces.size() == 2 && face_normal(mesh, faces[0]).dot(face_normal(mesh, faces[1])) < cosine)
+      ++sharp;
+  }
+  return sharp;
+}
+
+// The remeshed sphere is the same solid over as many triangles: closed, its vertices on the
+// input's faces (between their least distance from the centre and the radius), its volume
+// within 1 %; and the same mesh every time.
+TEST(Remesh, KeepsTheSolidItRemeshes) {
+  const Mesh ball = shapes::sphere({1.0, 3});
+  const Mesh remeshed = remesh_isotropic(ball);
+  EXPECT_TRUE(check_solid(remeshed).usable()) << describe_problems(check_solid(remeshed));
+  EXPECT_GT(remeshed.faces.size(), ball.faces.size() / 2);
+  EXPECT_LT(remeshed.faces.size(), 2 * ball.faces.size());
+  for (const Vec3& v : remeshed.vertices) {
+    EXPECT_GT(v.norm(), 0.98);
+    EXPECT_LT(v.norm(), 1.0 + 1e-9);
+  }
+  EXPECT_NEAR(signed_volume(remeshed), signed_volume(ball), 0.01 * signed_volume(ball));
+  const Mesh again = remesh_isotropic(ball);
+  EXPECT_EQ(again.vertices, remeshed.vertices);
+  EXPECT_EQ(again.faces, remeshed.faces);
+}
+
+// A decimated bumpy sphere folds faces back against their neighbours; remeshed, far fewer
+// edges are that sharp, and the solid keeps its volume.
+TEST(Remesh, SmoothsTheCrumplesOfADecimation) {
+  const Mesh crumpled = test::decimated_bumpy_sphere();
+  ASSERT_TRUE(check_solid(crumpled).usable());
+  const Mesh remeshed = remesh_isotropic(crumpled);
+  EXPECT_TRUE(check_solid(remeshed).usable());
+  const int before = sharp_edges(crumpled, 90.0);
+  EXPECT_GT(before, 10);
+  EXPECT_LT(sharp_edges(remeshed, 90.0), before / 4);
+  EXPECT_NEAR(signed_volume(remeshed), signed_volume(crumpled), 0.02 * signed_volume(crumpled));
+}
+
+TEST(Remesh, RejectsOptionsOutOfRange) {
+  const Mesh ball = shapes::sphere({1.0, 1});
+  EXPECT_THROW(remesh_isotropic(ball, {0.0, 3}), UsageError);
+  EXPECT_THROW(remesh_isotropic(ball, {11.0, 3}), UsageError);
+  EXPECT_THROW(remesh_isotropic(ball, {1.0, 0}), UsageError);
+  EXPECT_THROW(remesh_isotropic(ball, {1.0, 21}), UsageError);
+  EXPECT_NO_THROW(remesh_isotropic(ball, {10.0, 20}));
 }
 
 }  // namespace
