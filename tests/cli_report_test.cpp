@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "hfb/export/decompose_file.hpp"
 #include "hfb/mesh/io.hpp"
 
+#include "support/decimated.hpp"
 #include "support/meshes.hpp"
 #include "support/support.hpp"
 
@@ -116,6 +118,23 @@ TEST(CliReport, ADecompositionSmoothedFirstShowsIt) {
 TEST(CliReport, ADecompositionSplitForTheFoldsShowsIt) {
   if (!test::in_path("node")) GTEST_SKIP() << "node is not installed (scripts/setup installs it)";
   expect_page_shows_deviation(test::coarse_eared_blob(), "split", "blunted");
+}
+
+// A decimated bumpy sphere whose crumples only remeshing holds, with blunting held to one round
+// and neither smoothing nor splitting allowed (decompose_test): written as decompose writes it,
+// the page says the surface was remeshed.
+TEST(CliReport, ADecompositionRemeshedForTheFoldsShowsIt) {
+  if (!test::in_path("node")) GTEST_SKIP() << "node is not installed (scripts/setup installs it)";
+  const fs::path outdir = test::scratch_dir("cli-report-remeshed") / "out";
+  decompose_to_folder(test::decimated_bumpy_sphere(), "crumpled.obj", outdir,
+                      test::options_leaving_only_remeshing());
+  const fs::path script = fs::path(HFB_SOURCE_DIR) / "viewer" / "test" / "report.test.mjs";
+  const test::CliResult page = test::run_program({"node", script.string(), outdir.string()});
+  if (page.exit_code == 77) GTEST_SKIP() << page.out;
+  EXPECT_EQ(page.exit_code, 0) << page.out << page.err;
+  EXPECT_NE(page.out.find("ok   the deviation from the input is shown: remeshed"),
+            std::string::npos)
+      << page.out;
 }
 
 }  // namespace

@@ -20,6 +20,7 @@
 #include "hfb/orient/rotation.hpp"
 #include "hfb/shapes/shapes.hpp"
 
+#include "support/decimated.hpp"
 #include "support/meshes.hpp"
 #include "support/support.hpp"
 
@@ -687,6 +688,44 @@ TEST(Blunting, AFoldBetweenLargeTrianglesIsHeldAfterSplittingThem) {
   }
 }
 
+// A decimated bumpy sphere, crumpled at the scale of its triangles: with blunting held to one
+// round, and neither smoothing nor splitting allowed, its folds are held by remeshing it, which
+// smooths the crumples away. The deviation is measured from the input itself.
+TEST(Blunting, CrumplesLeftAfterBluntingAreHeldOnTheRemeshedSurface) {
+  const Mesh crumpled = test::decimated_bumpy_sphere();
+  DecomposeOptions options = test::options_leaving_only_remeshing();
+  const Decomposition d = decompose(crumpled, options);
+  ASSERT_TRUE(valid_with_faithfulness(d));
+  const Blunting& b = d.faithfulness->blunting;
+  EXPECT_GT(b.remeshed_faces, 0);
+  EXPECT_GT(b.folded_faces, 0);
+  EXPECT_TRUE(b.applied());
+  EXPECT_EQ(d.faithfulness->source.rfind("remeshed", 0), 0U) << d.faithfulness->source;
+  EXPECT_EQ(d.faithfulness->deviation.max_relative,
+            surface_deviation(d.solid, crumpled, options.deviation).max_relative);
+  EXPECT_LE(d.faithfulness->deviation.max_relative, options.blunt.refined_max_deviation);
+  EXPECT_GT(d.faithfulness->smoothed_deviation.max_relative, 0.0);
+  const nlohmann::json json = decomposition_json(d, options, "crumpled.obj");
+  EXPECT_EQ(json["faithfulness"]["blunting"]["remeshed_faces"], b.remeshed_faces);
+  EXPECT_EQ(json["options"]["blunt"]["remesh_iterations"], 3);
+
+  // Without remeshing, the refusal says what was tried; with its blocks held to a deviation
+  // they do not reach, too.
+  for (const auto& [iterations, deviation] : {std::pair{0, 0.05}, std::pair{3, 0.01}}) {
+    options.blunt.remesh_iterations = iterations;
+    options.blunt.refined_max_deviation = deviation;
+    try {
+      decompose(crumpled, options);
+      ADD_FAILURE() << "expected an UnseedableFacesError, " << iterations << " iterations";
+    } catch (const UnseedableFacesError& error) {
+      const std::string message = error.what();
+      const bool remeshed = message.find("; nor after remeshing the surface isotropically first") !=
+                            std::string::npos;
+      EXPECT_EQ(remeshed, iterations > 0) << message;
+    }
+  }
+}
+
 TEST(Blunting, RejectsOptionsOutOfRange) {
   DecomposeOptions options;
   options.blunt.rounds = 11;
@@ -707,6 +746,9 @@ TEST(Blunting, RejectsOptionsOutOfRange) {
   EXPECT_THROW(decompose(shapes::box(), options), UsageError);
   options.blunt = BluntOptions{};
   options.blunt.refined_max_deviation = 0.0;
+  EXPECT_THROW(decompose(shapes::box(), options), UsageError);
+  options.blunt = BluntOptions{};
+  options.blunt.remesh_iterations = 21;
   EXPECT_THROW(decompose(shapes::box(), options), UsageError);
 }
 

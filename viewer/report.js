@@ -335,6 +335,9 @@ function faithfulnessRows(manifest) {
   if (b && b.refined_faces > 0) {
     rows.push(['triangles split for the folds', `${b.refined_faces} triangles more`]);
   }
+  if (b && b.remeshed_faces > 0) {
+    rows.push(['surface remeshed for the folds', `${b.remeshed_faces} triangles`]);
+  }
   return rows;
 }
 

@@ -17,6 +17,7 @@
 #include "hfb/field/depth.hpp"
 #include "hfb/grow/refine.hpp"
 #include "hfb/mesh/check.hpp"
+#include "hfb/mesh/remesh.hpp"
 #include "hfb/mesh/repair.hpp"
 #include "hfb/orient/rotation.hpp"
 #include "hfb/smooth/blunt.hpp"
@@ -1003,13 +1004,29 @@ bool smoothing_may_help(const UnseedableFacesError& refused, const DecomposeOpti
          refused.leaning() < static_cast<int>(refused.face_boxes().size());
 }
 
-// Whether splitting the triangles around the folds may let blunting hold them: blunting is
-// asked for and may split, the surface is not one the user gave (its connectivity is the
+// Whether retriangulating the surface (splitting the triangles around the folds, or remeshing
+// it; `count` is the option's levels or iterations) may let blunting hold them: blunting is
+// asked for and may retriangulate, the surface is not one the user gave (its connectivity is the
 // input's), and the faces named are not all walls that rounding tilted.
-bool refining_may_help(const UnseedableFacesError& refused, const DecomposeOptions& options,
-                       const Mesh* smoothed_input) {
-  return smoothed_input == nullptr && options.blunt.rounds > 0 && options.blunt.refine_levels > 0 &&
+bool retriangulating_may_help(const UnseedableFacesError& refused, const DecomposeOptions& options,
+                              const Mesh* smoothed_input, int count) {
+  return smoothed_input == nullptr && options.blunt.rounds > 0 && count > 0 &&
          refused.leaning() < static_cast<int>(refused.face_boxes().size());
+}
+
+// Whether the blocks of a retriangulated and blunted surface stay close enough to the input
+// (BluntOptions::refined_max_deviation); says so when they do not.
+bool close_enough(const Decomposition& d, const DecomposeOptions& options, const char* surface,
+                  const Progress& progress) {
+  const double deviation = d.faithfulness->deviation.max_relative;
+  if (deviation <= options.blunt.refined_max_deviation) return true;
+  if (progress) {
+    progress("smooth",
+             concat("the blocks of the ", surface, " surface deviate from the input by ", deviation,
+                    " of the diagonal, over ", options.blunt.refined_max_deviation, ": not kept"),
+             0.0);
+  }
+  return false;
 }
 
 // `mesh` with the triangles around the faces growth named (bounding boxes in the milling frame)
@@ -1079,18 +1096,62 @@ std::optional<Decomposition> refined_then_blunted(const Mesh& input,
   finer.blunt.rounds = options.blunt.refined_rounds;
   try {
     Decomposition d = blunt_folds_in_frame(refined, orientation, finer, progress, counter, nullptr);
-    const double deviation = d.faithfulness->deviation.max_relative;
-    if (deviation > options.blunt.refined_max_deviation) {
-      if (progress) {
-        progress("smooth",
-                 concat("the blocks of the split and blunted surface deviate from the input by ",
-                        deviation, " of the diagonal, over ", options.blunt.refined_max_deviation,
-                        ": not kept"),
-                 0.0);
-      }
-      return std::nullopt;
-    }
+    if (!close_enough(d, options, "split and blunted", progress)) return std::nullopt;
     d.faithfulness->blunting.refined_faces = added;
+    d.faithfulness->blunting.folded_faces = static_cast<int>(refused.face_boxes().size());
+    return d;
+  } catch (const InputError&) {  // folds left, or the blunted surface crosses itself
+    return std::nullopt;
+  }
+}
+
+// The record of a remeshed surface decomposed as it is (no fold left to blunt, nothing to
+// restore).
+Faithfulness remeshed_as_it_is(const Decomposition& d) {
+  Faithfulness f;
+  f.source = "remeshed";
+  f.smoothed_blocks = static_cast<int>(d.blocks.blocks.size());
+  f.restored = true;
+  return f;
+}
+
+// Blunting again, for options.blunt.refined_rounds rounds, on the input remeshed isotropically
+// (a scan crumpled at the scale of its triangles), the deviation measured from the input itself;
+// nothing when that does not hold the folds, the remeshed surface is no usable solid, or its
+// blocks deviate too far.
+std::optional<Decomposition> remeshed_then_blunted(const Mesh& input,
+                                                   const UnseedableFacesError& refused,
+                                                   const Orientation& orientation,
+                                                   const DecomposeOptions& options,
+                                                   const Progress& progress, WorkCounter* counter) {
+  RemeshOptions remeshing;
+  remeshing.iterations = options.blunt.remesh_iterations;
+  const Mesh remeshed = remesh_isotropic(input, remeshing);
+  const bool usable = check_solid(remeshed).usable();
+  if (progress) {
+    progress("smooth",
+             concat("blunting did not round the folds: the surface remeshed isotropically first (",
+                    remeshed.faces.size(), " triangles, the input's ", input.faces.size(), ")",
+                    usable ? "" : ", which crosses itself: not kept"),
+             0.0);
+  }
+  if (!usable) return std::nullopt;
+  DecomposeOptions finer = options;
+  finer.blunt.rounds = options.blunt.refined_rounds;
+  try {
+    Decomposition d =
+        blunt_folds_in_frame(remeshed, orientation, finer, progress, counter, nullptr);
+    if (d.faithfulness) {
+      d.faithfulness->source = "remeshed+" + d.faithfulness->source;
+    } else {
+      d.faithfulness = remeshed_as_it_is(d);
+    }
+    // Both measured from the input itself, not from the remeshed surface.
+    d.faithfulness->deviation = surface_deviation(d.solid, input, options.deviation);
+    d.faithfulness->smoothed_deviation =
+        surface_deviation(to_input_frame(d.candidates.mesh, d.rotation), input, options.deviation);
+    if (!close_enough(d, options, "remeshed and blunted", progress)) return std::nullopt;
+    d.faithfulness->blunting.remeshed_faces = static_cast<int>(remeshed.faces.size());
     d.faithfulness->blunting.folded_faces = static_cast<int>(refused.face_boxes().size());
     return d;
   } catch (const InputError&) {  // folds left, or the blunted surface crosses itself
@@ -1101,7 +1162,9 @@ std::optional<Decomposition> refined_then_blunted(const Mesh& input,
 // The pipeline in one frame, blunting its folds. When blunting alone does not round them, the
 // whole surface is smoothed first (a thin sheet whose triangles span its thickness is thinned
 // by blunting instead), then the triangles around the folds are split first (a crease between
-// large triangles); the first refusal is thrown, saying what was tried, when nothing helps.
+// large triangles), then the whole surface is remeshed first (a decimated scan crumpled at the
+// scale of its triangles); the first refusal is thrown, saying what was tried, when nothing
+// helps.
 Decomposition decompose_blunting_folds(const Mesh& input, const Orientation& orientation,
                                        const DecomposeOptions& options, const Progress& progress,
                                        WorkCounter* counter, const Mesh* smoothed_input) {
@@ -1118,11 +1181,17 @@ Decomposition decompose_blunting_folds(const Mesh& input, const Orientation& ori
       tried.push_back(concat("nor after smoothing the whole surface by ", join(counts, " or "),
                              " Taubin iterations first"));
     }
-    if (refining_may_help(refused, options, smoothed_input)) {
+    if (retriangulating_may_help(refused, options, smoothed_input, options.blunt.refine_levels)) {
       if (auto d = refined_then_blunted(input, refused, orientation, options, progress, counter))
         return std::move(*d);
       tried.push_back(concat("nor after splitting the triangles around them 1-to-4 ",
                              options.blunt.refine_levels, " times first"));
+    }
+    if (retriangulating_may_help(refused, options, smoothed_input,
+                                 options.blunt.remesh_iterations)) {
+      if (auto d = remeshed_then_blunted(input, refused, orientation, options, progress, counter))
+        return std::move(*d);
+      tried.emplace_back("nor after remeshing the surface isotropically first");
     }
     if (tried.empty()) throw;
     throw UnseedableFacesError(concat(refused.what(), "; ", join(tried, "; ")),
@@ -1282,10 +1351,11 @@ DecomposeOptions without_blunting(const DecomposeOptions& options) {
   return unblunted;
 }
 
-DecomposeOptions without_splitting(const DecomposeOptions& options) {
-  DecomposeOptions unsplit = options;
-  unsplit.blunt.refine_levels = 0;
-  return unsplit;
+DecomposeOptions without_retriangulating(const DecomposeOptions& options) {
+  DecomposeOptions kept = options;
+  kept.blunt.refine_levels = 0;
+  kept.blunt.remesh_iterations = 0;
+  return kept;
 }
 
 }  // namespace
@@ -1316,7 +1386,8 @@ Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
   // an angle). So the input as it is comes first, in every orientation planned, then in the
   // fallbacks until one is valid (a frame that needs blunting fails at once, in growth); only
   // when none is valid are the frames that stopped at a fold tried again, blunting it; and
-  // only when blunting holds it in none of them is it split first (the slowest of the three).
+  // only when blunting holds it in none of them are its triangles split, then the surface
+  // remeshed, first (the slowest, and the last changes the input's triangles everywhere).
   OrientationSearch search(input, counter, smoothed_input, orient_record.timings);
   const DecomposeOptions unblunted = without_blunting(options);
   const std::vector<bool> tried_folds = search.run_all(plan.tried, unblunted, progress);
@@ -1324,12 +1395,12 @@ Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
       search.run_until_valid(plan.fallbacks, unblunted, progress);
   if (!search.found_valid() && options.blunt.rounds > 0) {
     search.report_next_error();
-    const DecomposeOptions unsplit = without_splitting(options);
-    const std::vector<bool> tried_still =
-        search.run_all(plan.tried, unsplit, progress, tried_folds);
+    const DecomposeOptions kept = without_retriangulating(options);
+    const std::vector<bool> tried_still = search.run_all(plan.tried, kept, progress, tried_folds);
     const std::vector<bool> fallback_still =
-        search.run_until_valid(plan.fallbacks, unsplit, progress, fallback_folds);
-    if (!search.found_valid() && options.blunt.refine_levels > 0) {
+        search.run_until_valid(plan.fallbacks, kept, progress, fallback_folds);
+    if (!search.found_valid() &&
+        (options.blunt.refine_levels > 0 || options.blunt.remesh_iterations > 0)) {
       search.report_next_error();
       search.run_all(plan.tried, options, progress, tried_still);
       search.run_until_valid(plan.fallbacks, options, progress, fallback_still);

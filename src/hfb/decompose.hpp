@@ -169,14 +169,21 @@ struct Blunting {
   /// Triangles added by splitting those around the folds 1-to-4 before blunting them, because
   /// blunting the input's triangles did not round them (BluntOptions::refine_levels); 0: none.
   int refined_faces = 0;
+  /// Triangles of the isotropically remeshed surface decomposed instead of the input's, because
+  /// neither blunting, smoothing nor splitting held the folds (BluntOptions::remesh_iterations);
+  /// 0: not remeshed.
+  int remeshed_faces = 0;
   /// Whether the surface decomposed was changed to hold the folds.
-  [[nodiscard]] bool applied() const { return rounds > 0 || smooth_iterations > 0; }
+  [[nodiscard]] bool applied() const {
+    return rounds > 0 || smooth_iterations > 0 || remeshed_faces > 0;
+  }
 };
 
 /// What smoothing and restoration did (paper 4.5).
 struct Faithfulness {
   /// The copy decomposed: "taubin", "given" (a smoothed mesh from the user), "blunted" (the
-  /// input with its sharp folds blunted), "taubin+blunted" or "given+blunted".
+  /// input with its sharp folds blunted), "taubin+blunted" or "given+blunted"; "remeshed" or
+  /// "remeshed+blunted" when the input was remeshed to hold its folds (Blunting::remeshed_faces).
   std::string source;
   Blunting blunting;             ///< rounds = 0 unless folds were blunted
   int smoothed_blocks = 0;       ///< blocks cut from the smoothed surface

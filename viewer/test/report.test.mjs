@@ -133,12 +133,14 @@ try {
     const blunted = blunting && blunting.rounds > 0;
     const smoothedFirst = blunting && blunting.smooth_iterations > 0;
     const split = blunting && blunting.refined_faces > 0;
+    const remeshed = blunting && blunting.remeshed_faces > 0;
     check('the deviation from the input is shown',
         summary.includes('deviation from the input') &&
             summary.includes(manifest.faithfulness.smoothed_mesh) &&
             (!blunted || summary.includes('sharp folds blunted')) &&
             (!smoothedFirst || summary.includes('surface smoothed for the folds')) &&
-            (!split || summary.includes('triangles split for the folds')),
+            (!split || summary.includes('triangles split for the folds')) &&
+            (!remeshed || summary.includes('surface remeshed for the folds')),
         manifest.faithfulness.smoothed_mesh);
   }
 

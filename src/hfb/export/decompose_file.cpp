@@ -122,6 +122,11 @@ std::string blunting_warning(const Decomposition& d, const DecomposeOptions& opt
          << " triangles more, the same solid), since blunting the input's triangles did not "
             "hold them; ";
   }
+  if (b.remeshed_faces > 0) {
+    text << "the surface was remeshed isotropically first (" << b.remeshed_faces
+         << " evenly shaped triangles), since neither blunting, smoothing nor splitting its "
+            "triangles held them; ";
+  }
   if (b.rounds > 0) {
     text << b.moved_vertices << " vertices around them were blunted (moved by up to "
          << b.largest_move * mm << " mm, " << b.rounds << " round(s)); ";

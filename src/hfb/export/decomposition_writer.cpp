@@ -90,7 +90,8 @@ json options_json(const DecomposeOptions& o) {
                       {"steps", o.blunt.steps},
                       {"smooth_iterations", o.blunt.smooth_iterations},
                       {"refine_levels", o.blunt.refine_levels},
-                      {"refined_rounds", o.blunt.refined_rounds}};
+                      {"refined_rounds", o.blunt.refined_rounds},
+                      {"remesh_iterations", o.blunt.remesh_iterations}};
   return options;
 }
 
@@ -210,7 +211,8 @@ json faithfulness_json(const Faithfulness& f) {
             {"moved_vertices", b.moved_vertices},
             {"largest_move", b.largest_move},
             {"smooth_iterations", b.smooth_iterations},
-            {"refined_faces", b.refined_faces}}},
+            {"refined_faces", b.refined_faces},
+            {"remeshed_faces", b.remeshed_faces}}},
           {"smoothed_blocks", f.smoothed_blocks},
           {"restored", f.restored},
           {"restore_rounds", f.rounds},

@@ -24,6 +24,7 @@ void check_options(const BluntOptions& options) {
   check_range("steps", options.steps, 1, 100);
   check_range("refine_levels", options.refine_levels, 0, 3);
   check_range("refined_rounds", options.refined_rounds, 1, 10);
+  check_range("remesh_iterations", options.remesh_iterations, 0, 20);
   if (!(options.refined_max_deviation > 0.0 && options.refined_max_deviation <= 1.0)) {
     throw UsageError("blunt: refined_max_deviation = " +
                      std::to_string(options.refined_max_deviation) + " is outside (0, 1]");

@@ -43,11 +43,18 @@ struct BluntOptions {
   int refine_levels = 2;
   /// Rounds of blunting on the refined surface; [1, 10], default 10.
   int refined_rounds = 10;
-  /// The blocks of the refined surface are kept only when their surface, restored, lies within
-  /// this fraction of the bounding-box diagonal of the input everywhere (Faithfulness::
+  /// The blocks of the refined (or remeshed) surface are kept only when their surface, restored,
+  /// lies within this fraction of the bounding-box diagonal of the input everywhere (Faithfulness::
   /// deviation.max_relative): many rounds on a few coarse triangles can move them far, and
   /// valid blocks of a different shape are no answer. (0, 1], default 0.02.
   double refined_max_deviation = 0.02;
+  /// When the split does not hold them either, the whole surface is remeshed isotropically
+  /// (mesh/remesh.hpp: this many iterations, edges of the mean length) and its folds blunted
+  /// for `refined_rounds` rounds. A decimated scan is crumpled at the scale of its triangles
+  /// (faces folded back onto their neighbours) where the surface it samples is smooth, and
+  /// blunting such triangles moves them far; remeshed, only the surface's own folds are left.
+  /// The result is held to `refined_max_deviation` from the input. [0, 20], default 3; 0: never.
+  int remesh_iterations = 3;
 };
 
 /// Rings moved in round r: rings + r / 3.
