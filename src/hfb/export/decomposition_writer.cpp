@@ -4,6 +4,8 @@
 #include <fstream>
 
 #include <nlohmann/json.hpp>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include "hfb/core/error.hpp"
 #include "hfb/core/staged_output.hpp"
@@ -276,16 +278,19 @@ std::vector<std::string> write_decomposition(const Decomposition& d,
   const fs::path blocks = staged.path() / "blocks";
   fs::create_directories(blocks);
   const int count = static_cast<int>(d.input_frame_blocks.size());
-  for (int i = 0; i < count; ++i)
+  tbb::parallel_for(0, count, [&](int i) {
     write_mesh(d.input_frame_blocks[i], blocks / block_file_name(i, count));
+  });
   // With smoothing the blocks are cut from the restored surface, not the input: it is the
   // solid to validate them against (hfblocks validate OUTDIR/restored.obj OUTDIR).
   if (d.faithfulness) write_mesh(d.solid, staged.path() / restored_file_name);
   json manifest = decomposition_json(d, options, input);
-  std::vector<std::string> warnings = write_fabrication(d, options, staged.path(), manifest);
+  std::vector<std::string> warnings;
+  tbb::parallel_invoke(
+      [&] { warnings = write_fabrication(d, options, staged.path(), manifest); },
+      [&] { write_png(render_preview(d.blocks.blocks), staged.path() / "preview.png"); });
   write_json(manifest, staged.path() / decomposition_file_name);
   write_report(d, manifest, staged.path() / "report.html");
-  write_png(render_preview(d.blocks.blocks), staged.path() / "preview.png");
   staged.commit();
   return warnings;
 }

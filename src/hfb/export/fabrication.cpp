@@ -6,6 +6,8 @@
 #include <fstream>
 
 #include <nlohmann/json.hpp>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include "hfb/core/error.hpp"
 #include "hfb/export/assembly.hpp"
@@ -72,11 +74,12 @@ double pixels_per_mm(const std::vector<Posed>& blocks, const DecomposeOptions& o
   return longest > 0.0 ? default_heightmap_pixels / longest : 1.0;
 }
 
-// Each block's STL and height map, and its "fabrication" entry.
+// Each block's STL and height map (in parallel: the files do not depend on each other), and its
+// "fabrication" entry.
 void write_block_files(const std::vector<Posed>& blocks, double resolution, const fs::path& folder,
                        json& manifest) {
   fs::create_directories(folder / "fabrication");
-  for (std::size_t i = 0; i < blocks.size(); ++i) {
+  tbb::parallel_for(std::size_t{0}, blocks.size(), [&](std::size_t i) {
     const Posed& p = blocks[i];
     const std::string stem = "fabrication/" + p.laid.name;
     write_mesh(p.laid.mesh_mm, folder / (stem + ".stl"));
@@ -84,6 +87,10 @@ void write_block_files(const std::vector<Posed>& blocks, double resolution, cons
     write_height_png(map, folder / (stem + "-height.png"));
     write_json(height_map_sidecar(map, p.laid.name + "-height.png"),
                folder / (stem + "-height.json"));
+  });
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    const Posed& p = blocks[i];
+    const std::string stem = "fabrication/" + p.laid.name;
     manifest["blocks"][i]["fabrication"] = {{"stl", stem + ".stl"},
                                             {"height_map", stem + "-height.png"},
                                             {"height_map_sidecar", stem + "-height.json"},
@@ -197,12 +204,12 @@ std::vector<std::string> write_fabrication(const Decomposition& d, const Decompo
                                            const fs::path& folder, json& manifest) {
   const std::vector<Posed> blocks = pose_blocks(d, options);
   const double resolution = pixels_per_mm(blocks, options);
-  write_block_files(blocks, resolution, folder, manifest);
   std::vector<LaidBlock> laid;
   laid.reserve(blocks.size());
   for (const Posed& p : blocks) laid.push_back(p.laid);
-  write_threemf(laid, folder / "assembly.3mf");
-  write_glb(laid, folder / "assembly.glb");
+  tbb::parallel_invoke([&] { write_block_files(blocks, resolution, folder, manifest); },
+                       [&] { write_threemf(laid, folder / "assembly.3mf"); },
+                       [&] { write_glb(laid, folder / "assembly.glb"); });
   manifest["fabrication"] = {{"millimetres_per_model_unit", millimetres_per_unit(options.unit)},
                              {"height_map_pixels_per_mm", resolution},
                              {"stl", "fabrication/block-NN.stl"},

@@ -102,6 +102,9 @@ void write_height_png(const HeightMap& map, const std::filesystem::path& path) {
                PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   const auto per_metre = static_cast<png_uint_32>(std::lround(1000.0 / map.millimetres_per_pixel));
   png_set_pHYs(writer.png, writer.info, per_metre, per_metre, PNG_RESOLUTION_METER);
+  // zlib level 2, not its default 6: cube-spike's export 0.43 -> 0.32 s, its height maps 15 %
+  // larger (1.88 -> 2.16 MB).
+  png_set_compression_level(writer.png, 2);
   png_write_info(writer.png, writer.info);
   const double scale = map.top_mm > 0.0 ? 65535.0 / map.top_mm : 0.0;
   for (int r = 0; r < map.height; ++r) {
