@@ -1132,7 +1132,7 @@ std::optional<Decomposition> remeshed_then_blunted(const Mesh& input,
     progress("smooth",
              concat("blunting did not round the folds: the surface remeshed isotropically first (",
                     remeshed.faces.size(), " triangles, the input's ", input.faces.size(), ")",
-                    usable ? "" : ", which crosses itself: not kept"),
+                    usable ? "" : ", which is no usable solid: not kept"),
              0.0);
   }
   if (!usable) return std::nullopt;

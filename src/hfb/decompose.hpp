@@ -182,8 +182,9 @@ struct Blunting {
 /// What smoothing and restoration did (paper 4.5).
 struct Faithfulness {
   /// The copy decomposed: "taubin", "given" (a smoothed mesh from the user), "blunted" (the
-  /// input with its sharp folds blunted), "taubin+blunted" or "given+blunted"; "remeshed" or
-  /// "remeshed+blunted" when the input was remeshed to hold its folds (Blunting::remeshed_faces).
+  /// input with its sharp folds blunted), "taubin+blunted" or "given+blunted"; when the input was
+  /// remeshed to hold its folds (Blunting::remeshed_faces), "remeshed" or "remeshed+" before one
+  /// of those (e.g. "remeshed+blunted").
   std::string source;
   Blunting blunting;             ///< rounds = 0 unless folds were blunted
   int smoothed_blocks = 0;       ///< blocks cut from the smoothed surface
