@@ -1159,14 +1159,19 @@ std::optional<Decomposition> remeshed_then_blunted(const Mesh& input,
   }
 }
 
+// How far blunting may change a frame's triangles: not at all, by splitting those around the
+// folds, or by remeshing the whole surface (which comes after the split was tried and failed).
+enum class Retriangulation { none, split, remesh };
+
 // The pipeline in one frame, blunting its folds. When blunting alone does not round them, the
 // whole surface is smoothed first (a thin sheet whose triangles span its thickness is thinned
-// by blunting instead), then the triangles around the folds are split first (a crease between
-// large triangles), then the whole surface is remeshed first (a decimated scan crumpled at the
-// scale of its triangles); the first refusal is thrown, saying what was tried, when nothing
-// helps.
+// by blunting instead), then, as `retriangulation` allows, the triangles around the folds are
+// split first (a crease between large triangles), or the whole surface is remeshed first (a
+// decimated scan crumpled at the scale of its triangles); the first refusal is thrown, saying
+// what was tried (in this pass or, the split, in the one before), when nothing helps.
 Decomposition decompose_blunting_folds(const Mesh& input, const Orientation& orientation,
-                                       const DecomposeOptions& options, const Progress& progress,
+                                       const DecomposeOptions& options,
+                                       Retriangulation retriangulation, const Progress& progress,
                                        WorkCounter* counter, const Mesh* smoothed_input) {
   try {
     return blunt_folds_in_frame(input, orientation, options, progress, counter, smoothed_input);
@@ -1181,13 +1186,17 @@ Decomposition decompose_blunting_folds(const Mesh& input, const Orientation& ori
       tried.push_back(concat("nor after smoothing the whole surface by ", join(counts, " or "),
                              " Taubin iterations first"));
     }
-    if (retriangulating_may_help(refused, options, smoothed_input, options.blunt.refine_levels)) {
-      if (auto d = refined_then_blunted(input, refused, orientation, options, progress, counter))
-        return std::move(*d);
+    if (retriangulation != Retriangulation::none &&
+        retriangulating_may_help(refused, options, smoothed_input, options.blunt.refine_levels)) {
+      if (retriangulation == Retriangulation::split) {
+        if (auto d = refined_then_blunted(input, refused, orientation, options, progress, counter))
+          return std::move(*d);
+      }
       tried.push_back(concat("nor after splitting the triangles around them 1-to-4 ",
                              options.blunt.refine_levels, " times first"));
     }
-    if (retriangulating_may_help(refused, options, smoothed_input,
+    if (retriangulation == Retriangulation::remesh &&
+        retriangulating_may_help(refused, options, smoothed_input,
                                  options.blunt.remesh_iterations)) {
       if (auto d = remeshed_then_blunted(input, refused, orientation, options, progress, counter))
         return std::move(*d);
@@ -1295,6 +1304,9 @@ class OrientationSearch {
   // The next error recorded, if any, is the one reported instead of the first so far.
   void report_next_error() { replace_error_ = true; }
 
+  // What the runs from now on may do to a folded frame's triangles.
+  void allow(Retriangulation retriangulation) { retriangulation_ = retriangulation; }
+
   Decomposition result(double objective_before) && {
     if (!best_) std::rethrow_exception(first_error_);
     best_->objective_before = objective_before;
@@ -1309,8 +1321,8 @@ class OrientationSearch {
            const Progress& progress, bool fallback) {
     const auto start = std::chrono::steady_clock::now();
     try {
-      Decomposition d = decompose_blunting_folds(input_, orientation, options, progress, counter_,
-                                                 smoothed_input_);
+      Decomposition d = decompose_blunting_folds(input_, orientation, options, retriangulation_,
+                                                 progress, counter_, smoothed_input_);
       trials_.push_back(summarise(orientation, d, seconds_since(start)));
       trials_.back().fallback = fallback;
       add_timings(timings_, d.timings);
@@ -1343,19 +1355,13 @@ class OrientationSearch {
   std::vector<OrientationTrial> trials_;
   std::exception_ptr first_error_;
   bool replace_error_ = false;
+  Retriangulation retriangulation_ = Retriangulation::none;
 };
 
 DecomposeOptions without_blunting(const DecomposeOptions& options) {
   DecomposeOptions unblunted = options;
   unblunted.blunt.rounds = 0;
   return unblunted;
-}
-
-DecomposeOptions without_retriangulating(const DecomposeOptions& options) {
-  DecomposeOptions kept = options;
-  kept.blunt.refine_levels = 0;
-  kept.blunt.remesh_iterations = 0;
-  return kept;
 }
 
 }  // namespace
@@ -1385,9 +1391,10 @@ Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
   // frame it ranks lower may see both sides of a crease the best cannot (two parts meeting at
   // an angle). So the input as it is comes first, in every orientation planned, then in the
   // fallbacks until one is valid (a frame that needs blunting fails at once, in growth); only
-  // when none is valid are the frames that stopped at a fold tried again, blunting it; and
-  // only when blunting holds it in none of them are its triangles split, then the surface
-  // remeshed, first (the slowest, and the last changes the input's triangles everywhere).
+  // when none is valid are the frames that stopped at a fold tried again, blunting it; only
+  // when blunting holds it in none of them are its triangles split first (the slowest); and
+  // only when that holds it in none is the surface remeshed first (it changes the input's
+  // triangles everywhere, and rounds a CAD part's edges into many facets).
   OrientationSearch search(input, counter, smoothed_input, orient_record.timings);
   const DecomposeOptions unblunted = without_blunting(options);
   const std::vector<bool> tried_folds = search.run_all(plan.tried, unblunted, progress);
@@ -1395,15 +1402,17 @@ Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
       search.run_until_valid(plan.fallbacks, unblunted, progress);
   if (!search.found_valid() && options.blunt.rounds > 0) {
     search.report_next_error();
-    const DecomposeOptions kept = without_retriangulating(options);
-    const std::vector<bool> tried_still = search.run_all(plan.tried, kept, progress, tried_folds);
-    const std::vector<bool> fallback_still =
-        search.run_until_valid(plan.fallbacks, kept, progress, fallback_folds);
-    if (!search.found_valid() &&
-        (options.blunt.refine_levels > 0 || options.blunt.remesh_iterations > 0)) {
+    std::vector<bool> tried_still = search.run_all(plan.tried, options, progress, tried_folds);
+    std::vector<bool> fallback_still =
+        search.run_until_valid(plan.fallbacks, options, progress, fallback_folds);
+    for (const auto& [retriangulation, count] :
+         {std::pair{Retriangulation::split, options.blunt.refine_levels},
+          std::pair{Retriangulation::remesh, options.blunt.remesh_iterations}}) {
+      if (search.found_valid() || count == 0) continue;
       search.report_next_error();
-      search.run_all(plan.tried, options, progress, tried_still);
-      search.run_until_valid(plan.fallbacks, options, progress, fallback_still);
+      search.allow(retriangulation);
+      tried_still = search.run_all(plan.tried, options, progress, tried_still);
+      fallback_still = search.run_until_valid(plan.fallbacks, options, progress, fallback_still);
     }
   }
   return std::move(search).result(orient_record.objective_before);
