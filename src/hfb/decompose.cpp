@@ -1076,6 +1076,22 @@ std::optional<Decomposition> smoothed_then_blunted(const Mesh& input,
   return std::nullopt;
 }
 
+// Blunting `surface`, the input retriangulated, for options.blunt.refined_rounds rounds; nothing
+// when folds are left, or the blunted surface crosses itself.
+std::optional<Decomposition> blunted_over_refined_rounds(const Mesh& surface,
+                                                         const Orientation& orientation,
+                                                         const DecomposeOptions& options,
+                                                         const Progress& progress,
+                                                         WorkCounter* counter) {
+  DecomposeOptions finer = options;
+  finer.blunt.rounds = options.blunt.refined_rounds;
+  try {
+    return blunt_folds_in_frame(surface, orientation, finer, progress, counter, nullptr);
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
+}
+
 // Blunting again, for options.blunt.refined_rounds rounds, after the triangles around the folds
 // are split (refined_around); nothing when that does not hold them either.
 std::optional<Decomposition> refined_then_blunted(const Mesh& input,
@@ -1092,17 +1108,12 @@ std::optional<Decomposition> refined_then_blunted(const Mesh& input,
                     options.blunt.refine_levels, " times first (", added, " triangles more)"),
              0.0);
   }
-  DecomposeOptions finer = options;
-  finer.blunt.rounds = options.blunt.refined_rounds;
-  try {
-    Decomposition d = blunt_folds_in_frame(refined, orientation, finer, progress, counter, nullptr);
-    if (!close_enough(d, options, "split and blunted", progress)) return std::nullopt;
-    d.faithfulness->blunting.refined_faces = added;
-    d.faithfulness->blunting.folded_faces = static_cast<int>(refused.face_boxes().size());
-    return d;
-  } catch (const InputError&) {  // folds left, or the blunted surface crosses itself
-    return std::nullopt;
-  }
+  std::optional<Decomposition> d =
+      blunted_over_refined_rounds(refined, orientation, options, progress, counter);
+  if (!d || !close_enough(*d, options, "split and blunted", progress)) return std::nullopt;
+  d->faithfulness->blunting.refined_faces = added;
+  d->faithfulness->blunting.folded_faces = static_cast<int>(refused.face_boxes().size());
+  return d;
 }
 
 // The record of a remeshed surface decomposed as it is (no fold left to blunt, nothing to
@@ -1136,27 +1147,22 @@ std::optional<Decomposition> remeshed_then_blunted(const Mesh& input,
              0.0);
   }
   if (!usable) return std::nullopt;
-  DecomposeOptions finer = options;
-  finer.blunt.rounds = options.blunt.refined_rounds;
-  try {
-    Decomposition d =
-        blunt_folds_in_frame(remeshed, orientation, finer, progress, counter, nullptr);
-    if (d.faithfulness) {
-      d.faithfulness->source = "remeshed+" + d.faithfulness->source;
-    } else {
-      d.faithfulness = remeshed_as_it_is(d);
-    }
-    // Both measured from the input itself, not from the remeshed surface.
-    d.faithfulness->deviation = surface_deviation(d.solid, input, options.deviation);
-    d.faithfulness->smoothed_deviation =
-        surface_deviation(to_input_frame(d.candidates.mesh, d.rotation), input, options.deviation);
-    if (!close_enough(d, options, "remeshed and blunted", progress)) return std::nullopt;
-    d.faithfulness->blunting.remeshed_faces = static_cast<int>(remeshed.faces.size());
-    d.faithfulness->blunting.folded_faces = static_cast<int>(refused.face_boxes().size());
-    return d;
-  } catch (const InputError&) {  // folds left, or the blunted surface crosses itself
-    return std::nullopt;
+  std::optional<Decomposition> d =
+      blunted_over_refined_rounds(remeshed, orientation, options, progress, counter);
+  if (!d) return std::nullopt;
+  if (d->faithfulness) {
+    d->faithfulness->source = "remeshed+" + d->faithfulness->source;
+  } else {
+    d->faithfulness = remeshed_as_it_is(*d);
   }
+  // Both measured from the input itself, not from the remeshed surface.
+  d->faithfulness->deviation = surface_deviation(d->solid, input, options.deviation);
+  d->faithfulness->smoothed_deviation =
+      surface_deviation(to_input_frame(d->candidates.mesh, d->rotation), input, options.deviation);
+  if (!close_enough(*d, options, "remeshed and blunted", progress)) return std::nullopt;
+  d->faithfulness->blunting.remeshed_faces = static_cast<int>(remeshed.faces.size());
+  d->faithfulness->blunting.folded_faces = static_cast<int>(refused.face_boxes().size());
+  return d;
 }
 
 // How far blunting may change a frame's triangles: not at all, by splitting those around the
