@@ -1157,9 +1157,9 @@ std::optional<Decomposition> remeshed_then_blunted(const Mesh& input,
   }
   // Both measured from the input itself, not from the remeshed surface.
   d->faithfulness->deviation = surface_deviation(d->solid, input, options.deviation);
+  if (!close_enough(*d, options, "remeshed and blunted", progress)) return std::nullopt;
   d->faithfulness->smoothed_deviation =
       surface_deviation(to_input_frame(d->candidates.mesh, d->rotation), input, options.deviation);
-  if (!close_enough(*d, options, "remeshed and blunted", progress)) return std::nullopt;
   d->faithfulness->blunting.remeshed_faces = static_cast<int>(remeshed.faces.size());
   d->faithfulness->blunting.folded_faces = static_cast<int>(refused.face_boxes().size());
   return d;
