@@ -1,5 +1,8 @@
 // hfblocks decompose --smooth / --smooth-mesh end to end (paper 4.5).
+#include <cstdio>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -129,6 +132,54 @@ TEST(CliSmooth, ASharpFoldIsBluntedWithAWarningOrRefusedWithNoBlunt) {
   EXPECT_EQ(refused.exit_code, 3) << refused.out << refused.err;
   EXPECT_NE(refused.err.find("cannot be covered by any valid box"), std::string::npos)
       << refused.err;
+}
+
+// The rotation `json` records, as the 9 comma-separated numbers --rotation takes.
+std::string rotation_argument(const nlohmann::json& json) {
+  std::string text;
+  for (const auto& row : json.at("rotation")) {
+    for (const auto& value : row) {
+      char number[32];
+      std::snprintf(number, sizeof number, "%.17g", value.get<double>());
+      text += (text.empty() ? "" : ",") + std::string(number);
+    }
+  }
+  return text;
+}
+
+// --max-deviation reaches the options; blocks kept beyond it (none closer found, in the frame
+// of the default run) are said to be so; it makes no sense with --no-blunt, nor at 0.
+TEST(CliSmooth, MaxDeviationIsPassedOnAndBlocksBeyondItAreReported) {
+  const fs::path dir = test::scratch_dir("cli_smooth_max_deviation");
+  const fs::path input = dir / "folded.obj";
+  write_mesh(test::folded_blob(), input);
+  const fs::path first = dir / "first";
+  ASSERT_EQ(run_cli({"decompose", input.string(), "-o", first.string(), "--candidate-sets", "2"})
+                .exit_code,
+            0);
+  const auto first_json = nlohmann::json::parse(test::read_file(first / "decomposition.json"));
+  EXPECT_EQ(first_json.at("options").at("blunt").at("refined_max_deviation"), 0.02);
+
+  const fs::path out = dir / "out";
+  const auto run =
+      run_cli({"decompose", input.string(), "-o", out.string(), "--candidate-sets", "2",
+               "--rotation", rotation_argument(first_json), "--max-deviation", "1e-9"});
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_NE(run.err.find("that is over --max-deviation 1e-09: neither smoothing"),
+            std::string::npos)
+      << run.err;
+  const auto json = nlohmann::json::parse(test::read_file(out / "decomposition.json"));
+  EXPECT_EQ(json.at("options").at("blunt").at("refined_max_deviation"), 1e-9);
+  EXPECT_LE(json.at("faithfulness").at("deviation").at("max_relative").get<double>(),
+            first_json.at("faithfulness").at("deviation").at("max_relative").get<double>());
+
+  for (const std::vector<std::string>& extra :
+       {std::vector<std::string>{"--max-deviation", "0"},
+        std::vector<std::string>{"--max-deviation", "0.05", "--no-blunt"}}) {
+    std::vector<std::string> args = {"decompose", input.string(), "-o", (dir / "x").string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    EXPECT_EQ(run_cli(args).exit_code, 2) << extra.front() << " " << extra[1];
+  }
 }
 
 }  // namespace

@@ -726,6 +726,62 @@ TEST(Blunting, CrumplesLeftAfterBluntingAreHeldOnTheRemeshedSurface) {
   }
 }
 
+// Blocks of a blunted surface farther from the input than refined_max_deviation give way to
+// closer ones: here, in the frame chosen, those of the surface split around the fold and
+// blunted, which are closer though not within the limit, and which the remeshed surface does
+// not beat. The closest is kept: never a farther one, and no refusal.
+TEST(Blunting, BluntedBlocksTooFarFromTheInputGiveWayToCloserOnes) {
+  const Mesh turned = test::folded_blob();
+  DecomposeOptions options;
+  options.candidate_sets = 2;
+  const Decomposition first = decompose(turned, options);
+  ASSERT_TRUE(valid_with_faithfulness(first));
+  const double deviation = first.faithfulness->deviation.max_relative;
+  ASSERT_GT(deviation, 0.0);
+  ASSERT_EQ(first.faithfulness->blunting.refined_faces, 0);
+
+  options.orientation = OrientationMode::given;
+  options.rotation = first.rotation;
+  options.blunt.refined_max_deviation = 0.6 * deviation;
+  const Decomposition d = decompose(turned, options);
+  ASSERT_TRUE(valid_with_faithfulness(d));
+  const double closer = d.faithfulness->deviation.max_relative;
+  EXPECT_LT(closer, deviation);
+  EXPECT_GT(closer, options.blunt.refined_max_deviation);
+  EXPECT_GT(d.faithfulness->blunting.refined_faces, 0);
+  bool far_one_found = false;
+  for (const OrientationTrial& t : d.orientation_trials) {
+    if (!t.completed || !t.valid) continue;
+    EXPECT_GE(t.deviation, closer);
+    far_one_found = far_one_found || t.deviation == deviation;
+  }
+  EXPECT_TRUE(far_one_found);
+  EXPECT_EQ(d.orientation_trials[d.chosen_trial].deviation, closer);
+  const nlohmann::json json = decomposition_json(d, options, "blob.obj");
+  EXPECT_EQ(json["orientation_candidates"][d.chosen_trial]["deviation"], closer);
+}
+
+// Where splitting the triangles around a fold holds it (two tori crossing), nothing is blunted:
+// the blocks are those of the input's own solid, over finer triangles there.
+TEST(Blunting, AFoldTheSplitTrianglesHoldIsNotBlunted) {
+  const Mesh tori = test::crossed_tori();
+  DecomposeOptions options;
+  options.candidate_sets = 2;
+  const Decomposition d = decompose(tori, options);
+  ASSERT_TRUE(d.validation);
+  EXPECT_TRUE(d.validation->valid) << to_text(*d.validation);
+  EXPECT_FALSE(d.faithfulness);
+  EXPECT_GT(d.solid.faces.size(), tori.faces.size());
+  EXPECT_NEAR(signed_volume(d.solid), signed_volume(tori), 1e-9 * signed_volume(tori));
+  ASSERT_GE(d.orientation_trials.size(), 2U);
+  EXPECT_FALSE(d.orientation_trials.front().completed);  // the input's triangles do not hold it
+  EXPECT_FALSE(d.orientation_trials[d.chosen_trial].blunted);
+
+  // Without blunting (--no-blunt) the input's triangles are taken as they are: refused.
+  options.blunt.rounds = 0;
+  EXPECT_THROW(decompose(tori, options), UnseedableFacesError);
+}
+
 TEST(Blunting, RejectsOptionsOutOfRange) {
   DecomposeOptions options;
   options.blunt.rounds = 11;

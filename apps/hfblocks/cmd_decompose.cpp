@@ -141,6 +141,17 @@ void add_smooth_options(CLI::App& command, DecomposeArguments& args) {
                    "by default the vertices around such a fold are blunted and the details "
                    "restored where the blocks allow, and the deviation from the input this "
                    "leaves is reported (docs/smooth.md, \"Blunting sharp folds\")");
+  command
+      .add_option("--max-deviation", args.options.blunt.refined_max_deviation,
+                  "How far blunted blocks may lie from the input, as a fraction of the "
+                  "bounding-box diagonal, (0, 1]: blocks farther away give way to those of the "
+                  "surface smoothed, split or remeshed first, or of another orientation, when "
+                  "those are closer, and the closest is kept when none is within it; when "
+                  "blunting alone does not hold the folds, blocks of a split or remeshed surface "
+                  "are kept only within it")
+      ->check(CLI::Range(0.0, 1.0))
+      ->default_str("0.02")
+      ->excludes(command.get_option("--no-blunt"));
 }
 
 // A count of candidate sets, 1..64 (DecomposeOptions), its default shown from `count`.

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <exception>
 #include <functional>
+#include <limits>
 #include <numeric>
 #include <sstream>
 
@@ -1014,16 +1015,16 @@ bool retriangulating_may_help(const UnseedableFacesError& refused, const Decompo
          refused.leaning() < static_cast<int>(refused.face_boxes().size());
 }
 
-// Whether the blocks of a retriangulated and blunted surface stay close enough to the input
-// (BluntOptions::refined_max_deviation); says so when they do not.
-bool close_enough(const Decomposition& d, const DecomposeOptions& options, const char* surface,
+// Whether the blocks of a retriangulated and blunted surface stay within `within` (fraction of
+// the diagonal) of the input; says so when they do not.
+bool close_enough(const Decomposition& d, double within, const char* surface,
                   const Progress& progress) {
   const double deviation = d.faithfulness->deviation.max_relative;
-  if (deviation <= options.blunt.refined_max_deviation) return true;
+  if (deviation <= within) return true;
   if (progress) {
     progress("smooth",
              concat("the blocks of the ", surface, " surface deviate from the input by ", deviation,
-                    " of the diagonal, over ", options.blunt.refined_max_deviation, ": not kept"),
+                    " of the diagonal, over ", within, ": not kept"),
              0.0);
   }
   return false;
@@ -1047,13 +1048,22 @@ Mesh refined_around(const Mesh& mesh, const std::vector<Box>& face_boxes,
   return refined;
 }
 
+// The largest distance of the blocks' surface from the input, fraction of the diagonal (0 for
+// blocks of the input as it is).
+double deviation_of(const Decomposition& d) {
+  return d.faithfulness ? d.faithfulness->deviation.max_relative : 0.0;
+}
+
 // Blunting again after the whole surface is smoothed by each count of
-// options.blunt.smooth_iterations in turn, as --smooth would; nothing when none holds the folds.
-std::optional<Decomposition> smoothed_then_blunted(const Mesh& input,
-                                                   const UnseedableFacesError& refused,
+// options.blunt.smooth_iterations in turn, as --smooth would: the first result within `within`
+// of the diagonal from the input, else the closest; nothing when none holds the folds.
+// `folded_faces`: the faces no box covered in the input.
+std::optional<Decomposition> smoothed_then_blunted(const Mesh& input, int folded_faces,
                                                    const Orientation& orientation,
                                                    const DecomposeOptions& options,
-                                                   const Progress& progress, WorkCounter* counter) {
+                                                   const Progress& progress, WorkCounter* counter,
+                                                   double within) {
+  std::optional<Decomposition> closest;
   for (const int iterations : options.blunt.smooth_iterations) {
     DecomposeOptions smoothing = options;
     smoothing.smooth.iterations = iterations;
@@ -1067,13 +1077,14 @@ std::optional<Decomposition> smoothed_then_blunted(const Mesh& input,
       Decomposition d =
           blunt_folds_in_frame(input, orientation, smoothing, progress, counter, nullptr);
       d.faithfulness->blunting.smooth_iterations = iterations;
-      d.faithfulness->blunting.folded_faces = static_cast<int>(refused.face_boxes().size());
-      return d;
+      d.faithfulness->blunting.folded_faces = folded_faces;
+      if (deviation_of(d) <= within) return d;
+      if (!closest || deviation_of(d) < deviation_of(*closest)) closest = std::move(d);
     } catch (const InputError&) {  // folds left, or the smoothed surface crosses itself
       continue;
     }
   }
-  return std::nullopt;
+  return closest;
 }
 
 // Blunting `surface`, the input retriangulated, for options.blunt.refined_rounds rounds; nothing
@@ -1093,14 +1104,14 @@ std::optional<Decomposition> blunted_over_refined_rounds(const Mesh& surface,
 }
 
 // Blunting again, for options.blunt.refined_rounds rounds, after the triangles around the folds
-// are split (refined_around); nothing when that does not hold them either.
-std::optional<Decomposition> refined_then_blunted(const Mesh& input,
-                                                  const UnseedableFacesError& refused,
+// are split (refined_around); nothing when that does not hold them either, or not within
+// `within` of the diagonal from the input.
+std::optional<Decomposition> refined_then_blunted(const Mesh& input, const std::vector<Box>& folds,
                                                   const Orientation& orientation,
-                                                  const DecomposeOptions& options,
+                                                  const DecomposeOptions& options, double within,
                                                   const Progress& progress, WorkCounter* counter) {
-  const Mesh refined = refined_around(input, refused.face_boxes(), orientation.rotation,
-                                      options.blunt.refine_levels);
+  const Mesh refined =
+      refined_around(input, folds, orientation.rotation, options.blunt.refine_levels);
   const int added = static_cast<int>(refined.faces.size() - input.faces.size());
   if (progress) {
     progress("smooth",
@@ -1110,9 +1121,14 @@ std::optional<Decomposition> refined_then_blunted(const Mesh& input,
   }
   std::optional<Decomposition> d =
       blunted_over_refined_rounds(refined, orientation, options, progress, counter);
-  if (!d || !close_enough(*d, options, "split and blunted", progress)) return std::nullopt;
+  if (!d) return std::nullopt;
+  if (!d->faithfulness) {  // the finer triangles alone hold the folds: the input's own solid
+    if (progress) progress("smooth", "the split triangles hold the folds: nothing blunted", 0.0);
+    return d;
+  }
+  if (!close_enough(*d, within, "split and blunted", progress)) return std::nullopt;
   d->faithfulness->blunting.refined_faces = added;
-  d->faithfulness->blunting.folded_faces = static_cast<int>(refused.face_boxes().size());
+  d->faithfulness->blunting.folded_faces = static_cast<int>(folds.size());
   return d;
 }
 
@@ -1129,11 +1145,10 @@ Faithfulness remeshed_as_it_is(const Decomposition& d) {
 // Blunting again, for options.blunt.refined_rounds rounds, on the input remeshed isotropically
 // (a scan crumpled at the scale of its triangles), the deviation measured from the input itself;
 // nothing when that does not hold the folds, the remeshed surface is no usable solid, or its
-// blocks deviate too far.
-std::optional<Decomposition> remeshed_then_blunted(const Mesh& input,
-                                                   const UnseedableFacesError& refused,
+// blocks deviate more than `within` of the diagonal.
+std::optional<Decomposition> remeshed_then_blunted(const Mesh& input, const std::vector<Box>& folds,
                                                    const Orientation& orientation,
-                                                   const DecomposeOptions& options,
+                                                   const DecomposeOptions& options, double within,
                                                    const Progress& progress, WorkCounter* counter) {
   RemeshOptions remeshing;
   remeshing.iterations = options.blunt.remesh_iterations;
@@ -1157,11 +1172,11 @@ std::optional<Decomposition> remeshed_then_blunted(const Mesh& input,
   }
   // Both measured from the input itself, not from the remeshed surface.
   d->faithfulness->deviation = surface_deviation(d->solid, input, options.deviation);
-  if (!close_enough(*d, options, "remeshed and blunted", progress)) return std::nullopt;
+  if (!close_enough(*d, within, "remeshed and blunted", progress)) return std::nullopt;
   d->faithfulness->smoothed_deviation =
       surface_deviation(to_input_frame(d->candidates.mesh, d->rotation), input, options.deviation);
   d->faithfulness->blunting.remeshed_faces = static_cast<int>(remeshed.faces.size());
-  d->faithfulness->blunting.folded_faces = static_cast<int>(refused.face_boxes().size());
+  d->faithfulness->blunting.folded_faces = static_cast<int>(folds.size());
   return d;
 }
 
@@ -1169,49 +1184,147 @@ std::optional<Decomposition> remeshed_then_blunted(const Mesh& input,
 // folds, or by remeshing the whole surface (which comes after the split was tried and failed).
 enum class Retriangulation { none, split, remesh };
 
-// The pipeline in one frame, blunting its folds. When blunting alone does not round them, the
-// whole surface is smoothed first (a thin sheet whose triangles span its thickness is thinned
-// by blunting instead), then, as `retriangulation` allows, the triangles around the folds are
-// split first (a crease between large triangles), or the whole surface is remeshed first (a
-// decimated scan crumpled at the scale of its triangles); the first refusal is thrown, saying
-// what was tried (in this pass or, the split, in the one before), when nothing helps.
+bool valid(const Decomposition& d) {
+  return d.validation && d.validation->valid;
+}
+
+// Whether `d`'s blocks stand for a surface that blunting (and the smoothing or retriangulating
+// that came with it) moved farther from the input than options.blunt.refined_max_deviation, on
+// an input nobody asked to smooth (a surface the user smoothed deviates as they chose): closer
+// blocks are looked for, and these kept only when none are found.
+bool far_from_input(const Decomposition& d, const DecomposeOptions& options,
+                    const Mesh* smoothed_input) {
+  return smoothed_input == nullptr && options.smooth.iterations == 0 && d.faithfulness &&
+         d.faithfulness->blunting.applied() &&
+         deviation_of(d) > options.blunt.refined_max_deviation;
+}
+
+// The blocks of a frame whose folds blunting did not hold: after smoothing the whole surface,
+// then, as `retriangulation` allows, after splitting the triangles around the folds, or after
+// remeshing the whole surface; throws the refusal, saying what was tried (in this pass or, the
+// split, in the one before), when nothing helps.
+Decomposition unblunted_folds_held(const Mesh& input, const UnseedableFacesError& refused,
+                                   const Orientation& orientation, const DecomposeOptions& options,
+                                   Retriangulation retriangulation, const Progress& progress,
+                                   WorkCounter* counter, const Mesh* smoothed_input) {
+  const std::vector<Box>& folds = refused.face_boxes();
+  std::vector<std::string> tried;
+  if (smoothing_may_help(refused, options, smoothed_input)) {
+    if (auto d = smoothed_then_blunted(input, static_cast<int>(folds.size()), orientation, options,
+                                       progress, counter, std::numeric_limits<double>::infinity()))
+      return std::move(*d);
+    std::vector<std::string> counts;
+    for (const int iterations : options.blunt.smooth_iterations)
+      counts.push_back(std::to_string(iterations));
+    tried.push_back(concat("nor after smoothing the whole surface by ", join(counts, " or "),
+                           " Taubin iterations first"));
+  }
+  if (retriangulation != Retriangulation::none &&
+      retriangulating_may_help(refused, options, smoothed_input, options.blunt.refine_levels)) {
+    if (retriangulation == Retriangulation::split) {
+      if (auto d = refined_then_blunted(input, folds, orientation, options,
+                                        options.blunt.refined_max_deviation, progress, counter))
+        return std::move(*d);
+    }
+    tried.push_back(concat("nor after splitting the triangles around them 1-to-4 ",
+                           options.blunt.refine_levels, " times first"));
+  }
+  if (retriangulation == Retriangulation::remesh &&
+      retriangulating_may_help(refused, options, smoothed_input, options.blunt.remesh_iterations)) {
+    if (auto d = remeshed_then_blunted(input, folds, orientation, options,
+                                       options.blunt.refined_max_deviation, progress, counter))
+      return std::move(*d);
+    tried.emplace_back("nor after remeshing the surface isotropically first");
+  }
+  if (tried.empty()) throw refused;
+  throw UnseedableFacesError(concat(refused.what(), "; ", join(tried, "; ")), refused.face_boxes(),
+                             refused.leaning());
+}
+
+DecomposeOptions without_blunting(const DecomposeOptions& options) {
+  DecomposeOptions unblunted = options;
+  unblunted.blunt.rounds = 0;
+  return unblunted;
+}
+
+// The pipeline in one frame on the input with the triangles around `folds` (the faces no box
+// covered) split 1-to-4 options.blunt.refine_levels times, nothing blunted: the same solid over
+// finer triangles, which sometimes hold a fold the input's do not (a crease between parts of a
+// union); throws UnseedableFacesError when they do not.
+Decomposition split_as_is(const Mesh& input, const std::vector<Box>& folds,
+                          const Orientation& orientation, const DecomposeOptions& options,
+                          const Progress& progress, WorkCounter* counter) {
+  const Mesh refined =
+      refined_around(input, folds, orientation.rotation, options.blunt.refine_levels);
+  if (progress) {
+    progress("smooth",
+             concat(folds.size(),
+                    " triangle(s) no valid box covers: the triangles around them "
+                    "split 1-to-4 ",
+                    options.blunt.refine_levels, " times, nothing blunted (",
+                    refined.faces.size() - input.faces.size(), " triangles more)"),
+             0.0);
+  }
+  return decompose_in_frame(refined, orientation, without_blunting(options), progress, counter,
+                            SmoothedInput{});
+}
+
+// Says that blunted blocks deviate from the input by `deviation` (fraction of the diagonal), too
+// far, and that closer ones are looked for (by `how`).
+void report_far(double deviation, const DecomposeOptions& options, const char* how,
+                const Progress& progress) {
+  if (!progress) return;
+  progress("smooth",
+           concat("the blunted blocks deviate from the input by ", deviation,
+                  " of the diagonal, over ", options.blunt.refined_max_deviation, ": ", how),
+           0.0);
+}
+
+// The pipeline in one frame, blunting its folds; when blunting alone does not hold them,
+// unblunted_folds_held. Blocks of blunting alone that deviate too far (far_from_input) give way
+// to those of the surface smoothed first when these are closer.
 Decomposition decompose_blunting_folds(const Mesh& input, const Orientation& orientation,
                                        const DecomposeOptions& options,
                                        Retriangulation retriangulation, const Progress& progress,
                                        WorkCounter* counter, const Mesh* smoothed_input) {
+  std::optional<Decomposition> blunted;
   try {
-    return blunt_folds_in_frame(input, orientation, options, progress, counter, smoothed_input);
+    blunted = blunt_folds_in_frame(input, orientation, options, progress, counter, smoothed_input);
   } catch (const UnseedableFacesError& refused) {
-    std::vector<std::string> tried;
-    if (smoothing_may_help(refused, options, smoothed_input)) {
-      if (auto d = smoothed_then_blunted(input, refused, orientation, options, progress, counter))
-        return std::move(*d);
-      std::vector<std::string> counts;
-      for (const int iterations : options.blunt.smooth_iterations)
-        counts.push_back(std::to_string(iterations));
-      tried.push_back(concat("nor after smoothing the whole surface by ", join(counts, " or "),
-                             " Taubin iterations first"));
-    }
-    if (retriangulation != Retriangulation::none &&
-        retriangulating_may_help(refused, options, smoothed_input, options.blunt.refine_levels)) {
-      if (retriangulation == Retriangulation::split) {
-        if (auto d = refined_then_blunted(input, refused, orientation, options, progress, counter))
-          return std::move(*d);
-      }
-      tried.push_back(concat("nor after splitting the triangles around them 1-to-4 ",
-                             options.blunt.refine_levels, " times first"));
-    }
-    if (retriangulation == Retriangulation::remesh &&
-        retriangulating_may_help(refused, options, smoothed_input,
-                                 options.blunt.remesh_iterations)) {
-      if (auto d = remeshed_then_blunted(input, refused, orientation, options, progress, counter))
-        return std::move(*d);
-      tried.emplace_back("nor after remeshing the surface isotropically first");
-    }
-    if (tried.empty()) throw;
-    throw UnseedableFacesError(concat(refused.what(), "; ", join(tried, "; ")),
-                               refused.face_boxes(), refused.leaning());
+    return unblunted_folds_held(input, refused, orientation, options, retriangulation, progress,
+                                counter, smoothed_input);
   }
+  if (!far_from_input(*blunted, options, smoothed_input) ||
+      options.blunt.smooth_iterations.empty()) {
+    return std::move(*blunted);
+  }
+  report_far(deviation_of(*blunted), options, "the whole surface smoothed first", progress);
+  std::optional<Decomposition> smoothed =
+      smoothed_then_blunted(input, blunted->faithfulness->blunting.folded_faces, orientation,
+                            options, progress, counter, options.blunt.refined_max_deviation);
+  if (smoothed && valid(*smoothed) >= valid(*blunted) &&
+      deviation_of(*smoothed) < deviation_of(*blunted)) {
+    return std::move(*smoothed);
+  }
+  return std::move(*blunted);
+}
+
+// Closer blocks for a frame whose blunted blocks deviate from the input by `deviation` (fraction
+// of the diagonal), too far (far_from_input): blunting after splitting the triangles around
+// `folds` (the faces no box covered in the input), or after remeshing the whole surface, as
+// `retriangulation` says; nothing when that does not hold the folds closer.
+std::optional<Decomposition> retriangulated_closer(const Mesh& input, const std::vector<Box>& folds,
+                                                   double deviation, const Orientation& orientation,
+                                                   const DecomposeOptions& options,
+                                                   Retriangulation retriangulation,
+                                                   const Progress& progress, WorkCounter* counter) {
+  if (retriangulation == Retriangulation::split && options.blunt.refine_levels > 0) {
+    return refined_then_blunted(input, folds, orientation, options, deviation, progress, counter);
+  }
+  if (retriangulation == Retriangulation::remesh && options.blunt.remesh_iterations > 0) {
+    return remeshed_then_blunted(input, folds, orientation, options, deviation, progress, counter);
+  }
+  return std::nullopt;
 }
 
 OrientationTrial summarise(const Orientation& orientation, const Decomposition& d, double seconds) {
@@ -1221,20 +1334,11 @@ OrientationTrial summarise(const Orientation& orientation, const Decomposition& 
   trial.completed = true;
   trial.valid = d.validation && d.validation->valid;
   trial.blunted = d.faithfulness && d.faithfulness->blunting.applied();
+  trial.deviation = trial.blunted ? deviation_of(d) : 0.0;
   trial.blocks = static_cast<int>(d.blocks.blocks.size());
   if (d.validation) trial.smallest_block_relative = d.validation->smallest_block_relative;
   trial.seconds = seconds;
   return trial;
-}
-
-// Valid beats invalid; then blocks of the input as it is beat blocks of a blunted copy; then
-// fewer blocks; then the larger smallest block.
-bool better(const OrientationTrial& a, const OrientationTrial& b) {
-  if (a.valid != b.valid) return a.valid;
-  if (!a.valid) return false;
-  if (a.blunted != b.blunted) return b.blunted;
-  if (a.blocks != b.blocks) return a.blocks < b.blocks;
-  return a.smallest_block_relative > b.smallest_block_relative;
 }
 
 // An orientation whose pipeline threw `error`.
@@ -1262,56 +1366,77 @@ void add_timings(std::vector<StageTiming>& total, const std::vector<StageTiming>
   }
 }
 
+// Where a frame stands after a pass of the orientation search.
+struct FrameState {
+  bool folded = false;     // it stopped at a sharp fold
+  bool far = false;        // its blunted blocks deviate too far from the input (far_from_input)
+  std::vector<Box> folds;  // the faces no box covered in the input, once it stopped at a fold
+  double deviation = 0.0;  // of its blocks from the input, fraction of the diagonal, when far
+  // Whether a later pass runs it again.
+  [[nodiscard]] bool open() const { return folded || far; }
+};
+
 // Runs the pipeline for orientations and keeps the best result (`better`), each trial and the
 // error to report when none completes.
 class OrientationSearch {
  public:
-  OrientationSearch(const Mesh& input, WorkCounter* counter, const Mesh* smoothed_input,
-                    std::vector<StageTiming> timings)
+  OrientationSearch(const Mesh& input, const DecomposeOptions& options, WorkCounter* counter,
+                    const Mesh* smoothed_input, std::vector<StageTiming> timings)
       : input_(input),
+        options_(options),
         counter_(counter),
         smoothed_input_(smoothed_input),
         timings_(std::move(timings)) {}
 
-  // Every orientation given, in order; those `only` selects (by index) when given. Returns,
-  // per orientation, whether it stopped at a sharp fold.
-  std::vector<bool> run_all(const std::vector<Orientation>& orientations,
-                            const DecomposeOptions& options, const Progress& progress,
-                            const std::vector<bool>& only = {}) {
-    std::vector<bool> folded(orientations.size(), false);
+  // Every orientation given, in order; with `before`, only those it leaves open. Returns where
+  // each stands.
+  std::vector<FrameState> run_all(const std::vector<Orientation>& orientations,
+                                  const DecomposeOptions& options, const Progress& progress,
+                                  const std::vector<FrameState>& before = {}) {
+    std::vector<FrameState> after = before;
+    after.resize(orientations.size());
     for (std::size_t i = 0; i < orientations.size(); ++i) {
-      if (!only.empty() && !only[i]) continue;
-      folded[i] = run(orientations[i], options,
-                      prefixed_progress(progress, "orientation", i, orientations.size()), false);
+      if (!before.empty() && !before[i].open()) continue;
+      after[i] =
+          run(orientations[i], options,
+              prefixed_progress(progress, "orientation", i, orientations.size()), false, after[i]);
     }
-    return folded;
+    return after;
   }
 
-  // The fallbacks, in order, until one gives a valid result; those `only` selects when given.
-  // Returns, per fallback, whether it stopped at a sharp fold.
-  std::vector<bool> run_until_valid(const std::vector<Orientation>& fallbacks,
-                                    const DecomposeOptions& options, const Progress& progress,
-                                    const std::vector<bool>& only = {}) {
-    std::vector<bool> folded(fallbacks.size(), false);
-    for (std::size_t i = 0; i < fallbacks.size() && !found_valid(); ++i) {
-      if (!only.empty() && !only[i]) continue;
+  // The fallbacks, in order, until one gives a valid result close to the input; with `before`,
+  // only those it leaves open. Returns where each stands.
+  std::vector<FrameState> run_until_close(const std::vector<Orientation>& fallbacks,
+                                          const DecomposeOptions& options, const Progress& progress,
+                                          const std::vector<FrameState>& before = {}) {
+    std::vector<FrameState> after = before;
+    after.resize(fallbacks.size());
+    for (std::size_t i = 0; i < fallbacks.size() && !found_close(); ++i) {
+      if (!before.empty() && !before[i].open()) continue;
       const bool input_frame = is_identity(fallbacks[i].rotation);
-      folded[i] =
+      after[i] =
           run(fallbacks[i], options,
               prefixed(progress, concat("fallback orientation ", i + 1, " of ", fallbacks.size(),
                                         input_frame ? " (input frame)" : "", ": ")),
-              true);
+              true, after[i]);
     }
-    return folded;
+    return after;
   }
 
-  [[nodiscard]] bool found_valid() const { return best_ && trials_[best_->chosen_trial].valid; }
+  // Whether the best result so far is valid and not too far from the input.
+  [[nodiscard]] bool found_close() const {
+    return best_ && trials_[best_->chosen_trial].valid && !far(trials_[best_->chosen_trial]);
+  }
 
   // The next error recorded, if any, is the one reported instead of the first so far.
   void report_next_error() { replace_error_ = true; }
 
   // What the runs from now on may do to a folded frame's triangles.
   void allow(Retriangulation retriangulation) { retriangulation_ = retriangulation; }
+
+  // Whether the runs from now on only split the triangles around a folded frame's folds, and
+  // blunt nothing (split_as_is).
+  void split_alone(bool on) { split_alone_ = on; }
 
   Decomposition result(double objective_before) && {
     if (!best_) std::rethrow_exception(first_error_);
@@ -1322,29 +1447,67 @@ class OrientationSearch {
   }
 
  private:
-  // Whether it stopped at a sharp fold.
-  bool run(const Orientation& orientation, const DecomposeOptions& options,
-           const Progress& progress, bool fallback) {
+  [[nodiscard]] bool far(const OrientationTrial& t) const {
+    return t.blunted && smoothed_input_ == nullptr && options_.smooth.iterations == 0 &&
+           t.deviation > options_.blunt.refined_max_deviation;
+  }
+
+  // Valid beats invalid; then blocks close to the input beat those too far from it, and of
+  // those too far the closer wins; then blocks of the input as it is beat blocks of a blunted
+  // copy; then fewer blocks; then the larger smallest block.
+  [[nodiscard]] bool better(const OrientationTrial& a, const OrientationTrial& b) const {
+    if (a.valid != b.valid) return a.valid;
+    if (!a.valid) return false;
+    if (far(a) != far(b)) return far(b);
+    if (far(a)) return a.deviation < b.deviation;
+    if (a.blunted != b.blunted) return b.blunted;
+    if (a.blocks != b.blocks) return a.blocks < b.blocks;
+    return a.smallest_block_relative > b.smallest_block_relative;
+  }
+
+  // A frame's next run: the pipeline blunting its folds as this pass allows, or, for a frame
+  // whose blunted blocks deviate too far, closer blocks of its retriangulated surface.
+  FrameState run(const Orientation& orientation, const DecomposeOptions& options,
+                 const Progress& progress, bool fallback, const FrameState& before) {
     const auto start = std::chrono::steady_clock::now();
+    FrameState after = before;
     try {
-      Decomposition d = decompose_blunting_folds(input_, orientation, options, retriangulation_,
-                                                 progress, counter_, smoothed_input_);
-      trials_.push_back(summarise(orientation, d, seconds_since(start)));
-      trials_.back().fallback = fallback;
-      add_timings(timings_, d.timings);
-      if (!best_ || better(trials_.back(), trials_[best_->chosen_trial])) {
-        best_ = std::move(d);
-        best_->chosen_trial = static_cast<int>(trials_.size()) - 1;
+      std::optional<Decomposition> d;
+      if (before.far) {
+        report_far(before.deviation, options, "the surface retriangulated first", progress);
+        d = retriangulated_closer(input_, before.folds, before.deviation, orientation, options,
+                                  retriangulation_, progress, counter_);
+        if (!d) return after;
+      } else if (split_alone_) {
+        d = split_as_is(input_, before.folds, orientation, options, progress, counter_);
+      } else {
+        d = decompose_blunting_folds(input_, orientation, options, retriangulation_, progress,
+                                     counter_, smoothed_input_);
       }
+      keep(orientation, std::move(*d), fallback, seconds_since(start));
+      after.folded = false;
+      after.far = far(trials_.back());
+      after.deviation = trials_.back().deviation;
     } catch (const UnseedableFacesError& error) {
       record(orientation, fallback, seconds_since(start), error.what());
-      return true;
+      if (!before.far) after.folded = true;
+      if (after.folds.empty()) after.folds = error.face_boxes();  // the input's own, first
     } catch (const InputError& error) {
       record(orientation, fallback, seconds_since(start), error.what());
     } catch (const SolverError& error) {
       record(orientation, fallback, seconds_since(start), error.what());
     }
-    return false;
+    return after;
+  }
+
+  void keep(const Orientation& orientation, Decomposition d, bool fallback, double seconds) {
+    trials_.push_back(summarise(orientation, d, seconds));
+    trials_.back().fallback = fallback;
+    add_timings(timings_, d.timings);
+    if (!best_ || better(trials_.back(), trials_[best_->chosen_trial])) {
+      best_ = std::move(d);
+      best_->chosen_trial = static_cast<int>(trials_.size()) - 1;
+    }
   }
 
   void record(const Orientation& orientation, bool fallback, double seconds, const char* what) {
@@ -1354,6 +1517,7 @@ class OrientationSearch {
   }
 
   const Mesh& input_;
+  const DecomposeOptions& options_;
   WorkCounter* counter_;
   const Mesh* smoothed_input_;
   std::vector<StageTiming> timings_;
@@ -1362,12 +1526,14 @@ class OrientationSearch {
   std::exception_ptr first_error_;
   bool replace_error_ = false;
   Retriangulation retriangulation_ = Retriangulation::none;
+  bool split_alone_ = false;
 };
 
-DecomposeOptions without_blunting(const DecomposeOptions& options) {
-  DecomposeOptions unblunted = options;
-  unblunted.blunt.rounds = 0;
-  return unblunted;
+// Whether splitting the triangles around the folds, nothing blunted, is tried before blunting:
+// blunting and the split are allowed, and the surface decomposed is the input's own.
+bool splitting_may_hold_folds(const DecomposeOptions& options, const Mesh* smoothed_input) {
+  return options.blunt.rounds > 0 && options.blunt.refine_levels > 0 && smoothed_input == nullptr &&
+         options.smooth.iterations == 0;
 }
 
 }  // namespace
@@ -1396,29 +1562,36 @@ Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
   // Blunting moves the input's vertices, and the objective knows nothing of sharp folds: a
   // frame it ranks lower may see both sides of a crease the best cannot (two parts meeting at
   // an angle). So the input as it is comes first, in every orientation planned, then in the
-  // fallbacks until one is valid (a frame that needs blunting fails at once, in growth); only
-  // when none is valid are the frames that stopped at a fold tried again, blunting it; only
-  // when blunting holds it in none of them are its triangles split first (the slowest); and
-  // only when that holds it in none is the surface remeshed first (it changes the input's
-  // triangles everywhere, and rounds a CAD part's edges into many facets).
-  OrientationSearch search(input, counter, smoothed_input, orient_record.timings);
+  // fallbacks until one is valid (a frame that needs blunting fails at once, in growth); then
+  // the frames that stopped at a fold with the triangles around it split, the same solid, which
+  // fails as fast; only when none is valid are those frames tried again, blunting it; only
+  // when blunting holds it in none of them, or only with blocks too far from the input
+  // (far_from_input), are its triangles split first (the slowest); and only when that holds it
+  // close enough in none is the surface remeshed first (it changes the input's triangles
+  // everywhere, and rounds a CAD part's edges into many facets). Blocks too far from the input
+  // are kept only when no pass finds closer ones, the closest then.
+  OrientationSearch search(input, options, counter, smoothed_input, orient_record.timings);
   const DecomposeOptions unblunted = without_blunting(options);
-  const std::vector<bool> tried_folds = search.run_all(plan.tried, unblunted, progress);
-  const std::vector<bool> fallback_folds =
-      search.run_until_valid(plan.fallbacks, unblunted, progress);
-  if (!search.found_valid() && options.blunt.rounds > 0) {
+  std::vector<FrameState> tried = search.run_all(plan.tried, unblunted, progress);
+  std::vector<FrameState> fallbacks = search.run_until_close(plan.fallbacks, unblunted, progress);
+  if (!search.found_close() && splitting_may_hold_folds(options, smoothed_input)) {
+    search.split_alone(true);
+    tried = search.run_all(plan.tried, options, progress, tried);
+    fallbacks = search.run_until_close(plan.fallbacks, options, progress, fallbacks);
+    search.split_alone(false);
+  }
+  if (!search.found_close() && options.blunt.rounds > 0) {
     search.report_next_error();
-    std::vector<bool> tried_still = search.run_all(plan.tried, options, progress, tried_folds);
-    std::vector<bool> fallback_still =
-        search.run_until_valid(plan.fallbacks, options, progress, fallback_folds);
+    tried = search.run_all(plan.tried, options, progress, tried);
+    fallbacks = search.run_until_close(plan.fallbacks, options, progress, fallbacks);
     for (const auto& [retriangulation, count] :
          {std::pair{Retriangulation::split, options.blunt.refine_levels},
           std::pair{Retriangulation::remesh, options.blunt.remesh_iterations}}) {
-      if (search.found_valid() || count == 0) continue;
+      if (search.found_close() || count == 0) continue;
       search.report_next_error();
       search.allow(retriangulation);
-      tried_still = search.run_all(plan.tried, options, progress, tried_still);
-      fallback_still = search.run_until_valid(plan.fallbacks, options, progress, fallback_still);
+      tried = search.run_all(plan.tried, options, progress, tried);
+      fallbacks = search.run_until_close(plan.fallbacks, options, progress, fallbacks);
     }
   }
   return std::move(search).result(orient_record.objective_before);

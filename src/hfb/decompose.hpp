@@ -127,6 +127,9 @@ struct OrientationTrial {
   bool valid = false;      ///< the validator accepted the blocks
   /// Sharp folds were blunted (Faithfulness::blunting): the blocks deviate from the input.
   bool blunted = false;
+  /// With `blunted`: how far, Faithfulness::deviation.max_relative (fraction of the bounding-box
+  /// diagonal); 0 otherwise.
+  double deviation = 0.0;
   /// Tried because no orientation before it gave a valid result without blunting (the input's
   /// frame, then the objective's other candidates).
   bool fallback = false;

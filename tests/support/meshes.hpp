@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "hfb/mesh/mesh.hpp"
+#include "hfb/mesh/unite.hpp"
 #include "hfb/orient/rotation.hpp"
 #include "hfb/shapes/shapes.hpp"
 
@@ -92,6 +93,21 @@ inline Mesh coarse_eared_blob() {
 /// from both sides: refused without blunting, blunted in a round or two.
 inline Mesh folded_blob() {
   return apply_rotation(shapes::blob({0.16, 14, 61232}), parse_rotation("221,128,337"));
+}
+
+/// Two tori passing through each other (as bench case "union 100"), united exactly: where they
+/// cross, 2 triangles no valid box covers in the input frame, which splitting the triangles
+/// around them holds without blunting anything.
+inline Mesh crossed_tori() {
+  const auto part = [](const shapes::TorusOptions& torus, const char* angles, double scale,
+                       const Vec3& shift) {
+    Mesh m = apply_rotation(shapes::torus(torus), parse_rotation(angles));
+    for (Vec3& v : m.vertices) v = scale * v + shift;
+    return m;
+  };
+  const Mesh a = part({1.0, 0.327, 52, 6}, "270,180,270", 0.99, Vec3(0.52, -0.61, 0.09));
+  const Mesh b = part({1.0, 0.244, 31, 16}, "0,0,90", 0.85, Vec3(0.12, -0.56, -0.55));
+  return *exact_union({&a, &b});
 }
 
 /// Three icospheres (3 subdivisions) of radii 1, 0.7 and 0.45 stacked along z, each pushed

@@ -134,8 +134,15 @@ std::string blunting_warning(const Decomposition& d, const DecomposeOptions& opt
   text << "the details were restored where the blocks allow; the blocks' surface "
           "(restored.obj) deviates from the input by up to "
        << deviation.max_relative * deviation.diagonal * mm << " mm (" << deviation.max_relative
-       << " of the diagonal; decomposition.json: faithfulness); "
-          "--no-blunt refuses such a model instead";
+       << " of the diagonal; decomposition.json: faithfulness); ";
+  const bool smoothed_by_request =
+      options.smooth.iterations > 0 || d.faithfulness->source.rfind("given", 0) == 0;
+  if (!smoothed_by_request && deviation.max_relative > options.blunt.refined_max_deviation) {
+    text << "that is over --max-deviation " << options.blunt.refined_max_deviation
+         << ": neither smoothing, splitting or remeshing the surface first nor another "
+            "orientation gave closer blocks; ";
+  }
+  text << "--no-blunt refuses such a model instead";
   return text.str();
 }
 

@@ -93,6 +93,7 @@ json options_json(const DecomposeOptions& o) {
                       {"smooth_iterations", o.blunt.smooth_iterations},
                       {"refine_levels", o.blunt.refine_levels},
                       {"refined_rounds", o.blunt.refined_rounds},
+                      {"refined_max_deviation", o.blunt.refined_max_deviation},
                       {"remesh_iterations", o.blunt.remesh_iterations}};
   return options;
 }
@@ -186,6 +187,7 @@ json orientation_trials_json(const Decomposition& d) {
                   {"completed", t.completed},
                   {"valid", t.valid},
                   {"blunted", t.blunted},
+                  {"deviation", t.deviation},
                   {"fallback", t.fallback},
                   {"blocks", t.blocks},
                   {"smallest_block_relative", t.smallest_block_relative},

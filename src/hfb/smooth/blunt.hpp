@@ -46,7 +46,10 @@ struct BluntOptions {
   /// The blocks of the refined (or remeshed) surface are kept only when their surface, restored,
   /// lies within this fraction of the bounding-box diagonal of the input everywhere (Faithfulness::
   /// deviation.max_relative): many rounds on a few coarse triangles can move them far, and
-  /// valid blocks of a different shape are no answer. (0, 1], default 0.02.
+  /// valid blocks of a different shape are no answer. Blocks of blunting alone (or after
+  /// smoothing the surface) farther than this are kept only when neither smoothing first, the
+  /// split, the remeshing nor another frame gives closer ones; the closest of them then. Without
+  /// a smoothing the user asked for. (0, 1], default 0.02.
   double refined_max_deviation = 0.02;
   /// When the split does not hold them either, the whole surface is remeshed isotropically
   /// (mesh/remesh.hpp: this many iterations, edges of the mean length) and its folds blunted
