@@ -1202,14 +1202,17 @@ bool far_from_input(const Decomposition& d, const DecomposeOptions& options,
 // The blocks of a frame whose folds blunting did not hold: after smoothing the whole surface,
 // then, as `retriangulation` allows, after splitting the triangles around the folds, or after
 // remeshing the whole surface; throws the refusal, saying what was tried (in this pass or, the
-// split, in the one before), when nothing helps.
+// split, in the one before), when nothing helps. With `refused_before`, `refused` is the
+// frame's refusal in the pass before, which says what blunting, smoothing and the split tried
+// then: those are not tried again.
 Decomposition unblunted_folds_held(const Mesh& input, const UnseedableFacesError& refused,
-                                   const Orientation& orientation, const DecomposeOptions& options,
-                                   Retriangulation retriangulation, const Progress& progress,
-                                   WorkCounter* counter, const Mesh* smoothed_input) {
+                                   bool refused_before, const Orientation& orientation,
+                                   const DecomposeOptions& options, Retriangulation retriangulation,
+                                   const Progress& progress, WorkCounter* counter,
+                                   const Mesh* smoothed_input) {
   const std::vector<Box>& folds = refused.face_boxes();
   std::vector<std::string> tried;
-  if (smoothing_may_help(refused, options, smoothed_input)) {
+  if (!refused_before && smoothing_may_help(refused, options, smoothed_input)) {
     if (auto d = smoothed_then_blunted(input, static_cast<int>(folds.size()), orientation, options,
                                        progress, counter, std::numeric_limits<double>::infinity()))
       return std::move(*d);
@@ -1219,9 +1222,10 @@ Decomposition unblunted_folds_held(const Mesh& input, const UnseedableFacesError
     tried.push_back(concat("nor after smoothing the whole surface by ", join(counts, " or "),
                            " Taubin iterations first"));
   }
-  if (retriangulation != Retriangulation::none &&
+  const bool split_now = retriangulation == Retriangulation::split;
+  if ((split_now || (retriangulation == Retriangulation::remesh && !refused_before)) &&
       retriangulating_may_help(refused, options, smoothed_input, options.blunt.refine_levels)) {
-    if (retriangulation == Retriangulation::split) {
+    if (split_now) {
       if (auto d = refined_then_blunted(input, folds, orientation, options,
                                         options.blunt.refined_max_deviation, progress, counter))
         return std::move(*d);
@@ -1282,17 +1286,24 @@ void report_far(double deviation, const DecomposeOptions& options, const char* h
 
 // The pipeline in one frame, blunting its folds; when blunting alone does not hold them,
 // unblunted_folds_held. Blocks of blunting alone that deviate too far (far_from_input) give way
-// to those of the surface smoothed first when these are closer.
+// to those of the surface smoothed first when these are closer. `refused_before`: the frame's
+// refusal in the pass before, when it had one (blunting and smoothing then give the same again:
+// straight to the retriangulation).
 Decomposition decompose_blunting_folds(const Mesh& input, const Orientation& orientation,
                                        const DecomposeOptions& options,
                                        Retriangulation retriangulation, const Progress& progress,
-                                       WorkCounter* counter, const Mesh* smoothed_input) {
+                                       WorkCounter* counter, const Mesh* smoothed_input,
+                                       const UnseedableFacesError* refused_before) {
+  if (refused_before) {
+    return unblunted_folds_held(input, *refused_before, true, orientation, options, retriangulation,
+                                progress, counter, smoothed_input);
+  }
   std::optional<Decomposition> blunted;
   try {
     blunted = blunt_folds_in_frame(input, orientation, options, progress, counter, smoothed_input);
   } catch (const UnseedableFacesError& refused) {
-    return unblunted_folds_held(input, refused, orientation, options, retriangulation, progress,
-                                counter, smoothed_input);
+    return unblunted_folds_held(input, refused, false, orientation, options, retriangulation,
+                                progress, counter, smoothed_input);
   }
   if (!far_from_input(*blunted, options, smoothed_input) ||
       options.blunt.smooth_iterations.empty()) {
@@ -1372,6 +1383,8 @@ struct FrameState {
   bool far = false;        // its blunted blocks deviate too far from the input (far_from_input)
   std::vector<Box> folds;  // the faces no box covered in the input, once it stopped at a fold
   double deviation = 0.0;  // of its blocks from the input, fraction of the diagonal, when far
+  // Its refusal in the last pass that blunted it, saying what that pass tried.
+  std::optional<UnseedableFacesError> refusal;
   // Whether a later pass runs it again.
   [[nodiscard]] bool open() const { return folded || far; }
 };
@@ -1482,7 +1495,8 @@ class OrientationSearch {
         d = split_as_is(input_, before.folds, orientation, options, progress, counter_);
       } else {
         d = decompose_blunting_folds(input_, orientation, options, retriangulation_, progress,
-                                     counter_, smoothed_input_);
+                                     counter_, smoothed_input_,
+                                     before.refusal ? &*before.refusal : nullptr);
       }
       keep(orientation, std::move(*d), fallback, seconds_since(start));
       after.folded = false;
@@ -1492,6 +1506,7 @@ class OrientationSearch {
       record(orientation, fallback, seconds_since(start), error.what());
       if (!before.far) after.folded = true;
       if (after.folds.empty()) after.folds = error.face_boxes();  // the input's own, first
+      if (options.blunt.rounds > 0 && !split_alone_) after.refusal = error;  // after blunting
     } catch (const InputError& error) {
       record(orientation, fallback, seconds_since(start), error.what());
     } catch (const SolverError& error) {
