@@ -1188,15 +1188,21 @@ bool valid(const Decomposition& d) {
   return d.validation && d.validation->valid;
 }
 
-// Whether `d`'s blocks stand for a surface that blunting (and the smoothing or retriangulating
-// that came with it) moved farther from the input than options.blunt.refined_max_deviation, on
-// an input nobody asked to smooth (a surface the user smoothed deviates as they chose): closer
-// blocks are looked for, and these kept only when none are found.
+// Whether blocks stand for a surface that blunting (and the smoothing or retriangulating that
+// came with it) moved `deviation` (fraction of the diagonal) from the input, farther than
+// options.blunt.refined_max_deviation, on an input nobody asked to smooth (a surface the user
+// smoothed deviates as they chose): closer blocks are looked for, and these kept only when none
+// are found.
+bool too_far(bool blunted, double deviation, const DecomposeOptions& options,
+             const Mesh* smoothed_input) {
+  return blunted && smoothed_input == nullptr && options.smooth.iterations == 0 &&
+         deviation > options.blunt.refined_max_deviation;
+}
+
 bool far_from_input(const Decomposition& d, const DecomposeOptions& options,
                     const Mesh* smoothed_input) {
-  return smoothed_input == nullptr && options.smooth.iterations == 0 && d.faithfulness &&
-         d.faithfulness->blunting.applied() &&
-         deviation_of(d) > options.blunt.refined_max_deviation;
+  return too_far(d.faithfulness && d.faithfulness->blunting.applied(), deviation_of(d), options,
+                 smoothed_input);
 }
 
 // The blocks of a frame whose folds blunting did not hold: after smoothing the whole surface,
@@ -1343,7 +1349,7 @@ OrientationTrial summarise(const Orientation& orientation, const Decomposition& 
   trial.rotation = orientation.rotation;
   trial.objective = orientation.objective;
   trial.completed = true;
-  trial.valid = d.validation && d.validation->valid;
+  trial.valid = valid(d);
   trial.blunted = d.faithfulness && d.faithfulness->blunting.applied();
   trial.deviation = trial.blunted ? deviation_of(d) : 0.0;
   trial.blocks = static_cast<int>(d.blocks.blocks.size());
@@ -1461,8 +1467,7 @@ class OrientationSearch {
 
  private:
   [[nodiscard]] bool far(const OrientationTrial& t) const {
-    return t.blunted && smoothed_input_ == nullptr && options_.smooth.iterations == 0 &&
-           t.deviation > options_.blunt.refined_max_deviation;
+    return too_far(t.blunted, t.deviation, options_, smoothed_input_);
   }
 
   // Valid beats invalid; then blocks close to the input beat those too far from it, and of
