@@ -1504,7 +1504,7 @@ class OrientationSearch {
                                      before.refusal ? &*before.refusal : nullptr);
       }
       keep(orientation, std::move(*d), fallback, seconds_since(start));
-      after.folded = false;
+      after.folded = split_alone_ && !trials_.back().valid;  // blunting may still give valid ones
       after.far = far(trials_.back());
       after.deviation = trials_.back().deviation;
     } catch (const UnseedableFacesError& error) {
