@@ -320,19 +320,12 @@ TEST(CandidateSets, WrappedBlocksOfATurnedTorusAreValidated) {
   EXPECT_EQ(d.validation->overlap.pairs_not_computed, 0);
 }
 
-// `mesh` turned by `rotation` in floating point and turned back: a model exported in another
-// frame and back, whose walls along the axes rounding left tilted by about 1e-14 degrees.
-Mesh turned_and_back(const Mesh& mesh, const std::string& rotation) {
-  const Eigen::Matrix3d r = parse_rotation(rotation);
-  return apply_inverse_rotation(apply_rotation(mesh, r), r);
-}
-
 // Such a faceted torus decomposed in its own frame: flat facets a few ulps off the box walls
 // left films 1e-16 thick between them, blocks that rounding made self-intersecting (INVALID).
 // Films are dropped; the real blocks stay.
 TEST(CandidateSets, FilmsThatRoundingLeavesOnATiltedFacetedTorusAreNoBlocks) {
   const Mesh torus =
-      turned_and_back(shapes::torus({1.0, 0.6, 22, 14}), "75.546448,138.743248,70.221713");
+      test::turned_and_back(shapes::torus({1.0, 0.6, 22, 14}), "75.546448,138.743248,70.221713");
   DecomposeOptions options;
   options.orientation = OrientationMode::none;
   options.candidate_sets = 1;
@@ -363,8 +356,8 @@ TEST(CandidateSets, ATurnedFacetedTorusIsSnappedFlatInTheMillingFrame) {
 // and narrowing the box to it gave a flat box covering no face (SIGSEGV). Such a box now
 // stays whole.
 TEST(CandidateSets, ATurnedStaircaseIsOneBlock) {
-  const Mesh stairs =
-      turned_and_back(shapes::stairs({7, 0.5, 0.5, 1.0, 19}), "81.614109,346.426213,45.479124");
+  const Mesh stairs = test::turned_and_back(shapes::stairs({7, 0.5, 0.5, 1.0, 19}),
+                                            "81.614109,346.426213,45.479124");
   DecomposeOptions options;
   options.orientation = OrientationMode::none;
   options.field.overhang_degrees = 1e-6;
@@ -455,7 +448,7 @@ TEST(CandidateSets, ATurnedModelWithWallsAlongTheAxesDecomposesStrictly) {
 // axis sees some faces; the error says so and what to do, and a 1e-6 degree overhang then
 // decomposes it.
 TEST(CandidateSets, AModelWhoseWallsRoundingTiltedGetsAHint) {
-  const Mesh tilted = turned_and_back(shapes::spiky_cube(), "17,-23,41");
+  const Mesh tilted = test::turned_and_back(shapes::spiky_cube(), "17,-23,41");
   DecomposeOptions strict;
   strict.orientation = OrientationMode::none;
   try {
@@ -565,7 +558,7 @@ TEST(Blunting, AGivenSmoothedMeshWithAFoldIsBlunted) {
 // Walls that rounding tilted are no fold: blunting cannot straighten them, so it does not
 // run, and the refusal keeps its hint for them.
 TEST(Blunting, TiltedWallsAreNotBlunted) {
-  const Mesh tilted = turned_and_back(shapes::spiky_cube(), "17,-23,41");
+  const Mesh tilted = test::turned_and_back(shapes::spiky_cube(), "17,-23,41");
   DecomposeOptions options;
   options.orientation = OrientationMode::none;
   try {

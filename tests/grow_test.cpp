@@ -856,6 +856,31 @@ TEST(Contacts, ClearingMovesFacesOffTheGrooveBottomAndKeepsBoxesValid) {
   EXPECT_EQ(clear_contacts(above, Direction::pos_z, contacts, up, chamber, clearance), above);
 }
 
+// Faces no box covers are walls that rounding tilted only when a rounding-scale overhang
+// gives them boxes: the spike's tip faces lie along the x axis exactly but fold by about 45
+// degrees, so none of them is such a wall (a zero normal component said otherwise, and then
+// no blunting ran), while the spiky cube turned and back is nothing but such walls.
+TEST(PrepareGrowth, OnlyFacesARoundingOverhangHoldsAreTiltedWalls) {
+  try {
+    prepare_growth(test::diagonal_spike(), GrowOptions{});
+    ADD_FAILURE() << "expected an UnseedableFacesError";
+  } catch (const UnseedableFacesError& error) {
+    EXPECT_EQ(error.face_boxes().size(), 2U);
+    EXPECT_EQ(error.leaning(), 0);
+    EXPECT_EQ(std::string(error.what()).find("rounding"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("--overhang 45"), std::string::npos) << error.what();
+  }
+  const Mesh tilted = test::turned_and_back(shapes::spiky_cube(), "17,-23,41");
+  try {
+    prepare_growth(tilted, GrowOptions{});
+    ADD_FAILURE() << "expected an UnseedableFacesError";
+  } catch (const UnseedableFacesError& error) {
+    EXPECT_GT(error.leaning(), 0);
+    EXPECT_EQ(error.leaning(), static_cast<int>(error.face_boxes().size()));
+    EXPECT_NE(std::string(error.what()).find("--overhang 1e-6"), std::string::npos) << error.what();
+  }
+}
+
 TEST(GrowCandidates, NoCandidateOfAHollowSphereIsPinchedByItsCavity) {
   const Mesh solid = shapes::hollow_sphere();
   const Candidates candidates = grow_candidates(solid, GrowOptions{});

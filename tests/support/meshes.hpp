@@ -1,6 +1,7 @@
 // Small hand-built meshes shared by the tests.
 #pragma once
 
+#include <string>
 #include <utility>
 
 #include "hfb/mesh/mesh.hpp"
@@ -93,6 +94,28 @@ inline Mesh coarse_eared_blob() {
 /// from both sides: refused without blunting, blunted in a round or two.
 inline Mesh folded_blob() {
   return apply_rotation(shapes::blob({0.16, 14, 61232}), parse_rotation("221,128,337"));
+}
+
+/// `mesh` turned by `rotation` (parse_rotation's text) in floating point and turned back: a
+/// model exported in another frame and back, whose walls along the axes rounding left tilted
+/// by about 1e-14 degrees.
+inline Mesh turned_and_back(const Mesh& mesh, const std::string& rotation) {
+  const Eigen::Matrix3d r = parse_rotation(rotation);
+  return apply_inverse_rotation(apply_rotation(mesh, r), r);
+}
+
+/// A slender square spike (base half-width 0.2, length 2) pointing along (0, 1, 1): the two
+/// faces at its tip lie along the x axis exactly (normal x = 0) and fold so that no axis sees
+/// both sides; a fold, not walls rounding tilted, though their normals have a zero component.
+inline Mesh diagonal_spike() {
+  const Vec3 tip = Vec3(0, 1, 1).normalized();
+  const Vec3 across = Vec3(0, 1, -1).normalized();
+  Mesh m;
+  for (const auto& [a, b] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}})
+    m.vertices.push_back(0.2 * (a * Vec3::UnitX() + b * across));
+  m.vertices.push_back(2.0 * tip);
+  m.faces = {{0, 2, 1}, {0, 3, 2}, {0, 1, 4}, {1, 2, 4}, {2, 3, 4}, {3, 0, 4}};
+  return m;
 }
 
 /// Two tori passing through each other (as bench case "union 100"), united exactly: where they

@@ -98,8 +98,21 @@ std::vector<int> faces_without_seed(const Mesh& mesh, const SeedRules& rules) {
   return faces;
 }
 
-// A unit normal with a component this small lies along a plane of two axes up to rounding.
-constexpr double nearly_parallel_normal = 1e-9;
+// Overhang (degrees) that holds every wall rounding tilted off an axis (~1e-14 degrees) and
+// no real fold: the faces only it seeds are such walls.
+constexpr double rounding_overhang_degrees = 1e-6;
+
+// Which of `faces` (none with a valid seed) a rounding-scale overhang seeds: walls meant to lie
+// along an axis that rounding tilted, as in a model turned in floating point. None when the
+// options allow that overhang already.
+long leaning_faces(const Mesh& mesh, const std::vector<int>& faces, const GrowOptions& options,
+                   const SizeLimits& limits, const std::vector<Vec3>& deep_points) {
+  if (options.overhang_degrees >= rounding_overhang_degrees) return 0;
+  const ObstacleSets obstacles = build_obstacle_sets(mesh, rounding_overhang_degrees, deep_points);
+  const SeedRules rules{obstacles, limits, options.exact.min_step};
+  return std::count_if(faces.begin(), faces.end(),
+                       [&](int f) { return !face_seeds(mesh, f, rules).empty(); });
+}
 
 // The least of a few overhang angles (degrees) beyond options.overhang_degrees at which every
 // face of `faces` has a valid seed, if any: what the message can offer besides smoothing.
@@ -118,7 +131,7 @@ std::optional<double> overhang_that_seeds(const Mesh& mesh, const std::vector<in
 
 // The error for `faces`, which no valid box covers: where they are and what to do.
 UnseedableFacesError unseedable_error(const Mesh& mesh, const std::vector<int>& faces,
-                                      std::optional<double> seeding_overhang) {
+                                      std::optional<double> seeding_overhang, long leaning) {
   std::vector<Box> boxes;
   boxes.reserve(faces.size());
   for (int f : faces) boxes.push_back(face_box(mesh, f));
@@ -142,15 +155,11 @@ UnseedableFacesError unseedable_error(const Mesh& mesh, const std::vector<int>& 
         << " every one of them has a valid box: faces may then overhang by up to "
         << *seeding_overhang << " degrees)";
   }
-  const auto nearly_parallel = [&](int f) {
-    return face_normal(mesh, f).cwiseAbs().minCoeff() < nearly_parallel_normal;
-  };
-  const auto leaning = std::count_if(faces.begin(), faces.end(), nearly_parallel);
   if (leaning > 0) {
-    out << " (" << leaning << " of them lie within " << nearly_parallel_normal
-        << " of parallel to an axis: walls meant to be vertical that rounding tilts, as in a "
-           "model turned in floating point; --overhang 1e-6 accepts overhangs up to 1e-6 "
-           "degrees)";
+    out << " (" << leaning
+        << " of them lie along an axis up to rounding: walls meant to be "
+           "vertical that rounding tilts, as in a model turned in floating point; --overhang 1e-6 "
+           "gives them valid boxes)";
   }
   return {out.str(), std::move(boxes), static_cast<int>(leaning)};
 }
@@ -165,7 +174,8 @@ void refine_until_seedable(Mesh& mesh, ObstacleSets& obstacles, const GrowOption
   const double step = options.exact.min_step;
   const auto unseedable = [&](const std::vector<int>& faces) {
     return unseedable_error(mesh, faces,
-                            overhang_that_seeds(mesh, faces, options, limits, deep_points));
+                            overhang_that_seeds(mesh, faces, options, limits, deep_points),
+                            leaning_faces(mesh, faces, options, limits, deep_points));
   };
   std::vector<int> missing = faces_without_seed(mesh, {obstacles, limits, step});
   while (!missing.empty()) {
