@@ -452,6 +452,57 @@ TEST(FabricationFiles, ReportABlockThinnerThanAMillimetre) {
       write_fabrication(d, cm, test::scratch_dir("fabrication-thin-cm"), cm_manifest).empty());
 }
 
+// Many thin blocks (a sculpture's slivers) or blocks that cannot slide in make one warning
+// each, naming the thinnest, or the first in assembly order, rather than a line per block.
+TEST(FabricationFiles, ManyThinOrLockedBlocksAreSummedUpInOneWarningEach) {
+  Decomposition d;
+  d.blocks.blocks = {block(box_mesh(Vec3(0, 0, 0), Vec3(50, 30, 10)), Direction::pos_z, 0)};
+  const double thickness[] = {0.5, 0.2, 0.4, 0.1, 0.3};  // mm, stacked on the base
+  double z = 10.0;
+  for (const double t : thickness) {
+    const int order = static_cast<int>(d.blocks.blocks.size());
+    d.blocks.blocks.push_back(
+        block(box_mesh(Vec3(0, 0, z), Vec3(50, 30, z + t)), Direction::pos_z, order));
+    z += t;
+  }
+  // Four U-and-locked-block pairs side by side (AssemblyPlan.ReportsABlockLockedBetweenOthers).
+  for (int k = 0; k < 4; ++k) {
+    const Vec3 shift(100.0 + 10.0 * k, 0, 0);
+    const Mesh u =
+        test::combined(test::combined(box_mesh(shift + Vec3(0, 0, 0), shift + Vec3(3, 1, 1)),
+                                      box_mesh(shift + Vec3(0, 0, 1), shift + Vec3(1, 1, 2))),
+                       box_mesh(shift + Vec3(2, 0, 1), shift + Vec3(3, 1, 2)));
+    const Mesh locked = test::combined(box_mesh(shift + Vec3(1, 0, 1), shift + Vec3(2, 1, 2)),
+                                       box_mesh(shift + Vec3(1, 0, -1), shift + Vec3(2, 1, 0)));
+    const int order = static_cast<int>(d.blocks.blocks.size());
+    d.blocks.blocks.push_back(block(u, Direction::pos_z, order + 1));
+    d.blocks.blocks.push_back(block(locked, Direction::pos_x, order));
+  }
+  nlohmann::json manifest;
+  const std::vector<std::string> warnings = write_fabrication(
+      d, DecomposeOptions{}, test::scratch_dir("fabrication-many-thin"), manifest);
+  ASSERT_EQ(warnings.size(), 2u);
+  EXPECT_EQ(warnings[0].find("5 blocks are under 1 mm thin"), 0U) << warnings[0];
+  EXPECT_NE(warnings[0].find("the thinnest: block-04 (0.100 mm), block-02 (0.200 mm) and "
+                             "block-05 (0.300 mm)"),
+            std::string::npos)
+      << warnings[0];
+  EXPECT_EQ(warnings[0].find("block-01"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[0].find("2.25e+03 mm^3"), std::string::npos) << warnings[0];
+  for (int i = 1; i <= 5; ++i)
+    EXPECT_TRUE(manifest["blocks"][i]["fabrication"]["thin"].get<bool>());
+  EXPECT_FALSE(manifest["blocks"][0]["fabrication"]["thin"].get<bool>());
+  EXPECT_EQ(warnings[1].find("4 blocks cannot slide into place in any assembly order found; the "
+                             "first: "),
+            0U)
+      << warnings[1];
+  EXPECT_NE(warnings[1].find("in the way"), std::string::npos) << warnings[1];
+  int stuck = 0;
+  for (const auto& step : manifest["assembly"]["steps"])
+    stuck += step["blocked_by"].empty() ? 0 : 1;
+  EXPECT_EQ(stuck, 4);
+}
+
 // The CLI prints it after the run: the blocks of a covering the time limit stopped may differ
 // from run to run.
 TEST(DecomposeFile, WarnsWhenTheTimeLimitStoppedACovering) {

@@ -122,25 +122,65 @@ std::vector<std::string> check_chamber(const std::vector<Posed>& blocks, const V
   return warnings;
 }
 
-// Per block "thin"; one warning per block whose stock has a side under thin_stock_mm.
+// The thin blocks' indices, thinnest first (ties by index).
+std::vector<int> thinnest_first(const std::vector<Posed>& blocks) {
+  std::vector<int> thin;
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    if (blocks[i].pose.stock_mm.minCoeff() < thin_stock_mm) thin.push_back(static_cast<int>(i));
+  }
+  std::stable_sort(thin.begin(), thin.end(), [&](int a, int b) {
+    return blocks[a].pose.stock_mm.minCoeff() < blocks[b].pose.stock_mm.minCoeff();
+  });
+  return thin;
+}
+
+// "N blocks are under 1 mm thin ...", naming the thinnest few, for more than
+// listed_warnings of them.
+std::string thin_summary(const std::vector<int>& thin, const std::vector<Posed>& blocks,
+                         double volume_mm3, double fraction) {
+  std::string text;
+  char part[192];
+  for (std::size_t k = 0; k < listed_warnings; ++k) {
+    std::snprintf(part, sizeof part, "%s (%.3f mm)", blocks[thin[k]].laid.name.c_str(),
+                  blocks[thin[k]].pose.stock_mm.minCoeff());
+    text += (k == 0 ? "" : k + 1 == listed_warnings ? " and " : ", ") + std::string(part);
+  }
+  std::snprintf(part, sizeof part,
+                "%zu blocks are under %.3g mm thin: hard to clamp and mill; together they hold "
+                "%.3g mm^3, %.2g of all blocks; the thinnest: ",
+                thin.size(), thin_stock_mm, volume_mm3, fraction);
+  return part + text + " (decomposition.json: blocks[].fabrication.thin)";
+}
+
+// Per block "thin"; a warning per block whose stock has a side under thin_stock_mm, or one for
+// all of them when there are more than listed_warnings.
 std::vector<std::string> check_thin(const Decomposition& d, const std::vector<Posed>& blocks,
                                     Unit unit, json& manifest) {
-  std::vector<std::string> warnings;
   double total = 0.0;
   for (const Block& b : d.blocks.blocks) total += b.volume;
-  const double mm_per_unit = millimetres_per_unit(unit);
+  const double mm3_per_unit3 = std::pow(millimetres_per_unit(unit), 3);
+  const std::vector<int> thin = thinnest_first(blocks);
+  for (std::size_t i = 0; i < blocks.size(); ++i)
+    manifest["blocks"][i]["fabrication"]["thin"] = false;
+  double thin_volume = 0.0;
+  for (int i : thin) {
+    manifest["blocks"][i]["fabrication"]["thin"] = true;
+    thin_volume += d.blocks.blocks[i].volume;
+  }
+  const auto fraction = [&](double volume) { return total > 0.0 ? volume / total : 0.0; };
+  if (thin.size() > listed_warnings) {
+    return {thin_summary(thin, blocks, thin_volume * mm3_per_unit3, fraction(thin_volume))};
+  }
+  std::vector<std::string> warnings;
   for (std::size_t i = 0; i < blocks.size(); ++i) {
+    if (std::find(thin.begin(), thin.end(), static_cast<int>(i)) == thin.end()) continue;
     const Vec3& stock = blocks[i].pose.stock_mm;
-    const bool thin = stock.minCoeff() < thin_stock_mm;
-    manifest["blocks"][i]["fabrication"]["thin"] = thin;
-    if (!thin) continue;
     const double volume = d.blocks.blocks[i].volume;
     char text[192];
     std::snprintf(text, sizeof text,
                   "is %.3f mm thin, under %.3g mm: hard to clamp and mill; it holds %.3g mm^3, "
                   "%.2g of all blocks",
-                  stock.minCoeff(), thin_stock_mm, volume * std::pow(mm_per_unit, 3),
-                  total > 0.0 ? volume / total : 0.0);
+                  stock.minCoeff(), thin_stock_mm, volume * mm3_per_unit3, fraction(volume));
     warnings.push_back(blocks[i].laid.name + " (stock " + stock_text(stock) + ") " + text);
   }
   return warnings;
@@ -160,14 +200,40 @@ std::string names(const std::vector<int>& indices, const std::vector<Posed>& blo
   return text;
 }
 
-// The "assembly" section and the per-block steps; one warning per block that cannot slide in.
+// A warning per block that cannot slide into place, or one for all of them when there are
+// more than listed_warnings, naming the first few in assembly order.
+std::vector<std::string> stuck_warnings(const std::vector<AssemblyStep>& stuck,
+                                        const std::vector<Posed>& blocks) {
+  std::vector<std::string> warnings;
+  if (stuck.size() <= listed_warnings) {
+    for (const AssemblyStep& s : stuck) {
+      warnings.push_back(blocks[s.block].laid.name + " cannot slide into place along " +
+                         std::string(to_string(s.insertion)) +
+                         " (milling frame): " + names(s.blocked_by, blocks) +
+                         " block the way in every assembly order found");
+    }
+    return warnings;
+  }
+  std::string first;
+  for (std::size_t k = 0; k < listed_warnings; ++k) {
+    const AssemblyStep& s = stuck[k];
+    first += (k == 0 ? "" : ", ") + blocks[s.block].laid.name + " along " +
+             std::string(to_string(s.insertion)) + " (" + names(s.blocked_by, blocks) +
+             " in the way)";
+  }
+  return {std::to_string(stuck.size()) +
+          " blocks cannot slide into place in any assembly order found; the first: " + first +
+          " (milling frame; decomposition.json: assembly.steps[].blocked_by)"};
+}
+
+// The "assembly" section and the per-block steps; warnings for the blocks that cannot slide in.
 std::vector<std::string> plan(const Decomposition& d, const std::vector<Posed>& blocks,
                               json& manifest) {
   Box all;
   for (const Block& b : d.blocks.blocks) all.extend(bounding_box(b.mesh));
   const AssemblyPlan assembly = plan_assembly(
       d.blocks.blocks, assembly_tolerance_fraction * std::max(all.diagonal(), 1e-300));
-  std::vector<std::string> warnings;
+  std::vector<AssemblyStep> stuck;
   json order = json::array();
   for (std::size_t k = 0; k < assembly.order.size(); ++k) {
     const AssemblyStep& s = assembly.order[k];
@@ -177,12 +243,7 @@ std::vector<std::string> plan(const Decomposition& d, const std::vector<Posed>& 
     entry["insertion_direction"] = std::string(to_string(insertion));
     entry["insertion_vector"] = vector_json(d.rotation.transpose() * unit_vector(insertion));
     order.push_back(s.block);
-    if (!s.blocked_by.empty()) {
-      warnings.push_back(blocks[s.block].laid.name + " cannot slide into place along " +
-                         std::string(to_string(insertion)) +
-                         " (milling frame): " + names(s.blocked_by, blocks) +
-                         " block the way in every assembly order found");
-    }
+    if (!s.blocked_by.empty()) stuck.push_back(s);
   }
   const bool reordered =
       !std::equal(assembly.order.begin(), assembly.order.end(), assembly.inverse_processing.begin(),
@@ -195,7 +256,7 @@ std::vector<std::string> plan(const Decomposition& d, const std::vector<Posed>& 
       {"inverse_processing_order", steps_json(assembly.inverse_processing)},
       {"tolerance", assembly.tolerance},
   };
-  return warnings;
+  return stuck_warnings(stuck, blocks);
 }
 
 }  // namespace
