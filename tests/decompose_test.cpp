@@ -570,6 +570,22 @@ TEST(Blunting, TiltedWallsAreNotBlunted) {
   }
 }
 
+// The spike's tip faces lie along the x axis exactly (a zero normal component) but fold by 45
+// degrees: a fold, so blunting runs (before, they were taken for walls rounding tilted and
+// refused at once; union 91 of the bench).
+TEST(Blunting, AFoldOfFacesAlongAnAxisIsBlunted) {
+  DecomposeOptions options;
+  options.orientation = OrientationMode::none;
+  try {
+    decompose(test::diagonal_spike(), options);
+    ADD_FAILURE() << "expected an UnseedableFacesError";
+  } catch (const UnseedableFacesError& error) {
+    EXPECT_EQ(error.leaning(), 0);
+    EXPECT_NE(std::string(error.what()).find("blunting the folds"), std::string::npos)
+        << error.what();
+  }
+}
+
 // A fold one round of blunting does not round (a thin ear whose triangles are larger than its
 // thickness, bench case "turned 14", which the second round rounds): with one round allowed,
 // and no smoothing or one Taubin iteration to try after it, the first refusal is thrown with
