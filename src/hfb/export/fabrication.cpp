@@ -171,9 +171,10 @@ std::vector<std::string> check_thin(const Decomposition& d, const std::vector<Po
   if (thin.size() > listed_warnings) {
     return {thin_summary(thin, blocks, thin_volume * mm3_per_unit3, fraction(thin_volume))};
   }
+  std::vector<int> by_index = thin;
+  std::sort(by_index.begin(), by_index.end());
   std::vector<std::string> warnings;
-  for (std::size_t i = 0; i < blocks.size(); ++i) {
-    if (std::find(thin.begin(), thin.end(), static_cast<int>(i)) == thin.end()) continue;
+  for (int i : by_index) {
     const Vec3& stock = blocks[i].pose.stock_mm;
     const double volume = d.blocks.blocks[i].volume;
     char text[192];

@@ -98,6 +98,16 @@ std::vector<int> faces_without_seed(const Mesh& mesh, const SeedRules& rules) {
   return faces;
 }
 
+// How many of `faces` have a valid seed once faces may overhang by `angle` degrees.
+int seeded_with_overhang(const Mesh& mesh, const std::vector<int>& faces, double angle,
+                         const SizeLimits& limits, const std::vector<Vec3>& deep_points,
+                         double min_step) {
+  const ObstacleSets obstacles = build_obstacle_sets(mesh, angle, deep_points);
+  const SeedRules rules{obstacles, limits, min_step};
+  return static_cast<int>(std::count_if(
+      faces.begin(), faces.end(), [&](int f) { return !face_seeds(mesh, f, rules).empty(); }));
+}
+
 // Overhang (degrees) that holds every wall rounding tilted off an axis (~1e-14 degrees) and
 // no real fold: the faces only it seeds are such walls.
 constexpr double rounding_overhang_degrees = 1e-6;
@@ -105,13 +115,11 @@ constexpr double rounding_overhang_degrees = 1e-6;
 // Which of `faces` (none with a valid seed) a rounding-scale overhang seeds: walls meant to lie
 // along an axis that rounding tilted, as in a model turned in floating point. None when the
 // options allow that overhang already.
-long leaning_faces(const Mesh& mesh, const std::vector<int>& faces, const GrowOptions& options,
-                   const SizeLimits& limits, const std::vector<Vec3>& deep_points) {
+int leaning_faces(const Mesh& mesh, const std::vector<int>& faces, const GrowOptions& options,
+                  const SizeLimits& limits, const std::vector<Vec3>& deep_points) {
   if (options.overhang_degrees >= rounding_overhang_degrees) return 0;
-  const ObstacleSets obstacles = build_obstacle_sets(mesh, rounding_overhang_degrees, deep_points);
-  const SeedRules rules{obstacles, limits, options.exact.min_step};
-  return std::count_if(faces.begin(), faces.end(),
-                       [&](int f) { return !face_seeds(mesh, f, rules).empty(); });
+  return seeded_with_overhang(mesh, faces, rounding_overhang_degrees, limits, deep_points,
+                              options.exact.min_step);
 }
 
 // The least of a few overhang angles (degrees) beyond options.overhang_degrees at which every
@@ -121,17 +129,17 @@ std::optional<double> overhang_that_seeds(const Mesh& mesh, const std::vector<in
                                           const std::vector<Vec3>& deep_points) {
   for (const double angle : {0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 45.0}) {
     if (angle <= options.overhang_degrees) continue;
-    const ObstacleSets obstacles = build_obstacle_sets(mesh, angle, deep_points);
-    const SeedRules rules{obstacles, limits, options.exact.min_step};
-    const auto seedable = [&](int f) { return !face_seeds(mesh, f, rules).empty(); };
-    if (std::all_of(faces.begin(), faces.end(), seedable)) return angle;
+    if (seeded_with_overhang(mesh, faces, angle, limits, deep_points, options.exact.min_step) ==
+        static_cast<int>(faces.size())) {
+      return angle;
+    }
   }
   return std::nullopt;
 }
 
 // The error for `faces`, which no valid box covers: where they are and what to do.
 UnseedableFacesError unseedable_error(const Mesh& mesh, const std::vector<int>& faces,
-                                      std::optional<double> seeding_overhang, long leaning) {
+                                      std::optional<double> seeding_overhang, int leaning) {
   std::vector<Box> boxes;
   boxes.reserve(faces.size());
   for (int f : faces) boxes.push_back(face_box(mesh, f));
@@ -157,11 +165,11 @@ UnseedableFacesError unseedable_error(const Mesh& mesh, const std::vector<int>& 
   }
   if (leaning > 0) {
     out << " (" << leaning
-        << " of them lie along an axis up to rounding: walls meant to be "
-           "vertical that rounding tilts, as in a model turned in floating point; --overhang 1e-6 "
-           "gives them valid boxes)";
+        << " of them lie along an axis up to rounding: walls meant to be vertical that rounding "
+           "tilts, as in a model turned in floating point; --overhang 1e-6 gives them valid "
+           "boxes)";
   }
-  return {out.str(), std::move(boxes), static_cast<int>(leaning)};
+  return {out.str(), std::move(boxes), leaning};
 }
 
 // Splits faces without a valid seed 1-to-4 until every face has one. Refinement helps where a
