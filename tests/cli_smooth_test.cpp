@@ -93,6 +93,50 @@ TEST(CliSmooth, OptionsThatMakeNoSenseTogetherExitTwo) {
           .exit_code,
       2);
   EXPECT_EQ(run_cli({"decompose", in.noisy.string(), "-o", out, "--smooth", "0"}).exit_code, 2);
+  for (const char* other : {"--smooth", "--smooth-mesh"}) {
+    const std::string value = other == std::string("--smooth") ? "5" : in.smoothed.string();
+    EXPECT_EQ(
+        run_cli({"decompose", in.noisy.string(), "-o", out, "--simplify", "0.01", other, value})
+            .exit_code,
+        2)
+        << other;
+  }
+  for (const char* deviation : {"0", "1.5", "-0.1"}) {
+    EXPECT_EQ(
+        run_cli({"decompose", in.noisy.string(), "-o", out, "--simplify", deviation}).exit_code, 2)
+        << deviation;
+  }
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// --simplify: the noisy sphere as it is and smoothed at three scales; the fewest blocks within
+// the deviation are written, with a warning saying what they cost, every trial in the json.
+TEST(CliSmooth, SimplifyKeepsFewerBlocksOfASmoothedSurfaceAndSaysSo) {
+  const Inputs in = write_inputs("cli_smooth_simplify");
+  const fs::path out = in.noisy.parent_path() / "out";
+  const auto run = run_cli({"decompose", in.noisy.string(), "-o", out.string(), "--simplify",
+                            "0.02", "--candidate-sets", "2"});
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_NE(run.err.find("warning: --simplify: the blocks are those of the surface smoothed at "
+                         "scale"),
+            std::string::npos)
+      << run.err;
+  const auto json = nlohmann::json::parse(test::read_file(out / "decomposition.json"));
+  const auto& trials = json.at("simplify_trials");
+  ASSERT_EQ(trials.size(), 4U);
+  EXPECT_EQ(trials[0].at("iterations"), 0);
+  int chosen = -1;
+  for (int i = 0; i < 4; ++i) {
+    if (trials[i].at("chosen").get<bool>()) chosen = i;
+  }
+  ASSERT_GT(chosen, 0);
+  EXPECT_LT(trials[chosen].at("blocks").get<int>(), trials[0].at("blocks").get<int>());
+  EXPECT_EQ(trials[chosen].at("blocks").get<std::size_t>(), json.at("blocks").size());
+  EXPECT_LE(trials[chosen].at("deviation").get<double>(), 0.02);
+  EXPECT_EQ(json.at("options").at("simplify").at("max_deviation"), 0.02);
+  EXPECT_EQ(json.at("faithfulness").at("smoothed_mesh"), "taubin");
+  const auto check = run_cli({"validate", (out / "restored.obj").string(), out.string()});
+  EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
 }
 
 // A blob with one sharp fold (bench case "turned 78"): blunted by default, with a warning that

@@ -4,7 +4,9 @@
 #include "hfb/decompose.hpp"
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <string>
 #include <utility>
@@ -789,6 +791,68 @@ TEST(Blunting, AFoldTheSplitTrianglesHoldIsNotBlunted) {
   // Without blunting (--no-blunt) the input's triangles are taken as they are: refused.
   options.blunt.rounds = 0;
   EXPECT_THROW(decompose(tori, options), UnseedableFacesError);
+}
+
+// DecomposeOptions::simplify on the icosphere with noise: smoothed, it takes fewer blocks than as
+// it is, and the details restored leave it within the deviation allowed; allowed less than
+// smoothing leaves, the input as it is is kept.
+TEST(Simplify, KeepsTheFewestBlocksWithinTheDeviationAllowed) {
+  const Mesh noisy = shapes::noisy_sphere();
+  DecomposeOptions options;
+  options.candidate_sets = 2;
+  const Decomposition as_is = decompose(noisy, options);
+  ASSERT_TRUE(as_is.simplify_trials.empty());
+  options.simplify.max_deviation = 0.02;
+  const Decomposition d = decompose(noisy, options);
+  ASSERT_TRUE(d.validation);
+  EXPECT_TRUE(d.validation->valid) << to_text(*d.validation);
+  ASSERT_EQ(d.simplify_trials.size(), 1 + options.simplify.scales.size());
+  EXPECT_EQ(d.simplify_trials[0].iterations, 0);
+  EXPECT_EQ(d.simplify_trials[0].blocks, static_cast<int>(as_is.blocks.blocks.size()));
+  const SimplifyTrial& kept = d.simplify_trials[d.chosen_simplify_trial];
+  EXPECT_GT(kept.iterations, 0);
+  EXPECT_LT(d.blocks.blocks.size(), as_is.blocks.blocks.size());
+  EXPECT_EQ(kept.blocks, static_cast<int>(d.blocks.blocks.size()));
+  ASSERT_TRUE(d.faithfulness);
+  EXPECT_EQ(d.faithfulness->source, "taubin");
+  EXPECT_EQ(kept.deviation, d.faithfulness->deviation.max_relative);
+  EXPECT_GT(kept.deviation, 0.0);
+  EXPECT_LE(kept.deviation, 0.02);
+  const double edges_across = bounding_box_diagonal(noisy) / mean_edge_length(noisy);
+  for (std::size_t i = 1; i < d.simplify_trials.size(); ++i) {
+    const SimplifyTrial& t = d.simplify_trials[i];
+    EXPECT_EQ(t.scale, options.simplify.scales[i - 1]);
+    EXPECT_EQ(t.iterations, std::lround(t.scale * edges_across * edges_across));
+    if (t.valid && t.deviation <= 0.02) {
+      EXPECT_GE(t.blocks, kept.blocks) << i;
+    }
+  }
+
+  options.simplify.max_deviation = 0.1 * kept.deviation;
+  const Decomposition exact = decompose(noisy, options);
+  EXPECT_EQ(exact.chosen_simplify_trial, 0);
+  EXPECT_FALSE(exact.faithfulness);
+  EXPECT_EQ(exact.blocks.blocks.size(), as_is.blocks.blocks.size());
+}
+
+TEST(Simplify, RejectsOptionsOutOfRangeAndOtherSmoothing) {
+  const Mesh box = shapes::box();
+  const auto rejected = [&](const std::function<void(DecomposeOptions&)>& change,
+                            const Mesh* smoothed = nullptr) {
+    DecomposeOptions options;
+    options.simplify.max_deviation = 0.01;
+    change(options);
+    EXPECT_THROW(decompose(box, options, {}, nullptr, smoothed), UsageError);
+  };
+  rejected([](DecomposeOptions& o) { o.simplify.max_deviation = -0.01; });
+  rejected([](DecomposeOptions& o) { o.simplify.max_deviation = 1.5; });
+  rejected([](DecomposeOptions& o) { o.simplify.scales = {}; });
+  rejected([](DecomposeOptions& o) { o.simplify.scales = {0.1, 0.0}; });
+  rejected([](DecomposeOptions& o) { o.simplify.scales = {1.5}; });
+  rejected([](DecomposeOptions& o) { o.simplify.scales.assign(7, 0.1); });
+  rejected([](DecomposeOptions& o) { o.simplify.mu = -0.4; });
+  rejected([](DecomposeOptions& o) { o.smooth.iterations = 5; });
+  rejected([](DecomposeOptions&) {}, &box);
 }
 
 TEST(Blunting, RejectsOptionsOutOfRange) {

@@ -136,6 +136,16 @@ void add_smooth_options(CLI::App& command, DecomposeArguments& args) {
       ->excludes(smooth)
       ->excludes(command.get_option("--fill-holes"))
       ->excludes(command.get_option("--repair-scan"));
+  command
+      .add_option("--simplify", args.options.simplify.max_deviation,
+                  "Trade faithfulness for fewer blocks: decompose the input as it is and "
+                  "smoothed at three scales, restore the details as far as the blocks allow, "
+                  "and keep the fewest blocks whose surface lies within DEV of the input, as a "
+                  "fraction of the bounding-box diagonal, (0, 1] (e.g. 0.01); about four times "
+                  "the time (docs/smooth.md, \"Simplifying\")")
+      ->check(CLI::PositiveNumber & CLI::Range(0.0, 1.0))
+      ->excludes(smooth)
+      ->excludes(command.get_option("--smooth-mesh"));
   command.add_flag("--no-blunt", args.no_blunt,
                    "Refuse a model with a sharp fold no milling axis sees both sides of (exit 3); "
                    "by default the vertices around such a fold are blunted and the details "

@@ -1556,11 +1556,9 @@ bool splitting_may_hold_folds(const DecomposeOptions& options, const Mesh* smoot
          options.smooth.iterations == 0;
 }
 
-}  // namespace
-
-Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
-                        const Progress& progress, WorkCounter* counter,
-                        const Mesh* smoothed_input) {
+Decomposition decompose_as_asked(const Mesh& input, const DecomposeOptions& options,
+                                 const Progress& progress, WorkCounter* counter,
+                                 const Mesh* smoothed_input) {
   check_orientations(options);
   check_set_and_merge_options(options);
   check_options(options.blunt);  // before any orientation runs without blunting
@@ -1615,6 +1613,117 @@ Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
     }
   }
   return std::move(search).result(orient_record.objective_before);
+}
+
+void check_options(const SimplifyOptions& options, const DecomposeOptions& all,
+                   const Mesh* smoothed_input) {
+  if (!(options.max_deviation >= 0.0 && options.max_deviation <= 1.0)) {
+    throw UsageError(
+        concat("simplify max_deviation = ", options.max_deviation, " is outside its range [0, 1]"));
+  }
+  if (options.max_deviation == 0.0) return;
+  if (options.scales.empty() || options.scales.size() > 6) {
+    throw UsageError(concat("simplify scales lists ", options.scales.size(), "; give 1 to 6"));
+  }
+  for (const double scale : options.scales) {
+    if (!(scale > 0.0 && scale <= 1.0)) {
+      throw UsageError(concat("simplify scale ", scale, " is outside its range (0, 1]"));
+    }
+  }
+  check_options(SmoothOptions{1, options.lambda, options.mu});
+  if (all.smooth.iterations > 0 || smoothed_input != nullptr) {
+    throw UsageError(
+        "simplifying picks its own smoothing: give no smoothing iterations and no "
+        "smoothed mesh with it");
+  }
+}
+
+// Taubin iterations of a smoothing scale for `input` (SimplifyOptions::scales).
+int scale_iterations(const Mesh& input, double scale) {
+  const double edges_across = bounding_box_diagonal(input) / mean_edge_length(input);
+  return static_cast<int>(std::clamp(std::round(scale * edges_across * edges_across), 1.0, 1e4));
+}
+
+// Whether `trial` is kept over `best` (SimplifyOptions): a valid result within the deviation
+// allowed (the input as it is always is) beats any other, then fewer blocks, then the closer.
+bool simpler(const SimplifyTrial& trial, const SimplifyTrial* best, double max_deviation) {
+  const auto eligible = [&](const SimplifyTrial& t) {
+    return t.valid && (t.iterations == 0 || t.deviation <= max_deviation);
+  };
+  if (best == nullptr) return trial.completed && (trial.iterations == 0 || eligible(trial));
+  if (!eligible(trial)) return false;
+  if (!eligible(*best)) return true;
+  return trial.blocks < best->blocks ||
+         (trial.blocks == best->blocks && trial.deviation < best->deviation);
+}
+
+std::string trial_summary(const SimplifyTrial& t) {
+  const std::string surface = t.iterations == 0 ? "the input as it is"
+                                                : concat("smoothed at scale ", t.scale, " (",
+                                                         t.iterations, " Taubin iterations)");
+  // The reason's first clause: the whole of it is for a refusal, not for a trial.
+  if (!t.completed)
+    return concat(surface, ": refused: ", t.error.substr(0, t.error.find_first_of(";(")));
+  return concat(surface, ": ", t.blocks, t.valid ? " valid" : " INVALID", " blocks",
+                t.deviation > 0.0 ? concat(", within ", t.deviation, " of the diagonal") : "");
+}
+
+// DecomposeOptions::simplify: the input as it is, then smoothed at each scale; the simplest
+// result within the deviation allowed. The first error is rethrown when none is kept.
+Decomposition simplest_decomposition(const Mesh& input, const DecomposeOptions& options,
+                                     const Progress& progress, WorkCounter* counter) {
+  const SimplifyOptions& simplify = options.simplify;
+  std::vector<SimplifyTrial> trials;
+  std::optional<Decomposition> best;
+  int best_index = -1;
+  std::exception_ptr first_error;
+  for (std::size_t i = 0; i <= simplify.scales.size(); ++i) {
+    DecomposeOptions run = options;
+    run.simplify.max_deviation = 0.0;
+    SimplifyTrial& trial = trials.emplace_back();
+    if (i > 0) {
+      trial.scale = simplify.scales[i - 1];
+      trial.iterations = scale_iterations(input, trial.scale);
+      run.smooth = {trial.iterations, simplify.lambda, simplify.mu};
+    }
+    const auto start = std::chrono::steady_clock::now();
+    std::optional<Decomposition> d;
+    try {
+      d = decompose_as_asked(input, run, progress, counter, nullptr);
+      trial.completed = true;
+      trial.valid = valid(*d);
+      trial.blocks = static_cast<int>(d->blocks.blocks.size());
+      trial.deviation = deviation_of(*d);
+    } catch (const InputError& e) {
+      trial.error = e.what();
+      if (!first_error) first_error = std::current_exception();
+    } catch (const SolverError& e) {
+      trial.error = e.what();
+      if (!first_error) first_error = std::current_exception();
+    }
+    trial.seconds = seconds_since(start);
+    if (progress) progress("simplify", trial_summary(trial), trial.seconds);
+    if (simpler(trial, best_index < 0 ? nullptr : &trials[best_index], simplify.max_deviation)) {
+      best = std::move(d);
+      best_index = static_cast<int>(i);
+    }
+  }
+  if (!best) std::rethrow_exception(first_error);
+  best->simplify_trials = std::move(trials);
+  best->chosen_simplify_trial = best_index;
+  return std::move(*best);
+}
+
+}  // namespace
+
+Decomposition decompose(const Mesh& input, const DecomposeOptions& options,
+                        const Progress& progress, WorkCounter* counter,
+                        const Mesh* smoothed_input) {
+  check_options(options.simplify, options, smoothed_input);
+  if (options.simplify.max_deviation == 0.0) {
+    return decompose_as_asked(input, options, progress, counter, smoothed_input);
+  }
+  return simplest_decomposition(input, options, progress, counter);
 }
 
 }  // namespace hfb

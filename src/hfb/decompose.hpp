@@ -36,6 +36,26 @@ enum class OrientationMode {
   given,      ///< DecomposeOptions::rotation
 };
 
+/// Trading faithfulness for fewer blocks without picking a smoothing (beyond the paper, whose
+/// 4.5 leaves the smoothing to the user): the input is decomposed as it is and Taubin-smoothed
+/// at each scale, the details restored as far as the blocks allow, and the valid result with
+/// the fewest blocks whose surface lies within max_deviation of the input is kept (the closer
+/// on ties, the input as it is first). docs/smooth.md, "Simplifying".
+struct SimplifyOptions {
+  /// How far the blocks' surface may lie from the input, fraction of the bounding-box
+  /// diagonal, [0, 1]; 0 (default): off, the input is decomposed once as asked.
+  double max_deviation = 0.0;
+  /// Smoothing scales, each smoothing by scale * (diagonal / mean edge length)^2 iterations
+  /// (within [1, 10000]): the filter's reach grows with the square root of the iterations, in
+  /// edge lengths, so a scale smooths a model alike at any resolution. Each in (0, 1], 1 to 6
+  /// of them; default {0.03, 0.1, 0.3}.
+  std::vector<double> scales = {0.03, 0.1, 0.3};
+  /// Taubin's factors: pass-band frequency 1/lambda + 1/mu = 0.01, the low end of Taubin's
+  /// range (SmoothOptions' default, 0.11, is for noise): the details go, the shape keeps its size.
+  double lambda = 0.5;
+  double mu = -0.5025;
+};
+
 struct DecomposeOptions {
   Unit unit = Unit::mm;  ///< what one model unit is
   OrientationMode orientation = OrientationMode::automatic;
@@ -80,6 +100,8 @@ struct DecomposeOptions {
   /// Taubin smoothing of the oriented input before the decomposition (paper 4.5); with
   /// smooth.iterations = 0 (default) and no smoothed mesh given, the input is decomposed as is.
   SmoothOptions smooth;
+  /// Off by default; excludes smooth.iterations and a smoothed mesh given.
+  SimplifyOptions simplify;
   /// Blunting of sharp folds no axis sees both sides of (beyond the paper): on by default;
   /// blunt.rounds = 0 refuses such a model instead (InputError).
   BluntOptions blunt;
@@ -137,6 +159,19 @@ struct OrientationTrial {
   double smallest_block_relative = 0.0;  ///< smallest block volume / solid volume
   double seconds = 0.0;                  ///< wall-clock of fields..validate for it
   std::string error;                     ///< why it stopped (InputError, SolverError)
+};
+
+/// One surface decomposed for DecomposeOptions::simplify: the input as it is, or smoothed.
+struct SimplifyTrial {
+  double scale = 0.0;      ///< SimplifyOptions::scales' entry; 0: the input as it is
+  int iterations = 0;      ///< Taubin iterations of that scale (0: as it is)
+  bool completed = false;  ///< the pipeline ran without error (else `error`)
+  bool valid = false;      ///< the validator accepted the blocks
+  int blocks = 0;          ///< blocks made (when completed)
+  /// The blocks' surface from the input, largest, fraction of the diagonal (0: exact).
+  double deviation = 0.0;
+  double seconds = 0.0;  ///< wall-clock
+  std::string error;     ///< why it stopped (InputError, SolverError)
 };
 
 /// One candidate set the pipeline ran for (DecomposeOptions::candidate_sets).
@@ -230,6 +265,10 @@ struct Decomposition {
   /// Every candidate set of the chosen orientation, in seed order.
   std::vector<CandidateSetTrial> candidate_set_trials;
   int chosen_candidate_set = 0;  ///< index of the result returned in candidate_set_trials
+  /// With DecomposeOptions::simplify: every surface decomposed, the input as it is first, then
+  /// the scales in order; empty otherwise.
+  std::vector<SimplifyTrial> simplify_trials;
+  int chosen_simplify_trial = 0;  ///< index of the result returned in simplify_trials
 };
 
 /// Called when a stage starts ("grow", empty message) and ends (a summary of its result).
@@ -249,6 +288,9 @@ using Progress =
 /// returned as is: the caller decides (the CLI exits 4).
 /// `counter`, when given, is reset at each stage's start and counts the work done within the
 /// long ones (grow, blocks, validate), for a progress bar.
+/// With simplify.max_deviation > 0 all this runs for the input as it is and for each smoothing
+/// scale, and the simplest result within the deviation is returned (SimplifyOptions; its
+/// simplify_trials say what each gave); UsageError when smoothing is also asked for.
 /// `smoothed_input`, when given, is a smoothed copy of `input` with its connectivity (e.g. a
 /// user's *-smooth.obj), decomposed instead of a Taubin-smoothed one; InputError when its
 /// connectivity differs or it is not a usable solid.

@@ -32,7 +32,8 @@ Decomposition decompose_and_write(const Mesh& mesh, const std::string& input_lab
     const auto start = std::chrono::steady_clock::now();
     if (progress) progress("export", "", 0.0);
     d.warnings = write_decomposition(d, options, input_label, outdir, protected_inputs);
-    for (std::string warning : {covering_time_warning(d, options), blunting_warning(d, options)}) {
+    for (std::string warning : {covering_time_warning(d, options), simplify_warning(d, options),
+                                blunting_warning(d, options)}) {
       if (!warning.empty()) d.warnings.push_back(std::move(warning));
     }
     const std::chrono::duration<double> seconds = std::chrono::steady_clock::now() - start;
@@ -135,14 +136,37 @@ std::string blunting_warning(const Decomposition& d, const DecomposeOptions& opt
           "(restored.obj) deviates from the input by up to "
        << deviation.max_relative * deviation.diagonal * mm << " mm (" << deviation.max_relative
        << " of the diagonal; decomposition.json: faithfulness); ";
-  const bool smoothed_by_request =
-      options.smooth.iterations > 0 || d.faithfulness->source.rfind("given", 0) == 0;
+  const bool smoothed_by_request = options.smooth.iterations > 0 || !d.simplify_trials.empty() ||
+                                   d.faithfulness->source.rfind("given", 0) == 0;
   if (!smoothed_by_request && deviation.max_relative > options.blunt.refined_max_deviation) {
     text << "that is over --max-deviation " << options.blunt.refined_max_deviation
          << ": neither smoothing, splitting or remeshing the surface first nor another "
             "orientation gave closer blocks; ";
   }
   text << "--no-blunt refuses such a model instead";
+  return text.str();
+}
+
+std::string simplify_warning(const Decomposition& d, const DecomposeOptions& options) {
+  if (d.simplify_trials.empty() || d.simplify_trials[d.chosen_simplify_trial].iterations == 0) {
+    return {};
+  }
+  const SimplifyTrial& kept = d.simplify_trials[d.chosen_simplify_trial];
+  const SimplifyTrial& as_is = d.simplify_trials.front();
+  const Deviation& deviation = d.faithfulness->deviation;
+  std::ostringstream text;
+  text << "--simplify: the blocks are those of the surface smoothed at scale " << kept.scale << " ("
+       << kept.iterations << " Taubin iterations), " << kept.blocks << " blocks against ";
+  if (as_is.completed) {
+    text << as_is.blocks << (as_is.valid ? "" : " invalid") << " of the input as it is";
+  } else {
+    text << "none of the input as it is (refused)";
+  }
+  text << "; the details were restored where the blocks allow, and their surface (restored.obj) "
+          "deviates from the input by up to "
+       << deviation.max_relative * deviation.diagonal * millimetres_per_unit(options.unit)
+       << " mm (" << deviation.max_relative << " of the diagonal, mean " << deviation.mean_relative
+       << "; decomposition.json: simplify_trials, faithfulness)";
   return text.str();
 }
 

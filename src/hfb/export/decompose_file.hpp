@@ -31,6 +31,10 @@ std::string covering_time_warning(const Decomposition& d, const DecomposeOptions
 /// surface that differs from the input there, by the deviation it names. Empty otherwise.
 std::string blunting_warning(const Decomposition& d, const DecomposeOptions& options);
 
+/// A warning when DecomposeOptions::simplify kept the blocks of a smoothed surface: how many
+/// blocks the input as it is gave, and how far the blocks' surface lies from it. Empty otherwise.
+std::string simplify_warning(const Decomposition& d, const DecomposeOptions& options);
+
 /// The same for a mesh in memory; `input_label` is recorded as the input's name.
 Decomposition decompose_to_folder(const Mesh& mesh, const std::string& input_label,
                                   const std::filesystem::path& outdir,

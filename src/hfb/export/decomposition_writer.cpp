@@ -87,6 +87,12 @@ json options_json(const DecomposeOptions& o) {
     options["smooth"] = {
         {"iterations", o.smooth.iterations}, {"lambda", o.smooth.lambda}, {"mu", o.smooth.mu}};
   }
+  if (o.simplify.max_deviation > 0.0) {
+    options["simplify"] = {{"max_deviation", o.simplify.max_deviation},
+                           {"scales", o.simplify.scales},
+                           {"lambda", o.simplify.lambda},
+                           {"mu", o.simplify.mu}};
+  }
   options["blunt"] = {{"rounds", o.blunt.rounds},
                       {"rings", o.blunt.rings},
                       {"steps", o.blunt.steps},
@@ -199,6 +205,21 @@ json orientation_trials_json(const Decomposition& d) {
   return trials;
 }
 
+json simplify_trials_json(const Decomposition& d) {
+  json trials = json::array();
+  for (std::size_t i = 0; i < d.simplify_trials.size(); ++i) {
+    const SimplifyTrial& t = d.simplify_trials[i];
+    json trial = {
+        {"scale", t.scale},         {"iterations", t.iterations},
+        {"completed", t.completed}, {"valid", t.valid},
+        {"blocks", t.blocks},       {"deviation", t.deviation},
+        {"seconds", t.seconds},     {"chosen", static_cast<int>(i) == d.chosen_simplify_trial}};
+    if (!t.error.empty()) trial["error"] = t.error;
+    trials.push_back(trial);
+  }
+  return trials;
+}
+
 json deviation_json(const Deviation& deviation) {
   return {{"mean_relative", deviation.mean_relative},
           {"max_relative", deviation.max_relative},
@@ -267,6 +288,7 @@ json decomposition_json(const Decomposition& d, const DecomposeOptions& options,
                  {"orientation_candidates", orientation_trials_json(d)},
                  {"candidate_sets", candidate_sets_json(d)},
                  {"timings_seconds", timings}};
+  if (!d.simplify_trials.empty()) result["simplify_trials"] = simplify_trials_json(d);
   if (d.faithfulness) result["faithfulness"] = faithfulness_json(*d.faithfulness);
   if (d.validation) result["validation"] = json::parse(to_json(*d.validation));
   return result;
