@@ -50,6 +50,8 @@ struct Settings {
   bool turned_cavities = false;          ///< the turned shapes are shapes with cavities
   bool turned_unions = false;            ///< the turned shapes are overlapping parts
   double overhang_degrees = 0.0;         ///< --overhang of decompose, degrees [0, 89]
+  double simplify = 0.0;                 ///< --simplify of decompose (0: not given), (0, 1]
+  bool raw_models = false;               ///< paper.csv's file even where it used a smoothed one
   bool height_limits = true;             ///< false: every run without a height limit
   fs::path hfblocks = HFB_CLI_PATH;      ///< the CLI binary
   fs::path source_dir = HFB_SOURCE_DIR;  ///< the repository root
@@ -192,8 +194,8 @@ std::vector<Job> without_height_limits(const std::vector<Job>& jobs) {
   return kept;
 }
 
-// paper.csv: one job per row; the smoothed file when the paper decomposed that one.
-std::vector<Job> paper_jobs(const fs::path& models) {
+// paper.csv: one job per row; the smoothed file when the paper decomposed that one, unless `raw`.
+std::vector<Job> paper_jobs(const fs::path& models, bool raw) {
   std::ifstream csv(models / "paper.csv");
   std::string line;
   if (!std::getline(csv, line))
@@ -206,7 +208,8 @@ std::vector<Job> paper_jobs(const fs::path& models) {
     if (line.empty()) continue;
     const std::vector<std::string> cells = split(line, ',');
     const auto cell = [&](const std::string& name) { return cells.at(column.at(name)); };
-    const std::string file = cell("smooth_file").empty() ? cell("file") : cell("smooth_file");
+    const std::string file =
+        raw || cell("smooth_file").empty() ? cell("file") : cell("smooth_file");
     PaperFigures paper{std::stoi(cell("paper_blocks")), std::stod(cell("paper_s_growth")),
                        std::stod(cell("paper_s_cover")), std::stod(cell("paper_s_resolve")),
                        std::stod(cell("paper_s_csg"))};
@@ -406,6 +409,7 @@ RunResult run_job(const Settings& s, const Job& job) {
   if (s.overhang_degrees > 0.0) {
     args.insert(args.end(), {"--overhang", argument(s.overhang_degrees)});
   }
+  if (s.simplify > 0.0) args.insert(args.end(), {"--simplify", argument(s.simplify)});
   RunResult result;
   result.job = job;
   result.faces = face_count(job.input);
@@ -507,7 +511,9 @@ void write_markdown(const Settings& s, const std::vector<RunResult>& runs, const
      << "Commit " << source_commit(s) << "; `hfblocks decompose --orientation " << s.orientation
      << " --orientations " << s.orientations
      << (s.overhang_degrees > 0.0 ? " --overhang " + general(s.overhang_degrees) : "")
-     << "` per run" << (s.height_limits ? "" : ", no height limits") << ", time limit "
+     << (s.simplify > 0.0 ? " --simplify " + general(s.simplify) : "") << "` per run"
+     << (s.raw_models ? ", the raw models (paper.csv's file, not its smooth_file)" : "")
+     << (s.height_limits ? "" : ", no height limits") << ", time limit "
      << general(s.time_limit_seconds) << " s. " << models_note
      << " Machine: README.md. Columns: docs/bench.md. Paper figures (in parentheses) are "
         "from its Table 1, on a 4-core i7-4790K.\n\n";
@@ -621,7 +627,7 @@ void run_benchmark(const Settings& s) {
   std::vector<Job> jobs;
   std::string models_note;
   if (fs::exists(models / "paper.csv")) {
-    jobs = paper_jobs(models);
+    jobs = paper_jobs(models, s.raw_models);
     models_note =
         "Models: " + fs::weakly_canonical(models).string() + " with paper.csv's settings.";
   } else {
@@ -691,6 +697,12 @@ int run_command_line(int argc, char** argv) {
                  "shows what the paper's tolerance buys")
       ->check(CLI::Range(0.0, 89.0))
       ->default_str("0");
+  app.add_option("--simplify", s.simplify,
+                 "decompose --simplify DEV: the input as it is and smoothed, the fewest blocks "
+                 "within DEV of the diagonal, (0, 1]; stage times are those of the result kept")
+      ->check(CLI::PositiveNumber & CLI::Range(0.0, 1.0));
+  app.add_flag("--raw-models", s.raw_models,
+               "Decompose paper.csv's file even where the paper decomposed its smooth_file");
   app.add_flag(
       "--no-height-limits", [&s](std::int64_t) { s.height_limits = false; },
       "Run every model without paper.csv's height limit (the runs that then repeat "
