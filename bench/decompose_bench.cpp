@@ -452,6 +452,13 @@ std::optional<double> stage_seconds(const RunResult& r, const std::string& stage
   return timings[stage].get<double>();
 }
 
+// The largest distance of the blocks' surface from the input, fraction of the diagonal: absent
+// when the blocks are exact (no smoothed, blunted or simplified surface) or not written.
+std::optional<double> deviation(const RunResult& r) {
+  if (!r.decomposition || !r.decomposition->contains("faithfulness")) return std::nullopt;
+  return (*r.decomposition)["faithfulness"]["deviation"]["max_relative"].get<double>();
+}
+
 std::string verdict(const RunResult& r) {
   if (!r.decomposition || !r.decomposition->contains("validation")) return "-";
   return (*r.decomposition)["validation"]["valid"].get<bool>() ? "valid" : "INVALID";
@@ -520,8 +527,8 @@ void write_markdown(const Settings& s, const std::vector<RunResult>& runs, const
 
   md << "## Quality\n\n"
      << "| run | input | faces | max height | blocks | paper blocks | smallest block | total "
-        "block volume | orientations tried (blocks) | verdict |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|\n";
+        "block volume | deviation | orientations tried (blocks) | verdict |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const RunResult& r : runs) {
     const std::optional<double> blocks = figure(r, "blocks");
     md << "| " << r.job.name << " | " << r.job.input.filename().string() << " | "
@@ -530,8 +537,9 @@ void write_markdown(const Settings& s, const std::vector<RunResult>& runs, const
        << (blocks ? std::to_string(static_cast<int>(*blocks)) : "-") << " | "
        << (r.job.paper ? std::to_string(r.job.paper->blocks) : "-") << " | "
        << or_dash(figure(r, "smallest_block_relative")) << " | "
-       << or_dash(figure(r, "total_block_relative"), 4) << " | " << tried_orientations(r) << " | "
-       << verdict(r) << " |\n";
+       << or_dash(figure(r, "total_block_relative"), 4) << " | "
+       << (r.decomposition && !deviation(r) ? "exact" : or_dash(deviation(r))) << " | "
+       << tried_orientations(r) << " | " << verdict(r) << " |\n";
   }
 
   md << "\n## Speed\n\nSeconds; ours (paper).\n\n| run |";
@@ -582,7 +590,7 @@ void write_csv(const Settings& s, const std::vector<RunResult>& runs, const fs::
          "orientations_tried";
   for (const std::string& stage : stages) csv << ",s_" << stage;
   csv << ",s_stages_total,paper_s_growth,paper_s_cover,paper_s_resolve,paper_s_csg,wall_seconds,"
-         "peak_memory_mb\n";
+         "peak_memory_mb,deviation_max_relative\n";
   const auto cell = [](const std::optional<double>& v) {
     if (!v) return std::string();
     std::ostringstream text;
@@ -603,7 +611,8 @@ void write_csv(const Settings& s, const std::vector<RunResult>& runs, const fs::
     csv << ',' << cell(stage_seconds(r, "total"));
     for (const char* stage : {"grow", "cover", "resolve", "blocks"})
       csv << ',' << cell(paper_seconds(r, stage));
-    csv << ',' << cell(r.child.wall_seconds) << ',' << cell(r.child.peak_megabytes) << '\n';
+    csv << ',' << cell(r.child.wall_seconds) << ',' << cell(r.child.peak_megabytes) << ','
+        << cell(deviation(r)) << '\n';
   }
 }
 

@@ -835,6 +835,19 @@ TEST(Simplify, KeepsTheFewestBlocksWithinTheDeviationAllowed) {
   EXPECT_EQ(exact.blocks.blocks.size(), as_is.blocks.blocks.size());
 }
 
+TEST(Simplify, NoSmoothingIsTriedAfterASingleBlock) {
+  DecomposeOptions options;
+  options.candidate_sets = 2;
+  options.simplify.max_deviation = 0.02;
+  const Decomposition d = decompose(shapes::box(), options);
+  ASSERT_EQ(d.simplify_trials.size(), 1U);
+  EXPECT_EQ(d.simplify_trials[0].blocks, 1);
+  EXPECT_EQ(d.chosen_simplify_trial, 0);
+  EXPECT_FALSE(d.faithfulness);
+  ASSERT_TRUE(d.validation);
+  EXPECT_TRUE(d.validation->valid);
+}
+
 TEST(Simplify, RejectsOptionsOutOfRangeAndOtherSmoothing) {
   const Mesh box = shapes::box();
   const auto rejected = [&](const std::function<void(DecomposeOptions&)>& change,

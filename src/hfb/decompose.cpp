@@ -1662,14 +1662,17 @@ std::string trial_summary(const SimplifyTrial& t) {
                                                 : concat("smoothed at scale ", t.scale, " (",
                                                          t.iterations, " Taubin iterations)");
   // The reason's first clause: the whole of it is for a refusal, not for a trial.
-  if (!t.completed)
-    return concat(surface, ": refused: ", t.error.substr(0, t.error.find_first_of(";(")));
+  if (!t.completed) {
+    const std::size_t clause = std::min(t.error.find(';'), t.error.find(" ("));
+    return concat(surface, ": refused: ", t.error.substr(0, clause));
+  }
   return concat(surface, ": ", t.blocks, t.valid ? " valid" : " INVALID", " blocks",
                 t.deviation > 0.0 ? concat(", within ", t.deviation, " of the diagonal") : "");
 }
 
-// DecomposeOptions::simplify: the input as it is, then smoothed at each scale; the simplest
-// result within the deviation allowed. The first error is rethrown when none is kept.
+// DecomposeOptions::simplify: the input as it is, then smoothed at each scale (none once a
+// single valid block is found); the simplest result within the deviation allowed. The first
+// error is rethrown when none is kept.
 Decomposition simplest_decomposition(const Mesh& input, const DecomposeOptions& options,
                                      const Progress& progress, WorkCounter* counter) {
   const SimplifyOptions& simplify = options.simplify;
@@ -1685,6 +1688,10 @@ Decomposition simplest_decomposition(const Mesh& input, const DecomposeOptions& 
       trial.scale = simplify.scales[i - 1];
       trial.iterations = scale_iterations(input, trial.scale);
       run.smooth = {trial.iterations, simplify.lambda, simplify.mu};
+      // A smoothed copy whose folds neither blunting nor the split holds (thin parts smoothed
+      // into creases) is refused rather than remeshed: remeshing is the slowest fallback, and
+      // rounds what is left into many small facets, no simpler.
+      run.blunt.remesh_iterations = 0;
     }
     const auto start = std::chrono::steady_clock::now();
     std::optional<Decomposition> d;
@@ -1707,6 +1714,7 @@ Decomposition simplest_decomposition(const Mesh& input, const DecomposeOptions& 
       best = std::move(d);
       best_index = static_cast<int>(i);
     }
+    if (best && valid(*best) && best->blocks.blocks.size() == 1) break;  // nothing has fewer
   }
   if (!best) std::rethrow_exception(first_error);
   best->simplify_trials = std::move(trials);
