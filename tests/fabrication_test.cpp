@@ -519,5 +519,32 @@ TEST(DecomposeFile, WarnsWhenTheTimeLimitStoppedACovering) {
   EXPECT_NE(warning.find("--cover-time-limit 2.5 s"), std::string::npos) << warning;
 }
 
+// Many tiny blocks, as a raw scan gives, bring a hint at --simplify, unless the user smoothed
+// or simplified already.
+TEST(DecomposeFile, ManyTinyBlocksHintAtSimplifying) {
+  Decomposition d;
+  DecomposeOptions options;
+  d.blocks.blocks.resize(5);
+  d.blocks.blocks[0].volume = 10000.0;
+  for (std::size_t i = 1; i < 4; ++i) d.blocks.blocks[i].volume = 1.0;
+  d.blocks.blocks[4].volume = 100.0;  // 1 % of the whole: not tiny
+  EXPECT_EQ(simplify_hint(d, options), "");
+  d.blocks.blocks[4].volume = 5.0;
+  const std::string hint = simplify_hint(d, options);
+  EXPECT_EQ(hint.rfind("4 of the 5 blocks hold under 0.1 % of the volume each", 0), 0U) << hint;
+  EXPECT_NE(hint.find("--simplify 0.02"), std::string::npos) << hint;
+  options.simplify.max_deviation = 0.01;
+  EXPECT_EQ(simplify_hint(d, options), "");
+  options.simplify.max_deviation = 0.0;
+  options.smooth.iterations = 10;
+  EXPECT_EQ(simplify_hint(d, options), "");
+  options.smooth.iterations = 0;
+  d.faithfulness.emplace();
+  d.faithfulness->source = "given";
+  EXPECT_EQ(simplify_hint(d, options), "");
+  d.faithfulness->source = "blunted";  // blunting is not smoothing by request
+  EXPECT_EQ(simplify_hint(d, options), hint);
+}
+
 }  // namespace
 }  // namespace hfb

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstddef>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -11,6 +12,7 @@
 #include "hfb/core/text.hpp"
 #include "hfb/core/units.hpp"
 #include "hfb/export/decomposition_writer.hpp"
+#include "hfb/export/fabrication.hpp"
 #include "hfb/mesh/load.hpp"
 #include "hfb/smooth/laplacian.hpp"
 
@@ -33,7 +35,7 @@ Decomposition decompose_and_write(const Mesh& mesh, const std::string& input_lab
     if (progress) progress("export", "", 0.0);
     d.warnings = write_decomposition(d, options, input_label, outdir, protected_inputs);
     for (std::string warning : {covering_time_warning(d, options), simplify_warning(d, options),
-                                blunting_warning(d, options)}) {
+                                blunting_warning(d, options), simplify_hint(d, options)}) {
       if (!warning.empty()) d.warnings.push_back(std::move(warning));
     }
     const std::chrono::duration<double> seconds = std::chrono::steady_clock::now() - start;
@@ -167,6 +169,25 @@ std::string simplify_warning(const Decomposition& d, const DecomposeOptions& opt
        << deviation.max_relative * deviation.diagonal * millimetres_per_unit(options.unit)
        << " mm (" << deviation.max_relative << " of the diagonal, mean " << deviation.mean_relative
        << "; decomposition.json: simplify_trials, faithfulness)";
+  return text.str();
+}
+
+std::string simplify_hint(const Decomposition& d, const DecomposeOptions& options) {
+  const bool smoothed_by_request =
+      options.smooth.iterations > 0 ||
+      (d.faithfulness && d.faithfulness->source.rfind("given", 0) == 0);
+  if (options.simplify.max_deviation > 0.0 || smoothed_by_request) return {};
+  double total = 0.0;
+  for (const Block& b : d.blocks.blocks) total += b.volume;
+  const auto tiny = std::count_if(d.blocks.blocks.begin(), d.blocks.blocks.end(),
+                                  [&](const Block& b) { return b.volume < tiny_block * total; });
+  if (static_cast<std::size_t>(tiny) <= listed_warnings) return {};
+  std::ostringstream text;
+  text << tiny << " of the " << d.blocks.blocks.size() << " blocks hold under " << tiny_block * 100
+       << " % of the volume each, as the details of a scan make them: --simplify 0.02 also "
+          "decomposes smoothed copies, restores the details where the blocks allow and keeps "
+          "fewer blocks whose surface stays within 2 % of the diagonal of the input, when it "
+          "finds them (docs/smooth.md, \"Simplifying\")";
   return text.str();
 }
 

@@ -35,6 +35,13 @@ std::string blunting_warning(const Decomposition& d, const DecomposeOptions& opt
 /// blocks the input as it is gave, and how far the blocks' surface lies from it. Empty otherwise.
 std::string simplify_warning(const Decomposition& d, const DecomposeOptions& options);
 
+/// Blocks under this fraction of the volume of all blocks count as tiny (simplify_hint).
+constexpr double tiny_block = 1e-3;
+
+/// A hint when more than listed_warnings blocks are tiny and nothing was smoothed by request:
+/// --simplify may give fewer. Empty otherwise.
+std::string simplify_hint(const Decomposition& d, const DecomposeOptions& options);
+
 /// The same for a mesh in memory; `input_label` is recorded as the input's name.
 Decomposition decompose_to_folder(const Mesh& mesh, const std::string& input_label,
                                   const std::filesystem::path& outdir,
