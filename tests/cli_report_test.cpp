@@ -6,6 +6,7 @@
 
 #include "hfb/export/decompose_file.hpp"
 #include "hfb/mesh/io.hpp"
+#include "hfb/shapes/shapes.hpp"
 
 #include "support/decimated.hpp"
 #include "support/meshes.hpp"
@@ -112,6 +113,28 @@ TEST(CliReport, ABluntedDecompositionShowsItsDeviation) {
 TEST(CliReport, ADecompositionSmoothedFirstShowsIt) {
   if (!test::in_path("node")) GTEST_SKIP() << "node is not installed (scripts/setup installs it)";
   expect_page_shows_deviation(test::thin_blob(3664, "216,144,72"), "smoothed", "taubin");
+}
+
+// The noisy sphere with --simplify: the page shows the deviation and every trial, the kept one
+// (a smoothed copy, 6 blocks against 7) marked.
+TEST(CliReport, ASimplifiedDecompositionShowsItsTrials) {
+  if (!test::in_path("node")) GTEST_SKIP() << "node is not installed (scripts/setup installs it)";
+  const fs::path dir = test::scratch_dir("cli-report-simplified");
+  const fs::path input = dir / "noisy.obj";
+  write_mesh(shapes::noisy_sphere(), input);
+  const fs::path outdir = dir / "out";
+  const test::CliResult run =
+      test::run_cli({"decompose", input.string(), "-o", outdir.string(), "--candidate-sets", "2",
+                     "--simplify", "0.02", "--quiet"});
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  const fs::path script = fs::path(HFB_SOURCE_DIR) / "viewer" / "test" / "report.test.mjs";
+  const test::CliResult page = test::run_program({"node", script.string(), outdir.string()});
+  if (page.exit_code == 77) GTEST_SKIP() << page.out;
+  EXPECT_EQ(page.exit_code, 0) << page.out << page.err;
+  EXPECT_NE(page.out.find("ok   the deviation from the input is shown: taubin"), std::string::npos)
+      << page.out;
+  EXPECT_NE(page.out.find("ok   the simplify trials are shown: 4 trials"), std::string::npos)
+      << page.out;
 }
 
 // A blob whose fold only splitting its triangles first lets blunting hold: the page says so.

@@ -307,6 +307,7 @@ function summarySection(manifest) {
     ['inner pieces dropped', `${f.inner_pieces} (${fmt(f.inner_volume)} ${manifest.unit}³)`],
     ['films dropped', String(f.films ?? 0)],
     ...faithfulnessRows(manifest),
+    ...simplifyRows(manifest),
   ];
   return Object.assign(table(['', ''], rows.map(([name, value]) => element('tr', {},
       element('td', {text: name}), element('td', {class: 'text', text: String(value)})))),
@@ -339,6 +340,22 @@ function faithfulnessRows(manifest) {
     rows.push(['surface remeshed for the folds', `${b.remeshed_faces} triangles`]);
   }
   return rows;
+}
+
+// --simplify: what the input as it is and each smoothing scale gave, and which was kept
+// (decomposition.json simplify_trials).
+function simplifyRows(manifest) {
+  const trials = manifest.simplify_trials;
+  if (!trials) return [];
+  const describe = (t) => {
+    const surface = t.iterations === 0 ? 'as it is' :
+        `scale ${t.scale} (${t.iterations} Taubin iterations)`;
+    const result = !t.completed ? 'refused' :
+        `${t.blocks}${t.valid ? '' : ' invalid'} blocks` +
+            (t.deviation > 0 ? `, within ${fmt(t.deviation)} of the diagonal` : '');
+    return `${t.chosen ? 'kept: ' : ''}${surface}: ${result}`;
+  };
+  return [['simplified (--simplify)', trials.map(describe).join('; ')]];
 }
 
 // Stages in pipeline order (decomposition.json lists them alphabetically), then any others.

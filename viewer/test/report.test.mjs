@@ -4,7 +4,7 @@
 // Checks that the page loads without console errors, draws the model, shows as many blocks
 // as OUTDIR/decomposition.json lists, that the exploded-view slider changes the picture and
 // that clicking a block shows its figures, and, when a smoothed or blunted copy was decomposed,
-// the deviation from the input. Exit 0: all passed; 1: a check failed; 77: skipped
+// the deviation from the input (and with --simplify, what each trial gave). Exit 0: all passed; 1: a check failed; 77: skipped
 // because there is no Chromium ($HFB_CHROMIUM or /usr/bin/chromium).
 import {existsSync, readFileSync} from 'node:fs';
 import {resolve} from 'node:path';
@@ -142,6 +142,15 @@ try {
             (!split || summary.includes('triangles split for the folds')) &&
             (!remeshed || summary.includes('surface remeshed for the folds')),
         manifest.faithfulness.smoothed_mesh);
+  }
+
+  if (manifest.simplify_trials) {
+    const summary = await page.textContent('#summary');
+    const kept = manifest.simplify_trials.find((t) => t.chosen);
+    check('the simplify trials are shown',
+        summary.includes('simplified (--simplify)') &&
+            summary.includes(`kept: ${kept.iterations === 0 ? 'as it is' : 'scale ' + kept.scale}`),
+        `${manifest.simplify_trials.length} trials`);
   }
 
   if (screenshot) await page.screenshot({path: screenshot});
