@@ -101,6 +101,10 @@ TEST(CliSmooth, OptionsThatMakeNoSenseTogetherExitTwo) {
         2)
         << other;
   }
+  EXPECT_EQ(run_cli({"decompose", in.noisy.string(), "-o", out, "--simplify", "0.01",
+                     "--stop-after", "boxes"})
+                .exit_code,
+            2);
   for (const char* deviation : {"0", "1.5", "-0.1"}) {
     EXPECT_EQ(
         run_cli({"decompose", in.noisy.string(), "-o", out, "--simplify", deviation}).exit_code, 2)

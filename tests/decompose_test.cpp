@@ -865,6 +865,7 @@ TEST(Simplify, RejectsOptionsOutOfRangeAndOtherSmoothing) {
   rejected([](DecomposeOptions& o) { o.simplify.scales.assign(7, 0.1); });
   rejected([](DecomposeOptions& o) { o.simplify.mu = -0.4; });
   rejected([](DecomposeOptions& o) { o.smooth.iterations = 5; });
+  rejected([](DecomposeOptions& o) { o.stop_after_boxes = true; });
   rejected([](DecomposeOptions&) {}, &box);
 }
 

@@ -145,7 +145,8 @@ void add_smooth_options(CLI::App& command, DecomposeArguments& args) {
                   "the time (docs/smooth.md, \"Simplifying\")")
       ->check(CLI::PositiveNumber & CLI::Range(0.0, 1.0))
       ->excludes(smooth)
-      ->excludes(command.get_option("--smooth-mesh"));
+      ->excludes(command.get_option("--smooth-mesh"))
+      ->excludes(command.get_option("--stop-after"));
   command.add_flag("--no-blunt", args.no_blunt,
                    "Refuse a model with a sharp fold no milling axis sees both sides of (exit 3); "
                    "by default the vertices around such a fold are blunted and the details "

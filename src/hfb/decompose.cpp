@@ -1636,6 +1636,9 @@ void check_options(const SimplifyOptions& options, const DecomposeOptions& all,
         "simplifying picks its own smoothing: give no smoothing iterations and no "
         "smoothed mesh with it");
   }
+  if (all.stop_after_boxes) {
+    throw UsageError("simplifying compares blocks: it cannot stop after the boxes");
+  }
 }
 
 // Taubin iterations of a smoothing scale for `input` (SimplifyOptions::scales).

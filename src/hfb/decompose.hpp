@@ -101,7 +101,7 @@ struct DecomposeOptions {
   /// Taubin smoothing of the oriented input before the decomposition (paper 4.5); with
   /// smooth.iterations = 0 (default) and no smoothed mesh given, the input is decomposed as is.
   SmoothOptions smooth;
-  /// Off by default; excludes smooth.iterations and a smoothed mesh given.
+  /// Off by default; excludes smooth.iterations, a smoothed mesh given and stop_after_boxes.
   SimplifyOptions simplify;
   /// Blunting of sharp folds no axis sees both sides of (beyond the paper): on by default;
   /// blunt.rounds = 0 refuses such a model instead (InputError).
