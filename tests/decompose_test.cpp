@@ -831,6 +831,9 @@ TEST(Simplify, KeepsTheFewestBlocksWithinTheDeviationAllowed) {
   options.simplify.max_deviation = 0.1 * kept.deviation;
   const Decomposition exact = decompose(noisy, options);
   EXPECT_EQ(exact.chosen_simplify_trial, 0);
+  // The first scale's blocks lie too far: the stronger ones are not tried.
+  ASSERT_EQ(exact.simplify_trials.size(), 2U);
+  EXPECT_GT(exact.simplify_trials[1].deviation, options.simplify.max_deviation);
   EXPECT_FALSE(exact.faithfulness);
   EXPECT_EQ(exact.blocks.blocks.size(), as_is.blocks.blocks.size());
 }

@@ -1674,8 +1674,8 @@ std::string trial_summary(const SimplifyTrial& t) {
 }
 
 // DecomposeOptions::simplify: the input as it is, then smoothed at each scale (none once a
-// single valid block is found); the simplest result within the deviation allowed. The first
-// error is rethrown when none is kept.
+// single valid block is found, none stronger than a scale whose valid blocks lie too far); the
+// simplest result within the deviation allowed. The first error is rethrown when none is kept.
 Decomposition simplest_decomposition(const Mesh& input, const DecomposeOptions& options,
                                      const Progress& progress, WorkCounter* counter) {
   const SimplifyOptions& simplify = options.simplify;
@@ -1718,6 +1718,8 @@ Decomposition simplest_decomposition(const Mesh& input, const DecomposeOptions& 
       best_index = static_cast<int>(i);
     }
     if (best && valid(*best) && best->blocks.blocks.size() == 1) break;  // nothing has fewer
+    // Stronger smoothing moves the surface farther: the next scales would lie farther still.
+    if (trial.valid && trial.iterations > 0 && trial.deviation > simplify.max_deviation) break;
   }
   if (!best) std::rethrow_exception(first_error);
   best->simplify_trials = std::move(trials);

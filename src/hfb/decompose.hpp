@@ -40,7 +40,8 @@ enum class OrientationMode {
 /// 4.5 leaves the smoothing to the user): the input is decomposed as it is and Taubin-smoothed
 /// at each scale, the details restored as far as the blocks allow, and the valid result with
 /// the fewest blocks whose surface lies within max_deviation of the input is kept (the closer
-/// on ties, the input as it is first; no scale is tried after a single valid block).
+/// on ties, the input as it is first; no scale is tried after a single valid block, nor after
+/// one whose valid blocks lie farther than max_deviation: stronger smoothing moves farther).
 /// docs/smooth.md, "Simplifying".
 struct SimplifyOptions {
   /// How far the blocks' surface may lie from the input, fraction of the bounding-box
