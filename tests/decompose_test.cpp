@@ -851,6 +851,19 @@ TEST(Simplify, NoSmoothingIsTriedAfterASingleBlock) {
   EXPECT_TRUE(d.validation->valid);
 }
 
+// Scales that come to the same iteration count (as the 10000 cap makes them on a dense mesh)
+// are decomposed once.
+TEST(Simplify, ScalesOfTheSameCountRunOnce) {
+  DecomposeOptions options;
+  options.candidate_sets = 1;
+  options.simplify.max_deviation = 0.02;
+  options.simplify.scales = {0.1, 0.1};
+  const Decomposition d = decompose(shapes::noisy_sphere(), options);
+  ASSERT_EQ(d.simplify_trials.size(), 2U);
+  EXPECT_EQ(d.simplify_trials[1].scale, 0.1);
+  EXPECT_TRUE(d.simplify_trials[1].completed);
+}
+
 TEST(Simplify, RejectsOptionsOutOfRangeAndOtherSmoothing) {
   const Mesh box = shapes::box();
   const auto rejected = [&](const std::function<void(DecomposeOptions&)>& change,

@@ -1686,10 +1686,14 @@ Decomposition simplest_decomposition(const Mesh& input, const DecomposeOptions& 
   for (std::size_t i = 0; i <= simplify.scales.size(); ++i) {
     DecomposeOptions run = options;
     run.simplify.max_deviation = 0.0;
+    const double scale = i > 0 ? simplify.scales[i - 1] : 0.0;
+    const int iterations = i > 0 ? scale_iterations(input, scale) : 0;
+    // Scales that come to the same count (the 10000 cap, on a dense mesh) run once.
+    if (i > 0 && iterations == trials.back().iterations) continue;
     SimplifyTrial& trial = trials.emplace_back();
     if (i > 0) {
-      trial.scale = simplify.scales[i - 1];
-      trial.iterations = scale_iterations(input, trial.scale);
+      trial.scale = scale;
+      trial.iterations = iterations;
       run.smooth = {trial.iterations, simplify.lambda, simplify.mu};
       // A smoothed copy whose folds neither blunting nor the split holds (thin parts smoothed
       // into creases) is refused rather than remeshed: remeshing is the slowest fallback, and
@@ -1715,7 +1719,7 @@ Decomposition simplest_decomposition(const Mesh& input, const DecomposeOptions& 
     if (progress) progress("simplify", trial_summary(trial), trial.seconds);
     if (simpler(trial, best_index < 0 ? nullptr : &trials[best_index], simplify.max_deviation)) {
       best = std::move(d);
-      best_index = static_cast<int>(i);
+      best_index = static_cast<int>(trials.size()) - 1;
     }
     if (best && valid(*best) && best->blocks.blocks.size() == 1) break;  // nothing has fewer
     // Stronger smoothing moves the surface farther: the next scales would lie farther still.

@@ -49,8 +49,9 @@ struct SimplifyOptions {
   double max_deviation = 0.0;
   /// Smoothing scales, each smoothing by scale * (diagonal / mean edge length)^2 iterations
   /// (within [1, 10000]): the filter's reach grows with the square root of the iterations, in
-  /// edge lengths, so a scale smooths a model alike at any resolution. Each in (0, 1], 1 to 6
-  /// of them; default {0.03, 0.1, 0.3}.
+  /// edge lengths, so a scale smooths a model alike at any resolution (below the cap: on a
+  /// dense mesh the stronger scales come to 10000 alike, and such repeats run once). Each in
+  /// (0, 1], 1 to 6 of them; default {0.03, 0.1, 0.3}.
   std::vector<double> scales = {0.03, 0.1, 0.3};
   /// Taubin's factors: pass-band frequency 1/lambda + 1/mu = 0.01, the low end of Taubin's
   /// range (SmoothOptions' default, 0.11, is for noise): the details go, the shape keeps its size.
