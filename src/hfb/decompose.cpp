@@ -1702,6 +1702,10 @@ Decomposition simplest_decomposition(const Mesh& input, const DecomposeOptions& 
     }
     const auto start = std::chrono::steady_clock::now();
     std::optional<Decomposition> d;
+    const auto refused = [&](const Error& e) {
+      trial.error = e.what();
+      if (!first_error) first_error = std::current_exception();
+    };
     try {
       d = decompose_as_asked(input, run, progress, counter, nullptr);
       trial.completed = true;
@@ -1709,11 +1713,9 @@ Decomposition simplest_decomposition(const Mesh& input, const DecomposeOptions& 
       trial.blocks = static_cast<int>(d->blocks.blocks.size());
       trial.deviation = deviation_of(*d);
     } catch (const InputError& e) {
-      trial.error = e.what();
-      if (!first_error) first_error = std::current_exception();
+      refused(e);
     } catch (const SolverError& e) {
-      trial.error = e.what();
-      if (!first_error) first_error = std::current_exception();
+      refused(e);
     }
     trial.seconds = seconds_since(start);
     if (progress) progress("simplify", trial_summary(trial), trial.seconds);

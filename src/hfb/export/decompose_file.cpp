@@ -90,6 +90,13 @@ std::string scan_note(const LoadedMesh& loaded) {
          "--repair-scan` shows it; validate with --repair-scan too)";
 }
 
+// Whether the user chose the smoothing (--smooth, --simplify or a smoothed mesh given): then its
+// deviation is theirs, and no hint at simplifying is due.
+bool smoothed_by_request(const Decomposition& d, const DecomposeOptions& options) {
+  return options.smooth.iterations > 0 || options.simplify.max_deviation > 0.0 ||
+         (d.faithfulness && d.faithfulness->source.rfind("given", 0) == 0);
+}
+
 }  // namespace
 
 std::string covering_time_warning(const Decomposition& d, const DecomposeOptions& options) {
@@ -138,9 +145,8 @@ std::string blunting_warning(const Decomposition& d, const DecomposeOptions& opt
           "(restored.obj) deviates from the input by up to "
        << deviation.max_relative * deviation.diagonal * mm << " mm (" << deviation.max_relative
        << " of the diagonal; decomposition.json: faithfulness); ";
-  const bool smoothed_by_request = options.smooth.iterations > 0 || !d.simplify_trials.empty() ||
-                                   d.faithfulness->source.rfind("given", 0) == 0;
-  if (!smoothed_by_request && deviation.max_relative > options.blunt.refined_max_deviation) {
+  if (!smoothed_by_request(d, options) &&
+      deviation.max_relative > options.blunt.refined_max_deviation) {
     text << "that is over --max-deviation " << options.blunt.refined_max_deviation
          << ": neither smoothing, splitting or remeshing the surface first nor another "
             "orientation gave closer blocks; ";
@@ -173,10 +179,7 @@ std::string simplify_warning(const Decomposition& d, const DecomposeOptions& opt
 }
 
 std::string simplify_hint(const Decomposition& d, const DecomposeOptions& options) {
-  const bool smoothed_by_request =
-      options.smooth.iterations > 0 ||
-      (d.faithfulness && d.faithfulness->source.rfind("given", 0) == 0);
-  if (options.simplify.max_deviation > 0.0 || smoothed_by_request) return {};
+  if (smoothed_by_request(d, options)) return {};
   double total = 0.0;
   for (const Block& b : d.blocks.blocks) total += b.volume;
   const auto tiny = std::count_if(d.blocks.blocks.begin(), d.blocks.blocks.end(),
