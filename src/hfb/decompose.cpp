@@ -1647,11 +1647,16 @@ int scale_iterations(const Mesh& input, double scale) {
   return static_cast<int>(std::clamp(std::round(scale * edges_across * edges_across), 1.0, 1e4));
 }
 
+// Whether a smoothed trial's valid blocks lie farther from the input than allowed.
+bool too_far(const SimplifyTrial& t, double max_deviation) {
+  return t.valid && t.iterations > 0 && t.deviation > max_deviation;
+}
+
 // Whether `trial` is kept over `best` (SimplifyOptions): a valid result within the deviation
 // allowed (the input as it is always is) beats any other, then fewer blocks, then the closer.
 bool simpler(const SimplifyTrial& trial, const SimplifyTrial* best, double max_deviation) {
   const auto eligible = [&](const SimplifyTrial& t) {
-    return t.valid && (t.iterations == 0 || t.deviation <= max_deviation);
+    return t.valid && !too_far(t, max_deviation);
   };
   if (best == nullptr) return trial.completed && (trial.iterations == 0 || eligible(trial));
   if (!eligible(trial)) return false;
@@ -1725,7 +1730,7 @@ Decomposition simplest_decomposition(const Mesh& input, const DecomposeOptions& 
     }
     if (best && valid(*best) && best->blocks.blocks.size() == 1) break;  // nothing has fewer
     // Stronger smoothing moves the surface farther: the next scales would lie farther still.
-    if (trial.valid && trial.iterations > 0 && trial.deviation > simplify.max_deviation) break;
+    if (too_far(trial, simplify.max_deviation)) break;
   }
   if (!best) std::rethrow_exception(first_error);
   best->simplify_trials = std::move(trials);
