@@ -10,6 +10,7 @@
 #include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Simple_cartesian.h>
+#include <boost/iterator/function_output_iterator.hpp>
 #include <tbb/parallel_for.h>
 
 #include "hfb/mesh/cgal_mesh.hpp"
@@ -141,13 +142,37 @@ class DistanceField {
 
   /// Distance from every point to the nearest triangle (infinite without triangles), in
   /// parallel.
-  [[nodiscard]] std::vector<double> distances(const std::vector<Vec3>& points) const {
+  [[nodiscard]] std::vector<double> distances(const std::vector<Vec3>& points,
+                                              double tolerance) const {
     std::vector<double> distance(points.size(), std::numeric_limits<double>::infinity());
-    if (triangles_.empty()) return distance;
-    tbb::parallel_for(std::size_t{0}, points.size(), [&](std::size_t i) {
-      distance[i] = std::sqrt(tree_.squared_distance(to_point(points[i])));
-    });
+    tbb::parallel_for(std::size_t{0}, points.size(),
+                      [&](std::size_t i) { distance[i] = this->distance(points[i], tolerance); });
     return distance;
+  }
+
+  /// Distance from `point` to the nearest triangle (infinite without triangles). The samples
+  /// checked mostly lie on a triangle: the triangles within `tolerance` are found by a box
+  /// query, far cheaper than the nearest-point search, which only runs when none is.
+  [[nodiscard]] double distance(const Vec3& point, double tolerance) const {
+    if (const double near = distance_within(point, tolerance); near <= tolerance) return near;
+    if (triangles_.empty()) return std::numeric_limits<double>::infinity();
+    return std::sqrt(tree_.squared_distance(to_point(point)));
+  }
+
+  /// Distance from `point` to the nearest triangle within `tolerance` of it; infinite when
+  /// none is.
+  [[nodiscard]] double distance_within(const Vec3& point, double tolerance) const {
+    double nearest = std::numeric_limits<double>::infinity();
+    if (triangles_.empty()) return nearest;
+    const K::Point_3 p = to_point(point);
+    const CGAL::Bbox_3 around(point.x() - tolerance, point.y() - tolerance, point.z() - tolerance,
+                              point.x() + tolerance, point.y() + tolerance, point.z() + tolerance);
+    tree_.all_intersected_primitives(
+        around, boost::make_function_output_iterator([&](Triangles::const_iterator t) {
+          nearest = std::min(nearest, CGAL::squared_distance(p, *t));
+        }));
+    nearest = std::sqrt(nearest);
+    return nearest <= tolerance ? nearest : std::numeric_limits<double>::infinity();
   }
 
  private:
@@ -161,7 +186,7 @@ CoverageReport check_coverage(const Mesh& solid, const std::vector<Mesh>& blocks
                               const SurfaceSampling& sampling) {
   const SurfaceSamples samples = validate_detail::sample_surface(solid, sampling);
   const std::vector<double> distance =
-      DistanceField(triangles_of(blocks)).distances(samples.points);
+      DistanceField(triangles_of(blocks)).distances(samples.points, tolerance);
   std::vector<char> uncovered(distance.size());
   for (std::size_t i = 0; i < distance.size(); ++i) uncovered[i] = distance[i] > tolerance;
   const SampleSummary summary = validate_detail::summarise(solid, samples, distance, uncovered);
@@ -205,14 +230,17 @@ ContainmentReport check_containment(const Mesh& solid, const std::vector<Mesh>& 
                          : 0;
     own.seed = sampling.seed + b;
     const SurfaceSamples samples = validate_detail::sample_surface(blocks[b], own);
-    std::vector<double> distance = to_solid.distances(samples.points);
+    std::vector<double> distance(samples.points.size(), 0.0);
     std::vector<char> outside(distance.size(), 0);
     tbb::parallel_for(std::size_t{0}, distance.size(), [&](std::size_t i) {
-      // Points near the surface count as inside whatever side they are on.
-      outside[i] = distance[i] > tolerance &&
-                   side(cgal::Epick::Point_3(samples.points[i].x(), samples.points[i].y(),
-                                             samples.points[i].z())) == CGAL::ON_UNBOUNDED_SIDE;
-      if (!outside[i]) distance[i] = 0.0;
+      // Points near the surface count as inside whatever side they are on; only the distance
+      // of those outside is reported.
+      const Vec3& p = samples.points[i];
+      if (to_solid.distance_within(p, tolerance) <= tolerance) return;
+      if (side(cgal::Epick::Point_3(p.x(), p.y(), p.z())) != CGAL::ON_UNBOUNDED_SIDE) return;
+      const double d = to_solid.distance(p, tolerance);
+      outside[i] = d > tolerance;
+      if (outside[i]) distance[i] = d;
     });
     const SampleSummary summary = validate_detail::summarise(blocks[b], samples, distance, outside);
     BlockContainment& block = report.blocks.emplace_back();

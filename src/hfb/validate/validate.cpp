@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include "hfb/core/error.hpp"
 #include "hfb/mesh/check.hpp"
@@ -252,7 +253,6 @@ ValidationReport validate_decomposition(const Mesh& input_solid,
   require_well_formed(input_solid, "the solid");
   for (const BlockInput& input : inputs) require_well_formed(input.mesh, "block " + input.name);
   const Mesh solid = merge_coincident_vertices(rotated(input_solid, rotation));
-  require_usable_solid(solid);
 
   ValidationReport report;
   report.options = options;
@@ -269,27 +269,41 @@ ValidationReport validate_decomposition(const Mesh& input_solid,
       components.push_back({rotated(parts[k], rotation), std::move(parts[k]), i, k});
   }
   report.blocks.resize(components.size());
-  count_start(counter, static_cast<std::int64_t>(components.size()) + 3, "checks");
-  const double plane_tolerance = options.plane_tolerance * report.diagonal;
-  tbb::parallel_for(std::size_t{0}, components.size(), [&](std::size_t i) {
-    const Component& c = components[i];
-    report.blocks[i] =
-        check_block(c, inputs[c.input], plane_tolerance, options.angle_tolerance_deg);
-    count_add(counter);
-  });
-  fill_overlaps(components, report);
-  count_add(counter);
-
+  count_start(counter, static_cast<std::int64_t>(components.size()) + 4, "checks");
   std::vector<Mesh> meshes;
   meshes.reserve(components.size());
   for (const Component& c : components) meshes.push_back(c.mesh);
-  report.coverage = check_coverage(solid, meshes, options.coverage_tolerance * report.diagonal,
-                                   {options.coverage_samples, options.seed});
-  count_add(counter);
-  report.containment =
-      check_containment(solid, meshes, options.containment_tolerance * report.diagonal,
-                        {options.containment_samples, options.seed});
-  count_add(counter);
+  // The checks of the blocks and those against the solid are independent, and each has serial
+  // parts (tree builds, sampling, the overlap scan): run side by side, they keep both cores busy.
+  const double plane_tolerance = options.plane_tolerance * report.diagonal;
+  tbb::parallel_invoke(
+      [&] {
+        tbb::parallel_for(std::size_t{0}, components.size(), [&](std::size_t i) {
+          const Component& c = components[i];
+          report.blocks[i] =
+              check_block(c, inputs[c.input], plane_tolerance, options.angle_tolerance_deg);
+          count_add(counter);
+        });
+        fill_overlaps(components, report);
+        count_add(counter);
+      },
+      [&] {
+        require_usable_solid(solid);
+        count_add(counter);
+        tbb::parallel_invoke(
+            [&] {
+              report.coverage =
+                  check_coverage(solid, meshes, options.coverage_tolerance * report.diagonal,
+                                 {options.coverage_samples, options.seed});
+              count_add(counter);
+            },
+            [&] {
+              report.containment =
+                  check_containment(solid, meshes, options.containment_tolerance * report.diagonal,
+                                    {options.containment_samples, options.seed});
+              count_add(counter);
+            });
+      });
   for (std::size_t i = 0; i < components.size(); ++i)
     report.blocks[i].containment = report.containment.blocks[i];
   fill_volume_figures(report);
