@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include <png.h>
 #include <tbb/parallel_for.h>
@@ -136,6 +137,32 @@ struct Shaded {
   int block = 0;
 };
 
+// The columns of row centre `sy` the triangle may cover, within [x_lo, x_hi]: where its three
+// barycentric coordinates, linear along the row, are all non-negative, widened by a column on
+// each side so that the exact test per sample decides at the edges.
+std::pair<int, int> row_span(const std::array<Vec3, 3>& p, double area, double sy, int x_lo,
+                             int x_hi) {
+  double lo = x_lo, hi = x_hi;
+  for (int i = 0; i < 3; ++i) {
+    const Vec3& a = p[(i + 1) % 3];
+    const Vec3& b = p[(i + 2) % 3];
+    // edge(a, b, sx, sy) / area = slope * sx + offset
+    const double slope = -(b.y() - a.y()) / area;
+    const double offset = ((b.x() - a.x()) * (sy - a.y()) + (b.y() - a.y()) * a.x()) / area;
+    if (slope == 0.0) {
+      if (offset < 0.0) return {1, 0};
+      continue;
+    }
+    const double root = -offset / slope - 0.5;  // the column whose centre is on the edge
+    if (slope > 0.0) {
+      lo = std::max(lo, std::floor(root) - 1.0);
+    } else {
+      hi = std::min(hi, std::ceil(root) + 1.0);
+    }
+  }
+  return {static_cast<int>(lo), static_cast<int>(hi)};
+}
+
 // Fills the rows of one triangle the band holds, with the z-buffer test; samples at pixel
 // centres.
 void fill_triangle(Frame& frame, const Shaded& t) {
@@ -151,7 +178,8 @@ void fill_triangle(Frame& frame, const Shaded& t) {
   const int y_hi = std::min(frame.first_row + frame.rows - 1,
                             static_cast<int>(std::ceil(std::max({p[0].y(), p[1].y(), p[2].y()}))));
   for (int y = y_lo; y <= y_hi; ++y) {
-    for (int x = x_lo; x <= x_hi; ++x) {
+    const auto [span_lo, span_hi] = row_span(p, area, y + 0.5, x_lo, x_hi);
+    for (int x = span_lo; x <= span_hi; ++x) {
       const double sx = x + 0.5, sy = y + 0.5;
       const double w0 = edge(p[1], p[2], sx, sy) / area;
       const double w1 = edge(p[2], p[0], sx, sy) / area;
@@ -370,6 +398,9 @@ void write_png(const Image& image, const std::filesystem::path& path) {
   png_init_io(png, file.get());
   png_set_IHDR(png, info, image.width, image.height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  // Unfiltered rows: under half the time of libpng's adaptive filters, and the flat colours of
+  // the picture compress well enough without them (cube spike 175 KB instead of 115 KB).
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
   png_write_info(png, info);
   for (int y = 0; y < image.height; ++y) {
     png_write_row(png, &image.rgb[static_cast<std::size_t>(y) * image.width * 3]);
