@@ -6,6 +6,7 @@
 #include "hfb/core/box_set_key.hpp"
 #include "hfb/core/error.hpp"
 #include "hfb/core/geometry.hpp"
+#include "hfb/core/raster.hpp"
 #include "hfb/core/staged_output.hpp"
 #include "hfb/core/units.hpp"
 
@@ -57,6 +58,25 @@ TEST(BoxSetKey, TheSetsOrderAndRepeatsDoNotMatterItsBoxesDo) {
   const Box negative_zero{Vec3(-0.0, 0, 0), Vec3(1, 1, 1)};
   EXPECT_EQ(box_set_key({}, negative_zero, {}), box_set_key({}, a, {}));
   EXPECT_EQ(hash(box_set_key({}, negative_zero, {})), hash(box_set_key({}, a, {})));
+}
+
+// The rasterisers test only the pixels of a row the triangle crosses.
+TEST(RowInterval, IsWhereTheRowCrossesTheTriangle) {
+  const Vec3 a(0, 0, 7), b(4, 0, 7), c(0, 2, 7);
+  const auto [first, last] = row_interval(a, b, c, 1.0);
+  EXPECT_DOUBLE_EQ(first, 0.0);
+  EXPECT_DOUBLE_EQ(last, 2.0);
+  // The corners' order does not matter; a row on the horizontal edge takes it whole.
+  const auto [edge_first, edge_last] = row_interval(c, b, a, 0.0);
+  EXPECT_DOUBLE_EQ(edge_first, 0.0);
+  EXPECT_DOUBLE_EQ(edge_last, 4.0);
+  // A row beyond the triangle is clamped to its nearest point: never empty.
+  const auto [above_first, above_last] = row_interval(a, b, c, 5.0);
+  EXPECT_DOUBLE_EQ(above_first, 0.0);
+  EXPECT_DOUBLE_EQ(above_last, 0.0);
+  const auto [below_first, below_last] = row_interval(a, b, c, -1.0);
+  EXPECT_DOUBLE_EQ(below_first, 0.0);
+  EXPECT_DOUBLE_EQ(below_last, 4.0);
 }
 
 TEST(Units, Conversions) {

@@ -10,6 +10,7 @@
 #include <png.h>
 
 #include "hfb/core/error.hpp"
+#include "hfb/core/raster.hpp"
 
 namespace hfb {
 namespace {
@@ -37,7 +38,11 @@ void raise_under(const Vec3& a, const Vec3& b, const Vec3& c, HeightMap& map) {
                           static_cast<int>(std::ceil(row_of(std::min({a.y(), b.y(), c.y()})))));
   for (int row = r0; row <= r1; ++row) {
     const double y = (map.height - row - 0.5) * h;
-    for (int column = c0; column <= c1; ++column) {
+    // Only the columns the triangle can cover on this row, a column more on each side.
+    const auto [first, last] = row_interval(a, b, c, y);
+    const int from = std::max(c0, static_cast<int>(std::floor(column_of(first))) - 1);
+    const int to = std::min(c1, static_cast<int>(std::ceil(column_of(last))) + 1);
+    for (int column = from; column <= to; ++column) {
       const double x = (column + 0.5) * h;
       const double wa = ((b.x() - x) * (c.y() - y) - (c.x() - x) * (b.y() - y)) / area;
       const double wb = ((c.x() - x) * (a.y() - y) - (a.x() - x) * (c.y() - y)) / area;

@@ -14,6 +14,7 @@
 #include <tbb/parallel_for.h>
 
 #include "hfb/core/error.hpp"
+#include "hfb/core/raster.hpp"
 #include "hfb/export/direction_colours.hpp"
 
 namespace hfb {
@@ -137,30 +138,12 @@ struct Shaded {
   int block = 0;
 };
 
-// The columns of row centre `sy` the triangle may cover, within [x_lo, x_hi]: where its three
-// barycentric coordinates, linear along the row, are all non-negative, widened by a column on
-// each side so that the exact test per sample decides at the edges.
-std::pair<int, int> row_span(const std::array<Vec3, 3>& p, double area, double sy, int x_lo,
-                             int x_hi) {
-  double lo = x_lo, hi = x_hi;
-  for (int i = 0; i < 3; ++i) {
-    const Vec3& a = p[(i + 1) % 3];
-    const Vec3& b = p[(i + 2) % 3];
-    // edge(a, b, sx, sy) / area = slope * sx + offset
-    const double slope = -(b.y() - a.y()) / area;
-    const double offset = ((b.x() - a.x()) * (sy - a.y()) + (b.y() - a.y()) * a.x()) / area;
-    if (slope == 0.0) {
-      if (offset < 0.0) return {1, 0};
-      continue;
-    }
-    const double root = -offset / slope - 0.5;  // the column whose centre is on the edge
-    if (slope > 0.0) {
-      lo = std::max(lo, std::floor(root) - 1.0);
-    } else {
-      hi = std::min(hi, std::ceil(root) + 1.0);
-    }
-  }
-  return {static_cast<int>(lo), static_cast<int>(hi)};
+// The columns of sample row `y` the triangle can cover, within [x_lo, x_hi] (a column more on
+// each side: the exact test per sample decides at the edges).
+std::pair<int, int> row_span(const std::array<Vec3, 3>& p, int y, int x_lo, int x_hi) {
+  const auto [first, last] = row_interval(p[0], p[1], p[2], y + 0.5);
+  return {std::max(x_lo, static_cast<int>(std::floor(first)) - 1),
+          std::min(x_hi, static_cast<int>(std::ceil(last)) + 1)};
 }
 
 // Fills the rows of one triangle the band holds, with the z-buffer test; samples at pixel
@@ -178,7 +161,7 @@ void fill_triangle(Frame& frame, const Shaded& t) {
   const int y_hi = std::min(frame.first_row + frame.rows - 1,
                             static_cast<int>(std::ceil(std::max({p[0].y(), p[1].y(), p[2].y()}))));
   for (int y = y_lo; y <= y_hi; ++y) {
-    const auto [span_lo, span_hi] = row_span(p, area, y + 0.5, x_lo, x_hi);
+    const auto [span_lo, span_hi] = row_span(p, y, x_lo, x_hi);
     for (int x = span_lo; x <= span_hi; ++x) {
       const double sx = x + 0.5, sy = y + 0.5;
       const double w0 = edge(p[1], p[2], sx, sy) / area;
