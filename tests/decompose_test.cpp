@@ -3,6 +3,7 @@
 // one with more blocks than the first alone gives.
 #include "hfb/decompose.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -269,6 +270,34 @@ TEST(CandidateSets, ASetResolvedAsAnEarlierOneIsNotCutAgain) {
       EXPECT_EQ(json["candidate_sets"][k]["same_as"], d.candidate_set_trials[k].same_as);
     }
   }
+}
+
+// When the first converged_sets sets resolve alike, the seed order does not matter to the
+// solid: the other sets are not grown, and the blocks are those all of them would give.
+TEST(CandidateSets, SetsThatResolveAlikeStopTheGrowth) {
+  const Mesh mesh = shapes::mushroom();
+  const Decomposition converged = decompose(mesh, with_candidate_sets(16));
+  ASSERT_TRUE(converged.validation && converged.validation->valid);
+  ASSERT_EQ(converged.candidate_set_trials.size(), 8u);
+  for (std::size_t k = 1; k < 8; ++k) EXPECT_EQ(converged.candidate_set_trials[k].same_as, 0);
+
+  DecomposeOptions every = with_candidate_sets(16);
+  every.converged_sets = 0;
+  const Decomposition all = decompose(mesh, every);
+  ASSERT_EQ(all.candidate_set_trials.size(), 16u);
+  for (std::size_t k = 1; k < 16; ++k) EXPECT_EQ(all.candidate_set_trials[k].same_as, 0) << k;
+  ASSERT_EQ(all.blocks.blocks.size(), converged.blocks.blocks.size());
+  for (std::size_t b = 0; b < all.blocks.blocks.size(); ++b)
+    EXPECT_EQ(all.blocks.blocks[b].volume, converged.blocks.blocks[b].volume);
+  EXPECT_EQ(decomposition_json(converged, {}, "mushroom.obj")["options"]["converged_sets"], 8);
+}
+
+TEST(CandidateSets, SetsThatResolveApartAreAllGrown) {
+  const Mesh mesh = shapes::blob();
+  const Decomposition d = decompose(mesh, with_candidate_sets(10));
+  ASSERT_EQ(d.candidate_set_trials.size(), 10u);
+  EXPECT_TRUE(std::any_of(d.candidate_set_trials.begin() + 1, d.candidate_set_trials.begin() + 8,
+                          [](const CandidateSetTrial& t) { return t.same_as < 0; }));
 }
 
 // A turned blob (bench case "turned 96"): a merged block that rotating into the milling frame
@@ -921,6 +950,11 @@ TEST(CandidateSets, RejectsCountsOutOfRange) {
     EXPECT_THROW(decompose(mesh, options), UsageError) << count;
     options.merged_sets = 2;
     options.cut_sets = count;
+    EXPECT_THROW(decompose(mesh, options), UsageError) << count;
+  }
+  for (int count : {-1, 65}) {
+    DecomposeOptions options = with_candidate_sets(2);
+    options.converged_sets = count;
     EXPECT_THROW(decompose(mesh, options), UsageError) << count;
   }
   const std::vector<std::vector<double>> bad_snaps = {

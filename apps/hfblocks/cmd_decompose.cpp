@@ -261,6 +261,13 @@ void add_decompose_command(CLI::App& root, int& exit_status) {
                 "the --cut-sets of them that promise the fewest blocks, merge the "
                 "--merged-sets of those cut into the fewest, and keep the valid one with the "
                 "fewest blocks, then the largest smallest block");
+  command
+      ->add_option("--converged-sets", args->options.converged_sets,
+                   "K: when the first K candidate sets resolve into the same boxes in the same "
+                   "order, the others are not grown (they would cut into the same blocks); 0 "
+                   "grows every set; 0..64")
+      ->check(CLI::Range(0, 64))
+      ->default_str(std::to_string(args->options.converged_sets));
   add_set_count(command, "--cut-sets", args->options.cut_sets,
                 "C: how many candidate sets are cut, those whose resolution promises the fewest "
                 "blocks (boxes plus blocks estimated tiny or narrow), each resolution once");

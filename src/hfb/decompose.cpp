@@ -143,6 +143,10 @@ void check_set_and_merge_options(const DecomposeOptions& options) {
   check_set_count("candidate_sets", options.candidate_sets);
   check_set_count("cut_sets", options.cut_sets);
   check_set_count("merged_sets", options.merged_sets);
+  if (options.converged_sets < 0 || options.converged_sets > 64) {
+    throw UsageError(
+        concat("converged_sets = ", options.converged_sets, " is outside its range 0..64"));
+  }
   if (options.snap_distances.empty() || options.snap_distances.size() > 8) {
     throw UsageError(
         concat("snap_distances lists ", options.snap_distances.size(), " distances; give 1 to 8"));
@@ -543,11 +547,11 @@ std::string resolve_summary(const CandidateSet& set) {
                 r.poor_blocks, " poor blocks left");
 }
 
-// Stage resolve of every candidate set: one resolution per set and snap distance (each is
+// Stage resolve of candidate sets `first` on: one resolution per set and snap distance (each is
 // independent), all in one parallel pass so that both cores stay busy whatever the number of
 // snap distances; each set keeps the one promising the fewest blocks, the first listed on ties.
 // A set's line shows its share of the pass's time, in proportion to its resolutions' own.
-void resolve_sets(std::vector<CandidateSet>& runs, const GrowthInputs& in,
+void resolve_sets(std::vector<CandidateSet>& runs, int first_set, const GrowthInputs& in,
                   const DecomposeOptions& options, const std::function<Stages(int)>& set_stages) {
   const Mesh& mesh = in.surface->mesh;  // each set's candidates were grown on it
   if (!in.material) in.material.emplace(mesh);
@@ -557,13 +561,14 @@ void resolve_sets(std::vector<CandidateSet>& runs, const GrowthInputs& in,
   const SnapContext snap{mesh, in.surface->obstacles, limits, *in.coverage};
   const std::vector<double> distances = snap_distances_of(options, in.spacing);
   const int per_set = static_cast<int>(distances.size());
-  std::vector<ResolveResult> resolutions(runs.size() * distances.size());
+  const int count = static_cast<int>(runs.size()) - first_set;
+  std::vector<ResolveResult> resolutions(static_cast<std::size_t>(count) * per_set);
   std::vector<double> seconds(resolutions.size(), 0.0);
-  set_stages(0).start("resolve");
+  set_stages(first_set).start("resolve");
   const auto start = std::chrono::steady_clock::now();
   tbb::parallel_for(0, static_cast<int>(resolutions.size()), [&](int r) {
     const auto resolution_start = std::chrono::steady_clock::now();
-    const CandidateSet& set = runs[r / per_set];
+    const CandidateSet& set = runs[first_set + r / per_set];
     std::vector<PlacedBox> placed;
     for (int i : set.cover.chosen)
       placed.push_back({set.candidates.boxes[i].box, set.candidates.boxes[i].direction});
@@ -574,16 +579,17 @@ void resolve_sets(std::vector<CandidateSet>& runs, const GrowthInputs& in,
   });
   const double pass = seconds_since(start);
   const double busy = std::max(std::accumulate(seconds.begin(), seconds.end(), 0.0), 1e-12);
-  for (int k = 0; k < static_cast<int>(runs.size()); ++k) {
-    const auto first = resolutions.begin() + k * per_set;
+  for (int i = 0; i < count; ++i) {
+    CandidateSet& set = runs[first_set + i];
+    const auto first = resolutions.begin() + i * per_set;
     const auto kept = std::min_element(first, first + per_set, [](const auto& a, const auto& b) {
       return promised_blocks(a) < promised_blocks(b);
     });
-    runs[k].resolve = std::move(*kept);
-    runs[k].snap_distance = distances[kept - first];
-    const auto own = seconds.begin() + k * per_set;
+    set.resolve = std::move(*kept);
+    set.snap_distance = distances[kept - first];
+    const auto own = seconds.begin() + i * per_set;
     const double share = pass * std::accumulate(own, own + per_set, 0.0) / busy;
-    set_stages(k).report("resolve", share, resolve_summary(runs[k]));
+    set_stages(first_set + i).report("resolve", share, resolve_summary(set));
   }
 }
 
@@ -643,6 +649,13 @@ std::vector<int> repeated_resolutions(const std::vector<CandidateSet>& runs) {
   return same_as;
 }
 
+// Whether every set resolved into the boxes of the first, in the same order.
+bool resolved_alike(const std::vector<CandidateSet>& runs) {
+  return std::all_of(runs.begin(), runs.end(), [&](const CandidateSet& set) {
+    return same_order(set.resolve, runs.front().resolve);
+  });
+}
+
 // by_promise without the sets that repeat an earlier one's resolution (which promise as many
 // blocks): the next distinct set takes a repeated one's place among those cut.
 std::vector<int> distinct_by_promise(const std::vector<CandidateSet>& runs,
@@ -669,15 +682,13 @@ std::vector<int> cut_by_blocks(const std::vector<CandidateSet>& runs) {
 // sets that cut into the fewest blocks are those that end with the fewest (docs/grow.md): only
 // the best `merged_sets` of them are merged.
 void merge_fewest(std::vector<CandidateSet>& runs, const Mesh& surface,
-                  const DecomposeOptions& options, Decomposition& d, const Progress& progress,
-                  WorkCounter* counter) {
+                  const DecomposeOptions& options, const std::function<Stages(int)>& set_stages) {
   std::vector<int> rank = cut_by_blocks(runs);
   rank.resize(std::min(rank.size(), static_cast<std::size_t>(options.merged_sets)));
   std::sort(rank.begin(), rank.end());
   for (int k : rank) {
     CandidateSet& set = runs[k];
-    Stages stages(d, prefixed_progress(progress, "candidate set", k, runs.size()), counter);
-    stages.run("merge", [&] {
+    set_stages(k).run("merge", [&] {
       const std::size_t cut = set.blocks.blocks.size();
       merge_cut_blocks(surface, set.blocks, options);
       set.merged = true;
@@ -836,7 +847,22 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
   // The covering's time limit is shared: each set may take an equal part of what the sets
   // before it left, so that the time the easy coverings do not need goes to the hard ones.
   double cover_seconds_left = options.cover.time_limit_seconds;
+  const int converged = options.converged_sets;
+  int resolved = 0;  // sets resolved so far
   for (int k = 0; k < sets; ++k) {
+    if (k == converged && converged > 1) {
+      resolve_sets(runs, 0, inputs, options, set_stages);
+      resolved = k;
+      if (resolved_alike(runs)) {
+        if (progress) {
+          progress("resolve",
+                   concat("candidate sets 1 to ", k, " resolved into the same boxes: the other ",
+                          sets - k, " are not grown (converged_sets)"),
+                   0.0);
+        }
+        break;
+      }
+    }
     Stages stages_of_set = set_stages(k);
     const double share = std::max(cover_seconds_left, 0.0) / (sets - k);
     runs.push_back(grow_and_cover(inputs, options, k, std::max(share, 0.01), stages_of_set));
@@ -846,7 +872,9 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
       return d;
     }
   }
-  resolve_sets(runs, inputs, options, set_stages);
+  if (resolved < static_cast<int>(runs.size())) {
+    resolve_sets(runs, resolved, inputs, options, set_stages);
+  }
   release_resolve_inputs(inputs);
   // The cut costs more than growth, cover and resolution together on most models: only the
   // cut_sets sets that promise the fewest blocks are cut, then the merged_sets of them cut into
@@ -857,7 +885,7 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
     Stages stages_of_set = set_stages(promise[i]);
     cut_set(runs[promise[i]], inputs, stages_of_set);
   }
-  if (options.merge_blocks) merge_fewest(runs, surface->mesh, options, d, progress, counter);
+  if (options.merge_blocks) merge_fewest(runs, surface->mesh, options, set_stages);
   free_pinched(runs, inputs);
   const Mesh solid = smoothing ? to_input_frame(working, d.rotation) : input;
 
@@ -868,7 +896,8 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
   for (int k : promise) {
     if (!runs[k].cut) rank.push_back(k);
   }
-  std::vector<char> validated(sets, 0), valid(sets, 0);
+  const int grown = static_cast<int>(runs.size());
+  std::vector<char> validated(grown, 0), valid(grown, 0);
   for (int k : rank) {
     if (!runs[k].cut) {
       Stages stages_of_set = set_stages(k);
@@ -899,7 +928,7 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
     valid[k] = d.validation->valid ? 1 : 0;
     if (d.validation->valid) break;
   }
-  for (int k = 0; k < sets; ++k) {
+  for (int k = 0; k < grown; ++k) {
     d.candidate_set_trials.push_back(summarise(runs[k], solid));
     d.candidate_set_trials[k].validated = validated[k] != 0;
     d.candidate_set_trials[k].valid = valid[k] != 0;

@@ -87,6 +87,12 @@ struct DecomposeOptions {
   /// the order of their promise (with smoothing: restored and validated). Count, 1..64;
   /// default 16. With stop_after_boxes only the first set is grown.
   int candidate_sets = 16;
+  /// When the first converged_sets candidate sets all resolve into the same boxes in the same
+  /// order, the seed order hardly matters to this solid and the other sets are not grown:
+  /// they would mostly cut into those blocks too (the cube spike: all 16 alike). Count, 0..64;
+  /// 0 or 1, or as many as candidate_sets: every set is grown. Default 8 (with 4, 2 of 400
+  /// turned shapes lost a block, a noisy sphere whose 8th set first differs; docs/grow.md).
+  int converged_sets = 8;
   /// How many candidate sets are cut: those promising the fewest blocks, each resolution once
   /// (a set resolved into the same boxes in the same order as an earlier one is not cut; its
   /// CandidateSetTrial::same_as names that one). Count, 1..64; default 6.

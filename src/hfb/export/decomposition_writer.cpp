@@ -67,6 +67,7 @@ json options_json(const DecomposeOptions& o) {
       {"pruning", o.grow.pruning},
       {"random_seed", o.grow.random_seed},
       {"candidate_sets", o.candidate_sets},
+      {"converged_sets", o.converged_sets},
       {"cut_sets", o.cut_sets},
       {"merged_sets", o.merged_sets},
       {"snap_distances_grid_units", o.snap_distances},
