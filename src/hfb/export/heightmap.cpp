@@ -108,8 +108,10 @@ void write_height_png(const HeightMap& map, const std::filesystem::path& path) {
   const auto per_metre = static_cast<png_uint_32>(std::lround(1000.0 / map.millimetres_per_pixel));
   png_set_pHYs(writer.png, writer.info, per_metre, per_metre, PNG_RESOLUTION_METER);
   // zlib level 2, not its default 6: cube-spike's export 0.43 -> 0.32 s, its height maps 15 %
-  // larger (1.88 -> 2.16 MB).
+  // larger (1.88 -> 2.16 MB). Each row as its difference from the row above ("up"), not
+  // libpng's choice per row: its largest map 0.037 -> 0.024 s and 608 -> 572 KB.
   png_set_compression_level(writer.png, 2);
+  png_set_filter(writer.png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
   png_write_info(writer.png, writer.info);
   const double scale = map.top_mm > 0.0 ? 65535.0 / map.top_mm : 0.0;
   for (int r = 0; r < map.height; ++r) {

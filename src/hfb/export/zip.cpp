@@ -27,10 +27,14 @@ void put32(std::string& out, std::uint32_t v) {
   put16(out, static_cast<std::uint16_t>(v >> 16));
 }
 
+// zlib level 2, not its default 6: the cube spike's 3.5 MB 3MF model deflates in 0.023 s
+// instead of 0.066 s, to 775 KB instead of 662 KB (as the height maps, heightmap.cpp).
+constexpr int deflate_level = 2;
+
 // Raw deflate (no zlib header), as ZIP's method 8 expects.
 std::string deflate_raw(const std::string& data) {
   z_stream stream{};
-  if (deflateInit2(&stream, Z_DEFAULT_COMPRESSION, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+  if (deflateInit2(&stream, deflate_level, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK)
     throw IoError("zlib: cannot start deflate");
   std::string out(deflateBound(&stream, data.size()), '\0');
   stream.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
