@@ -262,6 +262,9 @@ TEST(CliDecompose, BadArgumentsAndInputsGetTheirExitCodes) {
   EXPECT_EQ(split.exit_code, 2);
   EXPECT_NE(split.err.find("--split-below"), std::string::npos) << split.err;
   EXPECT_EQ(run_cli({"decompose", input.string()}).exit_code, 2);  // no -o
+  EXPECT_EQ(run_cli({"decompose", input.string(), "-o", out, "--converged-sets", "65"}).exit_code,
+            2);
+  EXPECT_EQ(run_cli({"decompose", input.string(), "-o", out, "--cut-sets", "0"}).exit_code, 2);
   // A spacing given is kept or refused, never coarsened behind the user's back.
   const auto fine = run_cli({"decompose", input.string(), "-o", out, "--grid-spacing", "0.01"});
   EXPECT_EQ(fine.exit_code, 2);

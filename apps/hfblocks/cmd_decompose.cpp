@@ -167,9 +167,9 @@ void add_smooth_options(CLI::App& command, DecomposeArguments& args) {
 
 // A count of candidate sets, 1..64 (DecomposeOptions), its default shown from `count`.
 void add_set_count(CLI::App* command, const std::string& name, int& count,
-                   const std::string& description) {
-  command->add_option(name, count, description + "; 1..64")
-      ->check(CLI::Range(1, 64))
+                   const std::string& description, int least = 1) {
+  command->add_option(name, count, description + "; " + std::to_string(least) + "..64")
+      ->check(CLI::Range(least, 64))
       ->default_str(std::to_string(count));
 }
 
@@ -261,13 +261,11 @@ void add_decompose_command(CLI::App& root, int& exit_status) {
                 "the --cut-sets of them that promise the fewest blocks, merge the "
                 "--merged-sets of those cut into the fewest, and keep the valid one with the "
                 "fewest blocks, then the largest smallest block");
-  command
-      ->add_option("--converged-sets", args->options.converged_sets,
-                   "K: when the first K candidate sets resolve into the same boxes in the same "
-                   "order, the others are not grown (they would cut into the same blocks); 0 "
-                   "grows every set; 0..64")
-      ->check(CLI::Range(0, 64))
-      ->default_str(std::to_string(args->options.converged_sets));
+  add_set_count(command, "--converged-sets", args->options.converged_sets,
+                "K: when the first K candidate sets resolve into the same boxes in the same "
+                "order, the others are not grown (they would cut into the same blocks); 0 "
+                "grows every set",
+                0);
   add_set_count(command, "--cut-sets", args->options.cut_sets,
                 "C: how many candidate sets are cut, those whose resolution promises the fewest "
                 "blocks (boxes plus blocks estimated tiny or narrow), each resolution once");
