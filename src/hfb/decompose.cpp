@@ -651,9 +651,8 @@ std::vector<int> repeated_resolutions(const std::vector<CandidateSet>& runs) {
 
 // Whether every set resolved into the boxes of the first, in the same order.
 bool resolved_alike(const std::vector<CandidateSet>& runs) {
-  return std::all_of(runs.begin(), runs.end(), [&](const CandidateSet& set) {
-    return same_order(set.resolve, runs.front().resolve);
-  });
+  const std::vector<int> same_as = repeated_resolutions(runs);
+  return std::all_of(same_as.begin() + 1, same_as.end(), [](int first) { return first == 0; });
 }
 
 // by_promise without the sets that repeat an earlier one's resolution (which promise as many

@@ -155,6 +155,12 @@ class DistanceField {
   /// query, far cheaper than the nearest-point search, which only runs when none is.
   [[nodiscard]] double distance(const Vec3& point, double tolerance) const {
     if (const double near = distance_within(point, tolerance); near <= tolerance) return near;
+    return nearest_distance(point);
+  }
+
+  /// Distance from `point` to the nearest triangle by a nearest-point search (infinite
+  /// without triangles).
+  [[nodiscard]] double nearest_distance(const Vec3& point) const {
     if (triangles_.empty()) return std::numeric_limits<double>::infinity();
     return std::sqrt(tree_.squared_distance(to_point(point)));
   }
@@ -238,7 +244,7 @@ ContainmentReport check_containment(const Mesh& solid, const std::vector<Mesh>& 
       const Vec3& p = samples.points[i];
       if (to_solid.distance_within(p, tolerance) <= tolerance) return;
       if (side(cgal::Epick::Point_3(p.x(), p.y(), p.z())) != CGAL::ON_UNBOUNDED_SIDE) return;
-      const double d = to_solid.distance(p, tolerance);
+      const double d = to_solid.nearest_distance(p);
       outside[i] = d > tolerance;
       if (outside[i]) distance[i] = d;
     });
