@@ -655,6 +655,23 @@ bool resolved_alike(const std::vector<CandidateSet>& runs) {
   return std::all_of(same_as.begin() + 1, same_as.end(), [](int first) { return first == 0; });
 }
 
+// Resolves the sets grown so far (the first converged_sets); true when they resolved alike,
+// and then says that the other sets of `planned` are not grown.
+bool first_sets_converged(std::vector<CandidateSet>& runs, int planned, const GrowthInputs& in,
+                          const DecomposeOptions& options,
+                          const std::function<Stages(int)>& set_stages, const Progress& progress) {
+  resolve_sets(runs, 0, in, options, set_stages);
+  if (!resolved_alike(runs)) return false;
+  const int grown = static_cast<int>(runs.size());
+  if (progress) {
+    progress("resolve",
+             concat("candidate sets 1 to ", grown, " resolved into the same boxes: the other ",
+                    planned - grown, " are not grown (converged_sets)"),
+             0.0);
+  }
+  return true;
+}
+
 // by_promise without the sets that repeat an earlier one's resolution (which promise as many
 // blocks): the next distinct set takes a repeated one's place among those cut.
 std::vector<int> distinct_by_promise(const std::vector<CandidateSet>& runs,
@@ -850,17 +867,8 @@ Decomposition decompose_in_frame(const Mesh& input, const Orientation& orientati
   int resolved = 0;  // sets resolved so far
   for (int k = 0; k < sets; ++k) {
     if (k == converged && converged > 1) {
-      resolve_sets(runs, 0, inputs, options, set_stages);
       resolved = k;
-      if (resolved_alike(runs)) {
-        if (progress) {
-          progress("resolve",
-                   concat("candidate sets 1 to ", k, " resolved into the same boxes: the other ",
-                          sets - k, " are not grown (converged_sets)"),
-                   0.0);
-        }
-        break;
-      }
+      if (first_sets_converged(runs, sets, inputs, options, set_stages, progress)) break;
     }
     Stages stages_of_set = set_stages(k);
     const double share = std::max(cover_seconds_left, 0.0) / (sets - k);

@@ -209,6 +209,40 @@ void fill_overlaps(const std::vector<Component>& components, ValidationReport& r
   report.overlap_relative = report.overlap.total_volume / report.solid_volume;
 }
 
+// Each block's own checks (topology, height field), then their overlaps.
+void check_blocks(const std::vector<Component>& components, const std::vector<BlockInput>& inputs,
+                  ValidationReport& report, WorkCounter* counter) {
+  const ValidateOptions& o = report.options;
+  const double plane_tolerance = o.plane_tolerance * report.diagonal;
+  tbb::parallel_for(std::size_t{0}, components.size(), [&](std::size_t i) {
+    const Component& c = components[i];
+    report.blocks[i] = check_block(c, inputs[c.input], plane_tolerance, o.angle_tolerance_deg);
+    count_add(counter);
+  });
+  fill_overlaps(components, report);
+  count_add(counter);
+}
+
+// The solid's own check, then coverage beside containment.
+void check_against_solid(const Mesh& solid, const std::vector<Mesh>& meshes,
+                         ValidationReport& report, WorkCounter* counter) {
+  const ValidateOptions& o = report.options;
+  require_usable_solid(solid);
+  count_add(counter);
+  tbb::parallel_invoke(
+      [&] {
+        report.coverage = check_coverage(solid, meshes, o.coverage_tolerance * report.diagonal,
+                                         {o.coverage_samples, o.seed});
+        count_add(counter);
+      },
+      [&] {
+        report.containment =
+            check_containment(solid, meshes, o.containment_tolerance * report.diagonal,
+                              {o.containment_samples, o.seed});
+        count_add(counter);
+      });
+}
+
 void fill_volume_figures(ValidationReport& report) {
   report.block_count = static_cast<int>(report.blocks.size());
   double total = 0.0;
@@ -275,35 +309,8 @@ ValidationReport validate_decomposition(const Mesh& input_solid,
   for (const Component& c : components) meshes.push_back(c.mesh);
   // The checks of the blocks and those against the solid are independent, and each has serial
   // parts (tree builds, sampling, the overlap scan): run side by side, they keep both cores busy.
-  const double plane_tolerance = options.plane_tolerance * report.diagonal;
-  tbb::parallel_invoke(
-      [&] {
-        tbb::parallel_for(std::size_t{0}, components.size(), [&](std::size_t i) {
-          const Component& c = components[i];
-          report.blocks[i] =
-              check_block(c, inputs[c.input], plane_tolerance, options.angle_tolerance_deg);
-          count_add(counter);
-        });
-        fill_overlaps(components, report);
-        count_add(counter);
-      },
-      [&] {
-        require_usable_solid(solid);
-        count_add(counter);
-        tbb::parallel_invoke(
-            [&] {
-              report.coverage =
-                  check_coverage(solid, meshes, options.coverage_tolerance * report.diagonal,
-                                 {options.coverage_samples, options.seed});
-              count_add(counter);
-            },
-            [&] {
-              report.containment =
-                  check_containment(solid, meshes, options.containment_tolerance * report.diagonal,
-                                    {options.containment_samples, options.seed});
-              count_add(counter);
-            });
-      });
+  tbb::parallel_invoke([&] { check_blocks(components, inputs, report, counter); },
+                       [&] { check_against_solid(solid, meshes, report, counter); });
   for (std::size_t i = 0; i < components.size(); ++i)
     report.blocks[i].containment = report.containment.blocks[i];
   fill_volume_figures(report);
